@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.25)
+project(forcesync VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(FORCESYNC_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(FORCESYNC_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Simbody 3.7 REQUIRED)
+find_package(SUNDIALS 6.4 REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+
+# Our own code compiles warning-free; third-party headers come in as SYSTEM so theirs do not count.
+set(FORCESYNC_WARNINGS -Wall -Wextra -Werror)
+
+include(cmake/forcesync.cmake)
+
+add_subdirectory(systems/framework)
+add_subdirectory(systems/simulation)
+add_subdirectory(systems/primitives)
+add_subdirectory(systems/control)
+add_subdirectory(plants)
+add_subdirectory(analysis)
+add_subdirectory(diagrams)
+add_subdirectory(apps)
+add_subdirectory(examples)
+
+if(FORCESYNC_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(FORCESYNC_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

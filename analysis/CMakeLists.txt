@@ -1,0 +1,1 @@
+forcesync_library(forcesync_analysis DEPS forcesync_simulation)

@@ -1,0 +1,1 @@
+# The hand-fused reference loop (added by its sources).

@@ -1,0 +1,1 @@
+forcesync_library(forcesync_plants DEPS forcesync_framework forcesync_primitives PRIVATE_DEPS forcesync_simbody)

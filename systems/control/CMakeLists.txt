@@ -1,0 +1,1 @@
+forcesync_library(forcesync_control DEPS forcesync_framework forcesync_primitives)

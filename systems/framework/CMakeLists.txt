@@ -1,0 +1,1 @@
+forcesync_library(forcesync_framework DEPS Eigen3::Eigen)

@@ -1,0 +1,1 @@
+forcesync_library(forcesync_primitives DEPS forcesync_framework)

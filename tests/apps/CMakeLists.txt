@@ -1,0 +1,1 @@
+forcesync_test(apps_tests DEPS forcesync_diagrams LABELS cli)

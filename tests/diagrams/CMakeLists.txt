@@ -1,0 +1,1 @@
+forcesync_test(diagrams_tests DEPS forcesync_diagrams)

@@ -1,0 +1,1 @@
+forcesync_test(plants_tests DEPS forcesync_plants forcesync_simulation)

@@ -1,0 +1,1 @@
+forcesync_test(control_tests DEPS forcesync_control forcesync_simulation)

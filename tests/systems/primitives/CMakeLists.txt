@@ -1,0 +1,1 @@
+forcesync_test(primitives_tests DEPS forcesync_primitives forcesync_simulation)
