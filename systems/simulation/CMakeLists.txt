@@ -5,7 +5,8 @@ target_include_directories(forcesync_integrators PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(forcesync_integrators SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
 target_compile_options(forcesync_integrators PRIVATE ${FORCESYNC_WARNINGS})
 target_link_libraries(forcesync_integrators PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
-  SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
+  SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
+  SUNDIALS::sunnonlinsolfixedpoint_shared)
 
 file(GLOB simulation_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 list(REMOVE_ITEM simulation_sources ${integrator_sources})

@@ -1,0 +1,88 @@
+#pragma once
+
+#include <memory>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+namespace forcesync::systems {
+
+class System;
+class LeafSystem;
+class OutputPortBase;
+class InputPortBase;
+
+/// The tree of a root system flattened to its leaves, computed once: where each leaf's state and
+/// parameters sit in the flat vectors, which output each input reads, the static evaluation order of
+/// all outputs, and the schedule of periodic updates. Building it is where algebraic loops and
+/// unconnected inputs are found. Internal to the framework and simulator.
+class FlatSystem {
+ public:
+  /// A source of an input: a leaf output (flat index ≥ 0) or a root input port (−1 − index).
+  using Source = int;
+
+  struct Leaf {
+    const LeafSystem* system;
+    int xc_begin, xc_size, xd_begin, xd_size, p_begin, p_size;
+    int output_begin;                ///< flat index of its output 0
+    std::vector<Source> input_sources;
+  };
+
+  /// One periodic update of one leaf, with what must be re-evaluated after it.
+  struct Update {
+    int leaf;
+    int event;  ///< index into the leaf's periodic_updates()
+    double period, offset;
+    std::vector<int> recompute;  ///< flat output indices, in evaluation order
+  };
+
+  /// Updates sharing (period, offset); `updates` are indices into updates(), in update order.
+  struct EventGroup {
+    double period, offset;
+    std::vector<int> updates;
+  };
+
+  /// Flattens `root`. Throws DiagramError for unconnected inputs (not at the root) and algebraic
+  /// loops (the message lists the loop as block.port names). If assign_indices, stores each leaf's
+  /// index in the leaf (done for the root that makes a context).
+  FlatSystem(const System& root, bool assign_indices);
+
+  const System& root() const { return *root_; }
+  const std::vector<Leaf>& leaves() const { return leaves_; }
+  const std::vector<const OutputPortBase*>& outputs() const { return outputs_; }
+  const std::vector<int>& eval_order() const { return eval_order_; }
+  const std::vector<int>& continuous_leaves() const { return continuous_leaves_; }
+  const std::vector<Update>& updates() const { return updates_; }
+  const std::vector<EventGroup>& event_groups() const { return groups_; }
+  /// Flat output index behind each output port of the root.
+  const std::vector<int>& root_output_sources() const { return root_output_sources_; }
+  int num_continuous_states() const { return num_xc_; }
+  int num_discrete_states() const { return num_xd_; }
+  int num_parameters() const { return num_p_; }
+  /// Leaf index of a system in this tree, or −1.
+  int LeafIndexOf(const System& system) const;
+  /// Flat index of the leaf output behind any output port of the tree (a diagram's is followed in).
+  int FlatOutputIndex(const OutputPortBase& port) const;
+
+ private:
+  void CollectLeaves(const System& system);
+  Source ResolveInput(const InputPortBase& port) const;
+  const OutputPortBase& ResolveOutput(const OutputPortBase& port) const;
+  void SortOutputs();
+  void ScheduleUpdates();
+
+  const System* root_;
+  std::vector<Leaf> leaves_;
+  std::vector<const OutputPortBase*> outputs_;
+  std::vector<int> output_leaf_;
+  std::vector<int> eval_order_;
+  std::vector<int> eval_rank_;
+  std::vector<int> continuous_leaves_;
+  std::vector<Update> updates_;
+  std::vector<EventGroup> groups_;
+  std::vector<int> root_output_sources_;
+  std::unordered_map<const System*, int> leaf_index_;
+  int num_xc_ = 0, num_xd_ = 0, num_p_ = 0;
+};
+
+}  // namespace forcesync::systems

@@ -1,0 +1,120 @@
+#include "systems/simulation/logger.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <stdexcept>
+
+#include "systems/framework/context.h"
+#include "systems/framework/flat_system.h"
+#include "systems/framework/framework_error.h"
+#include "systems/framework/system.h"
+
+namespace forcesync::systems {
+
+Logger::Logger(double period) : period_(period) { CheckPositive("Logger: period [s]", period); }
+
+void Logger::AddPortBase(const OutputPortBase& port, std::string name,
+                         std::vector<std::string> columns) {
+  const int size = port.size();
+  if (!columns.empty() && static_cast<int>(columns.size()) != size)
+    throw DiagramError("Logger: " + std::to_string(columns.size()) + " column names given for " +
+                       port.FullName() + ", which has " + std::to_string(size) + " components");
+  if (name.empty()) name = port.FullName();
+  entries_.push_back({&port, -1, num_columns()});
+  for (int i = 0; i < size; ++i) {
+    std::string column;
+    if (!columns.empty()) {
+      column = columns[i];
+    } else {
+      const std::string component = port.model_value().ComponentName(i);
+      if (size == 1 && component.empty()) column = name;
+      else if (!component.empty() && std::isdigit(static_cast<unsigned char>(component[0])))
+        column = name + "[" + component + "]";
+      else
+        column = name + "." + (component.empty() ? std::to_string(i) : component);
+    }
+    for (const auto& existing : names_)
+      if (existing == column) throw DiagramError("Logger: duplicate column name '" + column + "'");
+    names_.push_back(std::move(column));
+  }
+}
+
+void Logger::Bind(const Context& context) {
+  for (Entry& e : entries_) {
+    e.flat_index = context.flat().FlatOutputIndex(*e.port);
+    if (e.flat_index < 0)
+      throw DiagramError("Logger: port " + e.port->FullName() +
+                         " is not part of the simulated diagram '" + context.flat().root().name() +
+                         "'");
+  }
+}
+
+void Logger::Reserve(int more_rows) {
+  data_.reserve(data_.size() + static_cast<size_t>(more_rows) * num_columns());
+}
+
+int Logger::Record(const Context& context, double t) {
+  const size_t begin = data_.size();
+  data_.resize(begin + num_columns());
+  double* row = data_.data() + begin;
+  row[0] = t;
+  for (const Entry& e : entries_) context.output_value(e.flat_index).Flatten(row + e.first_column);
+  for (int c = 1; c < num_columns(); ++c)
+    if (!std::isfinite(row[c])) return c;
+  return -1;
+}
+
+const OutputPortBase& Logger::PortOfColumn(int c) const {
+  const Entry* found = &entries_.front();
+  for (const Entry& e : entries_)
+    if (e.first_column <= c) found = &e;
+  return *found->port;
+}
+
+int Logger::ColumnIndex(const std::string& name) const {
+  for (int c = 0; c < num_columns(); ++c)
+    if (names_[c] == name) return c;
+  std::string known;
+  for (const auto& n : names_) known += (known.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("Logger: no column '" + name + "'; columns are: " + known);
+}
+
+std::vector<double> Logger::Column(const std::string& name) const {
+  const int c = ColumnIndex(name);
+  std::vector<double> out(num_rows());
+  for (int r = 0; r < num_rows(); ++r) out[r] = at(r, c);
+  return out;
+}
+
+void Logger::WriteCsv(std::ostream& out) const {
+  for (int c = 0; c < num_columns(); ++c) out << (c ? "," : "") << names_[c];
+  out << '\n';
+  char buffer[32];
+  for (int r = 0; r < num_rows(); ++r) {
+    for (int c = 0; c < num_columns(); ++c) {
+      std::snprintf(buffer, sizeof buffer, "%.17g", at(r, c));
+      if (c) out << ',';
+      out << buffer;
+    }
+    out << '\n';
+  }
+}
+
+void Logger::WriteCsv(const std::string& path) const {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream file(tmp);
+    if (!file) throw std::runtime_error("cannot write '" + path + "': the file cannot be created");
+    WriteCsv(file);
+    file.flush();
+    if (!file) throw std::runtime_error("cannot write '" + path + "': write failed");
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error("cannot write '" + path + "': rename failed");
+  }
+}
+
+}  // namespace forcesync::systems

@@ -1,0 +1,5 @@
+# Linked into test executables that count heap allocations (OBJECT library so that the replacement
+# allocation functions are always linked in).
+add_library(forcesync_test_support OBJECT counting_allocator.cc)
+target_include_directories(forcesync_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_options(forcesync_test_support PRIVATE ${FORCESYNC_WARNINGS})
