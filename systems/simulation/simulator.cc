@@ -78,7 +78,7 @@ class Simulator::Rhs final : public OdeRhs {
     c.SetTime(t);
     const int n = flat.num_continuous_states();
     std::memcpy(c.mutable_continuous_state().data(), x, sizeof(double) * n);
-    c.EvalOutputs();
+    c.EvalContinuousOutputs();
     for (int l : flat.continuous_leaves()) {
       const FlatSystem::Leaf& leaf = flat.leaves()[l];
       leaf.system->DoCalcTimeDerivatives(c, std::span<double>(xdot + leaf.xc_begin, leaf.xc_size));
@@ -255,7 +255,7 @@ bool Simulator::LogDue(double t, SimulationStatus* status) {
   for (size_t i = 0; i < loggers_.size(); ++i) {
     Logger& logger = *loggers_[i];
     if (static_cast<double>(next_log_k_[i]) * logger.period() != t) continue;
-    context_->EvalOutputs();
+    context_->EvalContinuousOutputs();
     const int bad = logger.Record(*context_, t);
     ++next_log_k_[i];
     ++stats_.logged_rows;
@@ -264,19 +264,20 @@ bool Simulator::LogDue(double t, SimulationStatus* status) {
   return true;
 }
 
-bool Simulator::LogInside(double t_begin, double t_end, SimulationStatus* status) {
-  // Records rows at log times in (t_begin, t_end) from the integrator's dense output.
+bool Simulator::LogInside(double t_begin, double t_end, bool include_end, SimulationStatus* status) {
+  // Records rows at log times in (t_begin, t_end) — or (t_begin, t_end] — from the integrator's
+  // dense output. A log time at the event or final time is left to LogDue, after the events.
   for (size_t i = 0; i < loggers_.size(); ++i) {
     Logger& logger = *loggers_[i];
     while (true) {
       const double tl = static_cast<double>(next_log_k_[i]) * logger.period();
-      if (!(tl > t_begin && tl < t_end)) break;
+      if (!(tl > t_begin && (tl < t_end || (include_end && tl == t_end)))) break;
       Context& c = *context_;
       if (integrator_) {
         integrator_->InterpolateState(tl, c.mutable_continuous_state().data());
       }
       c.SetTime(tl);
-      c.EvalOutputs();
+      c.EvalContinuousOutputs();
       const int bad = logger.Record(c, tl);
       ++next_log_k_[i];
       ++stats_.logged_rows;
@@ -312,17 +313,17 @@ SimulationStatus Simulator::AdvanceTo(double t_final) {
       if (t >= t_final) break;
       const double target = std::min(NextEventTime(), t_final);
       if (!integrator_) {
-        if (!LogInside(t, target, &status)) return finish(status);
+        if (!LogInside(t, target, false, &status)) return finish(status);
         context_->SetTime(target);
         continue;
       }
       while (integrator_->time() < target) {
         const double before = integrator_->time();
         const double reached = integrator_->Step(target);
-        if (!LogInside(before, reached, &status)) return finish(status);
+        if (!LogInside(before, reached, reached < target, &status)) return finish(status);
         SetContextFromIntegrator();
         if (!monitors_.empty()) {
-          context_->EvalOutputs();
+          context_->EvalContinuousOutputs();
           if (!RunMonitors(&status)) return finish(status);
         }
       }

@@ -58,7 +58,7 @@ class Simulator {
   double NextEventTime() const;
   bool ProcessEvents(double t, SimulationStatus* status);
   bool LogDue(double t, SimulationStatus* status);
-  bool LogInside(double t_begin, double t_end, SimulationStatus* status);
+  bool LogInside(double t_begin, double t_end, bool include_end, SimulationStatus* status);
   bool RunMonitors(SimulationStatus* status);
   bool CheckRecorded(int logger, int column, double t, SimulationStatus* status);
   void SetContextFromIntegrator();

@@ -3,7 +3,7 @@ file(GLOB integrator_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*integr
 if(integrator_tests)
   add_executable(integrator_tests ${integrator_tests})
   target_compile_options(integrator_tests PRIVATE ${FORCESYNC_WARNINGS})
-  target_link_libraries(integrator_tests PRIVATE forcesync_integrators GTest::gtest GTest::gtest_main)
+  target_link_libraries(integrator_tests PRIVATE forcesync_integrators forcesync_test_support GTest::gtest GTest::gtest_main)
   gtest_discover_tests(integrator_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS unit)
 endif()
 file(GLOB simulator_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)

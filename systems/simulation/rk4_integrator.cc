@@ -1,0 +1,185 @@
+#include "systems/simulation/rk4_integrator.h"
+
+#include <algorithm>
+#include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace forcesync::systems {
+namespace {
+
+namespace odeint = boost::numeric::odeint;
+using State = std::vector<double>;
+
+// A step this close (relative to fixed_step) to t_stop is stretched to land on it.
+constexpr double kLandingSlack = 1e-6;
+
+struct CountingSystem {
+  OdeRhs* rhs;
+  long* evaluations;
+  void operator()(const State& x, State& dxdt, double t) const {
+    ++*evaluations;
+    (*rhs)(t, x.data(), dxdt.data());
+  }
+};
+
+std::string Describe(double value) {
+  std::ostringstream out;
+  out.precision(17);
+  out << value;
+  return out.str();
+}
+
+}  // namespace
+
+struct Rk4Integrator::Impl {
+  explicit Impl(const IntegratorSettings& s) : settings(s) {}
+
+  void RequireInitialized(const char* function) const {
+    if (rhs == nullptr) {
+      throw std::logic_error(std::string("rk4: ") + function + " called before Initialize()");
+    }
+  }
+  CountingSystem system() { return CountingSystem{rhs, &stats.rhs_evaluations}; }
+  // Forgets the history and starts a new run of steps at t; the next Step() evaluates f(t, x).
+  void Restart() {
+    has_derivative = false;
+    t_old = t;
+    steps_since_init = 0;
+    run_start = t;
+    run_steps = 0;
+  }
+
+  const IntegratorSettings settings;
+  odeint::runge_kutta4<State> stepper;
+  OdeRhs* rhs = nullptr;
+  int n = 0;
+
+  double t = 0.0;
+  State x, dxdt;                // state and derivative at t
+  bool has_derivative = false;  // dxdt is f(t, x)
+  State x_old, dxdt_old;        // start of the last step
+  double t_old = 0.0;
+  State x_new, dxdt_new;  // the step being computed
+
+  long steps_since_init = 0;
+  double run_start = 0.0;  // times are run_start + run_steps * fixed_step, until t_stop is hit
+  long run_steps = 0;
+  IntegratorStats stats;
+};
+
+Rk4Integrator::Rk4Integrator(const IntegratorSettings& settings) {
+  settings.Validate();
+  impl_ = std::make_unique<Impl>(settings);
+}
+
+Rk4Integrator::~Rk4Integrator() = default;
+
+void Rk4Integrator::Initialize(int n, double t0, const double* x0, OdeRhs* rhs) {
+  Impl& m = *impl_;
+  if (n < 1) {
+    throw std::invalid_argument("rk4: Initialize: n = " + std::to_string(n) + " must be >= 1");
+  }
+  if (x0 == nullptr || rhs == nullptr) {
+    throw std::invalid_argument("rk4: Initialize: x0 and rhs must not be null");
+  }
+  if (!std::isfinite(t0)) throw std::invalid_argument("rk4: Initialize: t0 is not finite");
+  m.n = n;
+  m.rhs = rhs;
+  m.t = t0;
+  m.x.assign(x0, x0 + n);
+  for (State* v : {&m.dxdt, &m.x_old, &m.dxdt_old, &m.x_new, &m.dxdt_new}) v->assign(n, 0.0);
+  m.stepper.adjust_size(m.x);  // size odeint's stage buffers now: the first Step() allocates not
+  m.stats = IntegratorStats{};
+  m.Restart();
+}
+
+void Rk4Integrator::Reinitialize(double t, const double* x) {
+  Impl& m = *impl_;
+  m.RequireInitialized("Reinitialize");
+  if (!std::isfinite(t)) throw std::invalid_argument("rk4: Reinitialize: t is not finite");
+  m.t = t;
+  std::copy(x, x + m.n, m.x.begin());
+  ++m.stats.restarts;
+  m.Restart();
+}
+
+double Rk4Integrator::Step(double t_stop) {
+  Impl& m = *impl_;
+  m.RequireInitialized("Step");
+  if (!(t_stop >= m.t)) {
+    throw std::invalid_argument("rk4: Step: t_stop = " + Describe(t_stop) +
+                                " is before the current time t = " + Describe(m.t));
+  }
+  if (t_stop == m.t) return m.t;
+  const double h_fixed = m.settings.fixed_step;
+  const double remaining = t_stop - m.t;
+  const bool lands = remaining <= h_fixed * (1.0 + kLandingSlack);
+  const double h = lands ? remaining : h_fixed;
+
+  if (!m.has_derivative) {  // here, not in (Re)Initialize: those never call the rhs
+    m.system()(m.x, m.dxdt, m.t);
+    m.has_derivative = true;
+  }
+  m.stepper.do_step(m.system(), m.x, m.dxdt, m.t, m.x_new, h);
+  m.system()(m.x_new, m.dxdt_new, m.t + h);
+
+  // Commit (nothing above changed the accepted state, so an exception leaves it intact).
+  m.x_old.swap(m.x_new);
+  std::swap_ranges(m.x.begin(), m.x.end(), m.x_old.begin());
+  m.dxdt_old.swap(m.dxdt_new);
+  std::swap_ranges(m.dxdt.begin(), m.dxdt.end(), m.dxdt_old.begin());
+  m.t_old = m.t;
+  if (lands) {
+    m.t = t_stop;
+    m.run_start = t_stop;
+    m.run_steps = 0;
+  } else {
+    ++m.run_steps;
+    m.t = m.run_start + static_cast<double>(m.run_steps) * h_fixed;
+  }
+  ++m.stats.steps;
+  ++m.steps_since_init;
+  return m.t;
+}
+
+double Rk4Integrator::time() const { return impl_->t; }
+
+const double* Rk4Integrator::state() const { return impl_->x.data(); }
+
+void Rk4Integrator::InterpolateState(double t, double* x) const {
+  const Impl& m = *impl_;
+  m.RequireInitialized("InterpolateState");
+  if (t == m.t) {
+    std::copy(m.x.begin(), m.x.end(), x);
+    return;
+  }
+  if (m.steps_since_init > 0 && t == m.t_old) {
+    std::copy(m.x_old.begin(), m.x_old.end(), x);
+    return;
+  }
+  if (m.steps_since_init == 0 || !(t > m.t_old && t < m.t)) {
+    throw std::out_of_range("rk4: InterpolateState: t = " + Describe(t) +
+                            " is outside the last step [" + Describe(m.t_old) + ", " +
+                            Describe(m.t) + "]");
+  }
+  // Cubic Hermite on [t_old, t] with the end values and end derivatives.
+  const double h = m.t - m.t_old;
+  const double s = (t - m.t_old) / h;
+  const double s2 = s * s;
+  const double s3 = s2 * s;
+  const double h00 = 2.0 * s3 - 3.0 * s2 + 1.0;
+  const double h10 = (s3 - 2.0 * s2 + s) * h;
+  const double h01 = -2.0 * s3 + 3.0 * s2;
+  const double h11 = (s3 - s2) * h;
+  for (int i = 0; i < m.n; ++i) {
+    x[i] = h00 * m.x_old[i] + h10 * m.dxdt_old[i] + h01 * m.x[i] + h11 * m.dxdt[i];
+  }
+}
+
+const IntegratorStats& Rk4Integrator::stats() const { return impl_->stats; }
+
+}  // namespace forcesync::systems
