@@ -36,12 +36,24 @@ Context::Context(std::shared_ptr<const FlatSystem> flat) : flat_(std::move(flat)
       d.outputs.push_back(outputs_[leaf.output_begin + k].get());
   }
   for (int i : f.eval_order()) eval_.push_back({&f.outputs()[i]->calc(), outputs_[i].get()});
+  for (int i : f.continuous_eval_order())
+    continuous_eval_.push_back({&f.outputs()[i]->calc(), outputs_[i].get()});
+  for (int i : f.derivative_eval_order())
+    derivative_eval_.push_back({&f.outputs()[i]->calc(), outputs_[i].get()});
 }
 
 Context::~Context() = default;
 
 void Context::EvalOutputs() const {
   for (const EvalItem& item : eval_) (*item.calc)(*this, *item.value);
+}
+
+void Context::EvalContinuousOutputs() const {
+  for (const EvalItem& item : continuous_eval_) (*item.calc)(*this, *item.value);
+}
+
+void Context::EvalDerivativeInputs() const {
+  for (const EvalItem& item : derivative_eval_) (*item.calc)(*this, *item.value);
 }
 
 const Context::LeafData& Context::DataOf(const System& block) const {

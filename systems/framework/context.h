@@ -70,6 +70,12 @@ class Context {
 
   /// Evaluates every output port of the tree at the current time and state, in the static order.
   void EvalOutputs() const;
+  /// Evaluates only the outputs that can change between events (FlatSystem::continuous_eval_order);
+  /// the simulator's right-hand side uses it. The others must be current (they are after any
+  /// EvalOutputs() or discrete event).
+  void EvalContinuousOutputs() const;
+  /// Evaluates only what derivative functions read (FlatSystem::derivative_eval_order).
+  void EvalDerivativeInputs() const;
 
   const FlatSystem& flat() const { return *flat_; }
   const LeafData& leaf_data(int leaf_index) const { return leaves_[leaf_index]; }
@@ -96,6 +102,8 @@ class Context {
     AbstractValue* value;
   };
   std::vector<EvalItem> eval_;  ///< the evaluation order, resolved to functions and slots
+  std::vector<EvalItem> continuous_eval_;
+  std::vector<EvalItem> derivative_eval_;
 };
 
 }  // namespace forcesync::systems

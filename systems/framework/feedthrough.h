@@ -18,7 +18,18 @@ class Feedthrough {
   static Feedthrough On(std::initializer_list<int> inputs) { return Feedthrough(false, inputs); }
   static Feedthrough On(std::vector<int> inputs) { return Feedthrough(false, std::move(inputs)); }
 
+  /// Declares that the output reads neither time nor continuous state (only inputs, discrete state
+  /// and parameters), e.g. a controller's held command. Such outputs, and those computed from them,
+  /// are not re-evaluated while the integrator runs between events, only at events. Without it an
+  /// output is assumed to read time and continuous state (always correct, sometimes slower).
+  Feedthrough TimeInvariant() const {
+    Feedthrough f = *this;
+    f.time_invariant_ = true;
+    return f;
+  }
+
   bool all() const { return all_; }
+  bool time_invariant() const { return time_invariant_; }
   const std::vector<int>& inputs() const { return inputs_; }
   /// True if the output reads input `index`.
   bool Reads(int index) const {
@@ -32,6 +43,7 @@ class Feedthrough {
   Feedthrough(bool all, std::vector<int> inputs) : all_(all), inputs_(std::move(inputs)) {}
   bool all_;
   std::vector<int> inputs_;
+  bool time_invariant_ = false;
 };
 
 }  // namespace forcesync::systems

@@ -139,6 +139,23 @@ void FlatSystem::SortOutputs() {
   if (static_cast<int>(eval_order_.size()) == n) {
     eval_rank_.assign(n, 0);
     for (int r = 0; r < n; ++r) eval_rank_[eval_order_[r]] = r;
+    std::vector<char> varies(n, 0);
+    for (int o : eval_order_) {
+      varies[o] = !outputs_[o]->feedthrough().time_invariant();
+      for (const auto& [s, input] : predecessors[o]) varies[o] |= varies[s];
+      if (varies[o]) continuous_eval_order_.push_back(o);
+    }
+    // Outputs read by derivative functions: the sources of continuous leaves' inputs, and what
+    // those read through feedthrough.
+    std::vector<char> needed(n, 0);
+    for (int l : continuous_leaves_)
+      for (Source s : leaves_[l].input_sources)
+        if (s >= 0) needed[s] = 1;
+    for (auto it = eval_order_.rbegin(); it != eval_order_.rend(); ++it)
+      if (needed[*it])
+        for (const auto& [s, input] : predecessors[*it]) needed[s] = 1;
+    for (int o : continuous_eval_order_)
+      if (needed[o]) derivative_eval_order_.push_back(o);
     return;
   }
   // A loop: walk back along unresolved predecessors from a blocked output until one repeats.

@@ -51,6 +51,12 @@ class FlatSystem {
   const std::vector<Leaf>& leaves() const { return leaves_; }
   const std::vector<const OutputPortBase*>& outputs() const { return outputs_; }
   const std::vector<int>& eval_order() const { return eval_order_; }
+  /// The outputs (in evaluation order) that can change between events: those that read time or
+  /// continuous state, and everything computed from them. The rest change only at events.
+  const std::vector<int>& continuous_eval_order() const { return continuous_eval_order_; }
+  /// The part of continuous_eval_order() that the blocks with continuous state read (directly or
+  /// through feedthrough): what a right-hand-side evaluation must compute.
+  const std::vector<int>& derivative_eval_order() const { return derivative_eval_order_; }
   const std::vector<int>& continuous_leaves() const { return continuous_leaves_; }
   const std::vector<Update>& updates() const { return updates_; }
   const std::vector<EventGroup>& event_groups() const { return groups_; }
@@ -77,6 +83,8 @@ class FlatSystem {
   std::vector<int> output_leaf_;
   std::vector<int> eval_order_;
   std::vector<int> eval_rank_;
+  std::vector<int> continuous_eval_order_;
+  std::vector<int> derivative_eval_order_;
   std::vector<int> continuous_leaves_;
   std::vector<Update> updates_;
   std::vector<EventGroup> groups_;

@@ -12,6 +12,7 @@ struct SimulationStatus {
     kStoppedByMonitor,   ///< a monitor asked to stop; `message` is its reason
     kNonFinite,          ///< a NaN or Inf appeared; `block` and `port` say where
     kIntegratorFailure,  ///< the integrator gave up (step size underflow, too many steps, …)
+    kBlockError,         ///< a block threw during the run (e.g. an unreachable IK target); `message`
   };
   Outcome outcome = Outcome::kReachedEnd;
   double time = 0.0;     ///< [s] when the run ended

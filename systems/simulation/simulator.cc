@@ -78,7 +78,7 @@ class Simulator::Rhs final : public OdeRhs {
     c.SetTime(t);
     const int n = flat.num_continuous_states();
     std::memcpy(c.mutable_continuous_state().data(), x, sizeof(double) * n);
-    c.EvalContinuousOutputs();
+    c.EvalDerivativeInputs();
     for (int l : flat.continuous_leaves()) {
       const FlatSystem::Leaf& leaf = flat.leaves()[l];
       leaf.system->DoCalcTimeDerivatives(c, std::span<double>(xdot + leaf.xc_begin, leaf.xc_size));
@@ -91,6 +91,7 @@ class Simulator::Rhs final : public OdeRhs {
  private:
   [[noreturn]] void Diagnose(double t, const double* xdot) const {
     const Context& c = *context_;
+    c.EvalContinuousOutputs();
     const FlatSystem& flat = c.flat();
     const int bad = FirstNonFiniteOutput(c);
     if (bad >= 0) {
@@ -338,6 +339,12 @@ SimulationStatus Simulator::AdvanceTo(double t_final) {
     status.outcome = SimulationStatus::Outcome::kIntegratorFailure;
     status.time = context_->time();
     status.message = e.what();
+    return finish(status);
+  } catch (const std::exception& e) {
+    SetContextFromIntegrator();
+    status.outcome = SimulationStatus::Outcome::kBlockError;
+    status.time = context_->time();
+    status.message = "a block failed at t = " + FormatTime(context_->time()) + " s: " + e.what();
     return finish(status);
   }
   return finish(status);
