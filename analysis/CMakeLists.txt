@@ -1,1 +1,1 @@
-forcesync_library(forcesync_analysis DEPS forcesync_simulation)
+forcesync_library(forcesync_analysis DEPS forcesync_simulation nlohmann_json::nlohmann_json)

@@ -1,1 +1,1 @@
-forcesync_test(analysis_tests DEPS forcesync_analysis)
+forcesync_test(analysis_tests DEPS forcesync_analysis forcesync_test_support)
