@@ -1,0 +1,72 @@
+#include "diagrams/paper_case.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "diagrams/paper_loop.h"
+#include "systems/framework/context.h"
+#include "systems/simulation/simulator.h"
+
+namespace forcesync::diagrams {
+namespace {
+
+double MaxAbsOfColumns(const systems::Logger& log, const std::vector<std::string>& names) {
+  double worst = 0.0;
+  for (int c = 1; c < log.num_columns(); ++c) {
+    const std::string& name = log.column_names()[c];
+    const bool wanted = std::any_of(names.begin(), names.end(), [&](const std::string& prefix) {
+      return name.rfind(prefix, 0) == 0;
+    });
+    if (!wanted) continue;
+    for (int r = 0; r < log.num_rows(); ++r) worst = std::max(worst, std::abs(log.at(r, c)));
+  }
+  return worst;
+}
+
+}  // namespace
+
+PaperCaseResult RunPaperCase(const PaperLoopConfig& config, const ProgressCallback& progress) {
+  PaperLoop loop = BuildPaperLoop(config);
+  PaperCaseResult result;
+  result.config = config;
+  result.trajectory = std::make_unique<systems::Logger>(config.log_period);
+  loop.AddTrajectoryColumns(result.trajectory.get());
+
+  systems::SimulatorConfig sim_config;
+  sim_config.integrator = config.integrator;
+  sim_config.settings = config.settings;
+  systems::Simulator simulator(*loop.diagram, sim_config);
+  simulator.AddLogger(result.trajectory.get());
+  const double t_final = config.EffectiveDuration();
+  if (progress) {
+    simulator.AddMonitor([&progress, t_final, next = 1.0](const systems::Context& c) mutable {
+      if (c.time() >= next) {
+        progress(c.time(), t_final);
+        next = std::floor(c.time()) + 1.0;
+      }
+      return systems::MonitorDecision::Continue();
+    });
+  }
+  result.status = simulator.AdvanceTo(t_final);
+  result.stats = simulator.stats();
+
+  const systems::Logger& log = *result.trajectory;
+  if (log.num_rows() > 0) {
+    analysis::MetricsOptions options;
+    options.threshold = 0.1;
+    options.period = config.scenario == Scenario::kPeriodic ? config.EffectiveLearningPeriod()
+                                                             : t_final;
+    if (log.num_rows() >= 2) {
+      result.force = analysis::ComputeForceMetrics(log.Column("t"), log.Column("f"), options);
+    } else {
+      result.force.initial_value = result.force.final_value = log.at(0, log.ColumnIndex("f"));
+    }
+    result.max_joint_error = MaxAbsOfColumns(log, {"e1", "e2"});
+    result.max_abs_estimate =
+        MaxAbsOfColumns(log, {"xh_hat", "ch_hat", "k1_hat", "k2_hat", "upsilon"});
+    result.final_x = log.at(log.num_rows() - 1, log.ColumnIndex("x"));
+  }
+  return result;
+}
+
+}  // namespace forcesync::diagrams

@@ -1,0 +1,299 @@
+#include "diagrams/paper_loop_config.h"
+
+#include <charconv>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+namespace forcesync::diagrams {
+namespace {
+
+std::string Format(double v) {
+  std::ostringstream s;
+  s.precision(12);
+  s << v;
+  return s.str();
+}
+
+double ParseNumber(std::string_view key, std::string_view text) {
+  double v = 0.0;
+  const char* begin = text.data();
+  const char* end = text.data() + text.size();
+  auto [ptr, ec] = std::from_chars(begin, end, v);
+  if (ec != std::errc() || ptr != end || text.empty())
+    throw std::invalid_argument(std::string(key) + ": '" + std::string(text) +
+                                "' is not a number");
+  return v;
+}
+
+bool ParseBool(std::string_view key, std::string_view text) {
+  if (text == "true" || text == "1" || text == "yes") return true;
+  if (text == "false" || text == "0" || text == "no") return false;
+  throw std::invalid_argument(std::string(key) + ": '" + std::string(text) +
+                              "' is not a boolean; allowed: true, false");
+}
+
+control::LearningSeed ParseSeed(std::string_view key, std::string_view text) {
+  if (text == "impedance") return control::LearningSeed::kImpedance;
+  if (text == "constant") return control::LearningSeed::kConstant;
+  if (text == "zero") return control::LearningSeed::kZero;
+  throw std::invalid_argument(std::string(key) + ": '" + std::string(text) +
+                              "' is not a learning seed; allowed: impedance, constant, zero");
+}
+
+std::string_view SeedName(control::LearningSeed s) {
+  switch (s) {
+    case control::LearningSeed::kImpedance: return "impedance";
+    case control::LearningSeed::kConstant: return "constant";
+    case control::LearningSeed::kZero: return "zero";
+  }
+  return "?";
+}
+
+void Require(bool ok, std::string_view key, double value, const std::string& allowed) {
+  if (!ok)
+    throw std::invalid_argument(std::string(key) + " = " + Format(value) +
+                                " is out of range; allowed: " + allowed);
+}
+
+/// One dotted key: how to read it, write it, and what it means.
+struct Entry {
+  const char* key;
+  const char* help;
+  std::function<std::string(const PaperLoopConfig&)> get;
+  std::function<void(PaperLoopConfig&, std::string_view key, std::string_view)> set;
+};
+
+Entry Number(const char* key, const char* help, double PaperLoopConfig::*member) {
+  return {key, help, [member](const PaperLoopConfig& c) { return Format(c.*member); },
+          [member](PaperLoopConfig& c, std::string_view k, std::string_view v) {
+            c.*member = ParseNumber(k, v);
+          }};
+}
+
+template <class Get>
+Entry NumberAt(const char* key, const char* help, Get get) {
+  return {key, help, [get](const PaperLoopConfig& c) {
+            return Format(get(const_cast<PaperLoopConfig&>(c)));
+          },
+          [get](PaperLoopConfig& c, std::string_view k, std::string_view v) {
+            get(c) = ParseNumber(k, v);
+          }};
+}
+
+const std::vector<Entry>& Table() {
+  static const std::vector<Entry> table = [] {
+    std::vector<Entry> t;
+    t.push_back({"scenario", "point-to-point | periodic | arbitrary",
+                 [](const PaperLoopConfig& c) { return std::string(ToString(c.scenario)); },
+                 [](PaperLoopConfig& c, std::string_view, std::string_view v) {
+                   c.scenario = ParseScenario(v);
+                 }});
+    t.push_back({"controller", "impedance | adaptive | learning | nn",
+                 [](const PaperLoopConfig& c) { return std::string(ToString(c.controller)); },
+                 [](PaperLoopConfig& c, std::string_view, std::string_view v) {
+                   c.controller = ParseController(v);
+                 }});
+    t.push_back(Number("duration", "simulated time [s]; 0 = the scenario's (15, 20, 4)",
+                       &PaperLoopConfig::duration));
+    t.push_back(Number("controller_period", "controller sample period dt [s]",
+                       &PaperLoopConfig::controller_period));
+    t.push_back(Number("log_period", "trajectory row period [s]", &PaperLoopConfig::log_period));
+    t.push_back({"arm.backend", "simbody | closed-form",
+                 [](const PaperLoopConfig& c) { return std::string(plants::ToString(c.arm.backend)); },
+                 [](PaperLoopConfig& c, std::string_view, std::string_view v) {
+                   c.arm.backend = plants::ParseArmBackend(v);
+                 }});
+    t.push_back(NumberAt("arm.m1", "link 1 mass [kg]", [](PaperLoopConfig& c) -> double& { return c.arm.parameters.m1; }));
+    t.push_back(NumberAt("arm.m2", "link 2 mass [kg]", [](PaperLoopConfig& c) -> double& { return c.arm.parameters.m2; }));
+    t.push_back(NumberAt("arm.l1", "link 1 length [m]", [](PaperLoopConfig& c) -> double& { return c.arm.parameters.l1; }));
+    t.push_back(NumberAt("arm.l2", "link 2 length [m]", [](PaperLoopConfig& c) -> double& { return c.arm.parameters.l2; }));
+    t.push_back(NumberAt("arm.lc1", "joint 1 to COM 1 [m]", [](PaperLoopConfig& c) -> double& { return c.arm.parameters.lc1; }));
+    t.push_back(NumberAt("arm.lc2", "joint 2 to COM 2 [m]", [](PaperLoopConfig& c) -> double& { return c.arm.parameters.lc2; }));
+    t.push_back(NumberAt("arm.I1", "link 1 inertia about its COM [kg m^2]", [](PaperLoopConfig& c) -> double& { return c.arm.parameters.I1; }));
+    t.push_back(NumberAt("arm.I2", "link 2 inertia about its COM [kg m^2]", [](PaperLoopConfig& c) -> double& { return c.arm.parameters.I2; }));
+    t.push_back(NumberAt("arm.q1", "initial joint 1 angle [rad]", [](PaperLoopConfig& c) -> double& { return c.arm.initial_q[0]; }));
+    t.push_back(NumberAt("arm.q2", "initial joint 2 angle [rad]", [](PaperLoopConfig& c) -> double& { return c.arm.initial_q[1]; }));
+    t.push_back(Number("human.c_h", "limb damping c_h [N s/m]", &PaperLoopConfig::c_h));
+    t.push_back(Number("human.k_h", "limb stiffness k_h [N/m]", &PaperLoopConfig::k_h));
+    t.push_back(Number("human.k1", "uncertainty coefficient k1 [N/m]", &PaperLoopConfig::k1));
+    t.push_back(Number("human.k2", "uncertainty coefficient k2 [N s/m]", &PaperLoopConfig::k2));
+    t.push_back(Number("intention.target", "point-to-point intention x_h [m]", &PaperLoopConfig::target));
+    t.push_back(Number("intention.mean", "periodic/arbitrary intention centre [m]", &PaperLoopConfig::mean));
+    t.push_back(Number("intention.amplitude", "periodic/arbitrary amplitude [m]", &PaperLoopConfig::amplitude));
+    t.push_back(Number("intention.omega", "periodic/arbitrary angular frequency [rad/s]", &PaperLoopConfig::omega));
+    t.push_back(Number("impedance.m_d", "impedance mass m_d [kg]", &PaperLoopConfig::m_d));
+    t.push_back(Number("impedance.c_d", "impedance damping c_d [N s/m]", &PaperLoopConfig::c_d));
+    t.push_back(Number("impedance.g_d", "impedance stiffness g_d [N/m]", &PaperLoopConfig::g_d));
+    t.push_back(Number("estimator.gamma", "adaptation/learning gain gamma", &PaperLoopConfig::gamma));
+    t.push_back(Number("learning.period", "learning period T [s]; 0 = 2 pi/omega", &PaperLoopConfig::learning_period));
+    t.push_back({"learning.seed", "first-period seed: impedance | constant | zero",
+                 [](const PaperLoopConfig& c) { return std::string(SeedName(c.learning_seed)); },
+                 [](PaperLoopConfig& c, std::string_view k, std::string_view v) {
+                   c.learning_seed = ParseSeed(k, v);
+                 }});
+    t.push_back(NumberAt("nn.f_scale", "RBF input scale of f [N]", [](PaperLoopConfig& c) -> double& { return c.network.scaling.f_scale; }));
+    t.push_back(NumberAt("nn.x_center", "RBF input centre of x [m]", [](PaperLoopConfig& c) -> double& { return c.network.scaling.x_center; }));
+    t.push_back(NumberAt("nn.x_scale", "RBF input scale of x [m]", [](PaperLoopConfig& c) -> double& { return c.network.scaling.x_scale; }));
+    t.push_back(NumberAt("nn.xdot_scale", "RBF input scale of xdot [m/s]", [](PaperLoopConfig& c) -> double& { return c.network.scaling.xdot_scale; }));
+    t.push_back(Number("nn.width", "RBF width eta (normalised units)", &PaperLoopConfig::nn_width));
+    t.push_back(NumberAt("nn.epsilon", "robust term epsilon of (21) [m]", [](PaperLoopConfig& c) -> double& { return c.network.epsilon; }));
+    t.push_back({"nn.constant_basis", "add the constant basis s_0 = 1: true | false",
+                 [](const PaperLoopConfig& c) { return std::string(c.network.constant_basis ? "true" : "false"); },
+                 [](PaperLoopConfig& c, std::string_view k, std::string_view v) {
+                   c.network.constant_basis = ParseBool(k, v);
+                 }});
+    t.push_back(Number("shaper.omega", "reference shaper natural frequency [rad/s]", &PaperLoopConfig::shaper_omega));
+    t.push_back(Number("inner.alpha", "inner loop alpha [1/s]", &PaperLoopConfig::alpha));
+    t.push_back(NumberAt("inner.K1", "inner loop gain K1 [N m s/rad]", [](PaperLoopConfig& c) -> double& { return c.K[0]; }));
+    t.push_back(NumberAt("inner.K2", "inner loop gain K2 [N m s/rad]", [](PaperLoopConfig& c) -> double& { return c.K[1]; }));
+    t.push_back(NumberAt("inner.Gamma1", "inner loop adaptation gain Gamma1", [](PaperLoopConfig& c) -> double& { return c.Gamma[0]; }));
+    t.push_back(NumberAt("inner.Gamma2", "inner loop adaptation gain Gamma2", [](PaperLoopConfig& c) -> double& { return c.Gamma[1]; }));
+    t.push_back(NumberAt("inner.Gamma3", "inner loop adaptation gain Gamma3", [](PaperLoopConfig& c) -> double& { return c.Gamma[2]; }));
+    t.push_back({"integrator", "cvode-adams | cvode-bdf | dopri5 | rk4",
+                 [](const PaperLoopConfig& c) { return std::string(systems::IntegratorKindName(c.integrator)); },
+                 [](PaperLoopConfig& c, std::string_view, std::string_view v) {
+                   c.integrator = systems::ParseIntegratorKind(v);
+                 }});
+    t.push_back(NumberAt("integrator.rtol", "relative tolerance (CVODE, dopri5)", [](PaperLoopConfig& c) -> double& { return c.settings.rtol; }));
+    t.push_back(NumberAt("integrator.atol", "absolute tolerance (CVODE, dopri5)", [](PaperLoopConfig& c) -> double& { return c.settings.atol; }));
+    t.push_back(NumberAt("integrator.max_step", "largest step [s] (inf = none)", [](PaperLoopConfig& c) -> double& { return c.settings.max_step; }));
+    t.push_back(NumberAt("integrator.fixed_step", "rk4 step [s]", [](PaperLoopConfig& c) -> double& { return c.settings.fixed_step; }));
+    return t;
+  }();
+  return table;
+}
+
+}  // namespace
+
+std::string_view ToString(Scenario s) {
+  switch (s) {
+    case Scenario::kPointToPoint: return "point-to-point";
+    case Scenario::kPeriodic: return "periodic";
+    case Scenario::kArbitrary: return "arbitrary";
+  }
+  return "?";
+}
+
+std::string_view ToString(Controller c) {
+  switch (c) {
+    case Controller::kImpedance: return "impedance";
+    case Controller::kAdaptive: return "adaptive";
+    case Controller::kLearning: return "learning";
+    case Controller::kNn: return "nn";
+  }
+  return "?";
+}
+
+Scenario ParseScenario(std::string_view name) {
+  for (Scenario s : {Scenario::kPointToPoint, Scenario::kPeriodic, Scenario::kArbitrary})
+    if (ToString(s) == name) return s;
+  throw std::invalid_argument("scenario '" + std::string(name) +
+                              "' is unknown; allowed: point-to-point, periodic, arbitrary");
+}
+
+Controller ParseController(std::string_view name) {
+  for (Controller c : {Controller::kImpedance, Controller::kAdaptive, Controller::kLearning,
+                       Controller::kNn})
+    if (ToString(c) == name) return c;
+  throw std::invalid_argument("controller '" + std::string(name) +
+                              "' is unknown; allowed: impedance, adaptive, learning, nn");
+}
+
+systems::IntegratorSettings PaperLoopConfig::DefaultIntegratorSettings() {
+  systems::IntegratorSettings s;
+  s.rtol = 1e-8;
+  s.atol = 1e-10;
+  s.fixed_step = 1e-4;
+  return s;
+}
+
+double PaperLoopConfig::EffectiveDuration() const {
+  if (duration > 0) return duration;
+  switch (scenario) {
+    case Scenario::kPointToPoint: return 15.0;
+    case Scenario::kPeriodic: return 20.0;
+    case Scenario::kArbitrary: return 2.0 * std::numbers::pi / omega;
+  }
+  return 15.0;
+}
+
+double PaperLoopConfig::EffectiveLearningPeriod() const {
+  return learning_period > 0 ? learning_period : 2.0 * std::numbers::pi / omega;
+}
+
+void PaperLoopConfig::Validate() const {
+  auto finite = [](double v) { return std::isfinite(v); };
+  Require(finite(duration) && duration >= 0 && duration <= 1e6, "duration", duration, "[0, 1e6] s");
+  Require(finite(controller_period) && controller_period > 0 && controller_period <= 0.1,
+          "controller_period", controller_period, "(0, 0.1] s");
+  Require(finite(log_period) && log_period > 0, "log_period", log_period, "> 0 s");
+  Require(finite(c_h) && c_h >= 0, "human.c_h", c_h, ">= 0");
+  Require(finite(k_h) && k_h > 0, "human.k_h", k_h, "> 0");
+  Require(finite(k1) && k1 >= 0, "human.k1", k1, ">= 0");
+  Require(finite(k2) && k2 >= 0, "human.k2", k2, ">= 0");
+  Require(finite(target), "intention.target", target, "finite");
+  Require(finite(mean), "intention.mean", mean, "finite");
+  Require(finite(amplitude), "intention.amplitude", amplitude, "finite");
+  Require(finite(omega) && omega > 0, "intention.omega", omega, "> 0");
+  Require(finite(m_d) && m_d > 0, "impedance.m_d", m_d, "> 0");
+  Require(finite(c_d) && c_d > 0, "impedance.c_d", c_d, "> 0");
+  Require(finite(g_d) && g_d >= 0, "impedance.g_d", g_d, ">= 0");
+  Require(finite(gamma) && gamma > 0, "estimator.gamma", gamma, "> 0");
+  Require(finite(learning_period) && learning_period >= 0, "learning.period", learning_period,
+          ">= 0 s");
+  const double periods = EffectiveLearningPeriod() / controller_period;
+  Require(std::abs(periods - std::round(periods)) < 1e-9 * periods && periods >= 1,
+          "learning.period", EffectiveLearningPeriod(),
+          "a whole number of controller periods (" + Format(controller_period) + " s)");
+  Require(finite(nn_width) && nn_width > 0, "nn.width", nn_width, "> 0");
+  Require(finite(network.scaling.f_scale) && network.scaling.f_scale > 0, "nn.f_scale",
+          network.scaling.f_scale, "> 0");
+  Require(finite(network.scaling.x_scale) && network.scaling.x_scale > 0, "nn.x_scale",
+          network.scaling.x_scale, "> 0");
+  Require(finite(network.scaling.xdot_scale) && network.scaling.xdot_scale > 0, "nn.xdot_scale",
+          network.scaling.xdot_scale, "> 0");
+  Require(finite(network.scaling.x_center), "nn.x_center", network.scaling.x_center, "finite");
+  Require(finite(network.epsilon) && network.epsilon >= 0, "nn.epsilon", network.epsilon, ">= 0");
+  Require(finite(shaper_omega) && shaper_omega > 0, "shaper.omega", shaper_omega, "> 0 rad/s");
+  Require(finite(alpha) && alpha > 0, "inner.alpha", alpha, "> 0");
+  for (int i = 0; i < 2; ++i)
+    Require(finite(K[i]) && K[i] > 0, i == 0 ? "inner.K1" : "inner.K2", K[i], "> 0");
+  for (int i = 0; i < 3; ++i)
+    Require(finite(Gamma[i]) && Gamma[i] >= 0,
+            i == 0 ? "inner.Gamma1" : (i == 1 ? "inner.Gamma2" : "inner.Gamma3"), Gamma[i], ">= 0");
+  try {
+    arm.parameters.Validate();
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(std::string("arm: ") + e.what());
+  }
+  for (int i = 0; i < 2; ++i)
+    Require(finite(arm.initial_q[i]), i == 0 ? "arm.q1" : "arm.q2", arm.initial_q[i], "finite");
+  try {
+    settings.Validate();
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(std::string("integrator: ") + e.what());
+  }
+}
+
+void PaperLoopConfig::SetValue(std::string_view key, std::string_view value) {
+  for (const Entry& e : Table())
+    if (key == e.key) {
+      PaperLoopConfig copy = *this;
+      e.set(copy, key, value);
+      *this = std::move(copy);
+      return;
+    }
+  std::string known;
+  for (const Entry& e : Table()) known += (known.empty() ? "" : ", ") + std::string(e.key);
+  throw std::invalid_argument("unknown key '" + std::string(key) + "'; known keys: " + known);
+}
+
+std::vector<PaperLoopConfig::KeyInfo> PaperLoopConfig::Keys() const {
+  std::vector<KeyInfo> out;
+  for (const Entry& e : Table()) out.push_back({e.key, e.get(*this), e.help});
+  return out;
+}
+
+}  // namespace forcesync::diagrams

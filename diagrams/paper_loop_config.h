@@ -1,0 +1,107 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <functional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "plants/two_link_arm_plant.h"
+#include "systems/control/learning_estimator.h"
+#include "systems/control/rbf_estimator.h"
+#include "systems/simulation/integrator.h"
+
+namespace forcesync::diagrams {
+
+/// The three cases of the paper's simulation study (Section 5.1).
+enum class Scenario {
+  kPointToPoint,  ///< x_h = target (0.25 m), 15 s
+  kPeriodic,      ///< x_h = mean + amplitude·sin(ω t) (0.2 + 0.1 sin(πt/2)), T = 2π/ω = 4 s, 20 s
+  kArbitrary,     ///< the same curve over one period, 4 s (non-periodic for the controller)
+};
+/// The controllers compared in Section 5.1.
+enum class Controller {
+  kImpedance,  ///< damping control: x0 fixed at the start, g_d = 0 (the baseline)
+  kAdaptive,   ///< rest position (15)-(16) with the adaptive law (18)
+  kLearning,   ///< rest position with the learning law (20), period T
+  kNn,         ///< rest position with the RBF-network law (21)
+};
+
+std::string_view ToString(Scenario s);
+std::string_view ToString(Controller c);
+/// Parse "point-to-point|periodic|arbitrary" / "impedance|adaptive|learning|nn"; throw
+/// std::invalid_argument naming the value and the allowed ones.
+Scenario ParseScenario(std::string_view name);
+Controller ParseController(std::string_view name);
+
+/// Everything that defines one closed-loop run of the paper's study. Defaults are the paper's
+/// Section 5.1 values and the discrete-time recipe of docs/controller_recipe.md (controller sampled
+/// at 1 kHz). Units SI. Validate() refuses every out-of-range value naming the key (the dotted name
+/// used by SetValue and the CLI), the value and the allowed range.
+struct PaperLoopConfig {
+  Scenario scenario = Scenario::kPointToPoint;
+  Controller controller = Controller::kAdaptive;
+  double duration = 0.0;            ///< [s] ≥ 0; 0 = the scenario's (15, 20, 4 s)
+  double controller_period = 1e-3;  ///< dt [s] of every controller block, in (0, 0.1]
+  double log_period = 1e-3;         ///< [s] between trajectory rows, > 0
+
+  plants::TwoLinkArmPlantConfig arm;  ///< arm parameters, backend (Simbody default), start pose
+
+  // Human limb (13): f = c_h ẋ + k_h (x − x_h) − (k1 x − k2 ẋ)/(1 + x² + ẋ²).
+  double c_h = 1.0;   ///< [N s/m] ≥ 0
+  double k_h = 50.0;  ///< [N/m] > 0
+  double k1 = 0.4;    ///< [N/m] ≥ 0
+  double k2 = 0.1;    ///< [N s/m] ≥ 0
+
+  // Intention x_h(t).
+  double target = 0.25;                  ///< point-to-point x_h [m]
+  double mean = 0.2;                     ///< periodic/arbitrary centre [m]
+  double amplitude = 0.1;                ///< periodic/arbitrary amplitude [m]
+  double omega = 3.14159265358979323846 / 2.0;  ///< periodic/arbitrary ω [rad/s] > 0
+
+  // Impedance model (10)/(12), per direction.
+  double m_d = 1.5;    ///< [kg] > 0 (not given by the paper; recipe §4 stage 1)
+  double c_d = 150.0;  ///< [N s/m] > 0
+  double g_d = 0.0;    ///< [N/m] ≥ 0 (the baseline needs 0)
+
+  // Intention estimators.
+  double gamma = 0.01;  ///< γ of (18), (20), (21), > 0
+  double learning_period = 0.0;  ///< T of (20) [s]; 0 = 2π/ω (4 s); a whole number of dt
+  control::LearningSeed learning_seed = control::LearningSeed::kImpedance;
+  control::RbfNetwork network = control::RbfNetwork::Recipe();  ///< law (21)
+  double nn_width = 2.0;  ///< η of every Gaussian (normalised units) > 0; overrides network.widths
+
+  double shaper_omega = 25.0;  ///< reference shaper natural frequency [rad/s] > 0
+
+  // Inner loop (6)-(8).
+  double alpha = 1.0;                          ///< [1/s] > 0
+  Eigen::Vector2d K = Eigen::Vector2d(5, 7.5);  ///< [N m s/rad] > 0
+  Eigen::Vector3d Gamma = Eigen::Vector3d::Constant(0.5);  ///< ≥ 0
+
+  // Integration.
+  systems::IntegratorKind integrator = systems::IntegratorKind::kCvodeAdams;
+  systems::IntegratorSettings settings = DefaultIntegratorSettings();
+
+  static systems::IntegratorSettings DefaultIntegratorSettings();
+
+  /// The duration in effect (the scenario's default when `duration` is 0).
+  double EffectiveDuration() const;
+  /// The learning period in effect (2π/ω when `learning_period` is 0).
+  double EffectiveLearningPeriod() const;
+
+  void Validate() const;
+
+  /// Sets one value by its dotted key, e.g. "human.k_h" = "60", "controller" = "nn". Throws
+  /// std::invalid_argument naming the key and, for an unknown key, listing the known ones; for a
+  /// bad value, saying what is allowed. The config is unchanged on error.
+  void SetValue(std::string_view key, std::string_view value);
+  /// Every key SetValue accepts, with its current value as text and its meaning.
+  struct KeyInfo {
+    std::string key;
+    std::string value;
+    std::string help;
+  };
+  std::vector<KeyInfo> Keys() const;
+};
+
+}  // namespace forcesync::diagrams

@@ -1,0 +1,99 @@
+#include "systems/control/learning_estimator.h"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "systems/control/estimator_checks.h"
+
+namespace forcesync::control {
+
+using systems::Context;
+using systems::Feedthrough;
+
+namespace {
+
+int WholeTicks(const std::string& who, double span, double dt) {
+  const double n = span / dt;
+  const double rounded = std::round(n);
+  if (!(std::abs(n - rounded) <= 1e-9 * std::max(1.0, rounded)) || rounded < 1.0 ||
+      rounded > 1e8) {
+    std::ostringstream s;
+    s.precision(10);
+    s << who << "learning period T [s] = " << span
+      << " is not allowed; it must be a whole multiple (1 to 1e8 times) of the controller period "
+      << "dt = " << dt << " s (T/dt = " << n << ")";
+    throw systems::ParameterError(s.str());
+  }
+  return static_cast<int>(rounded);
+}
+
+}  // namespace
+
+LearningEstimator::LearningEstimator(std::string name, double gamma, double learning_period,
+                                     const IntentionEstimate& initial, LearningSeed seed,
+                                     double period)
+    : LeafSystem(std::move(name)), period_(period), x_start_(initial.x_h_hat), seed_(seed) {
+  const std::string who = "LearningEstimator '" + this->name() + "': ";
+  systems::CheckPositive(who + "gamma", gamma);
+  systems::CheckPositive(who + "period [s]", period);
+  systems::CheckPositive(who + "learning period T [s]", learning_period);
+  internal::CheckInitialEstimate(who, initial);
+  n_ = WholeTicks(who, learning_period, period);
+  gamma_ = DeclareNumericParameter("gamma", gamma, std::numeric_limits<double>::min(),
+                                   internal::kMaxGain);
+  f_ = DeclareInputPort<double>("f");
+  x_ = DeclareInputPort<double>("x");
+  xd_ = DeclareInputPort<double>("xdot");
+  fp_ = DeclareInputPort<double>("f_filtered");
+
+  Eigen::VectorXd s0 = Eigen::VectorXd::Zero(kMemoryBegin + n_);
+  s0.head<7>() << initial.x_h_hat, initial.c_h_hat, initial.k1_hat, initial.k2_hat,
+      initial.c_h_hat, initial.k1_hat, initial.k2_hat;
+  DeclareDiscreteState(s0);
+  DeclarePeriodicDiscreteUpdate(period, 0.0, [this](const Context& c, std::span<double> s) {
+    const double f = EvalInput(c, f_), x = EvalInput(c, x_), xd = EvalInput(c, xd_);
+    const double gamma = parameter(c, gamma_);
+    const int slot = static_cast<int>(s[7]);
+    double& memory = s[kMemoryBegin + slot];
+    double used;
+    if (s[8] < n_) {  // first period: the seed
+      switch (seed_) {
+        case LearningSeed::kImpedance: {
+          const double seed = x_start_ - EvalInput(c, fp_);
+          used = seed;
+          memory = seed - gamma * f;
+          break;
+        }
+        case LearningSeed::kConstant:
+          used = x_start_ - gamma * f;
+          memory = used;
+          break;
+        case LearningSeed::kZero:
+        default:
+          used = 0.0 - gamma * f;
+          memory = used;
+          break;
+      }
+      s[8] += 1.0;
+    } else {
+      used = memory - gamma * f;
+      memory = used;
+    }
+    s[7] = slot + 1 == n_ ? 0.0 : static_cast<double>(slot + 1);
+    s[0] = used;
+    s[1] = s[4];  // ĉ_h, k̂1, k̂2 of tick k (pre-update)
+    s[2] = s[5];
+    s[3] = s[6];
+    StepAuxiliaryEstimates(period_ * gamma, f, x, xd, s.data() + 4);
+  });
+  estimate_ = DeclareOutputPort<IntentionEstimate>(
+      "estimate",
+      [this](const Context& c, IntentionEstimate* e) {
+        const auto s = discrete_state(c);
+        *e = {s[0], s[1], s[2], s[3]};
+      },
+      Feedthrough::None());
+}
+
+}  // namespace forcesync::control

@@ -1,0 +1,1 @@
+forcesync_test(fused_reference_tests DEPS forcesync_fused_reference)
