@@ -160,6 +160,7 @@ const std::vector<Entry>& Table() {
     t.push_back(NumberAt("integrator.atol", "absolute tolerance (CVODE, dopri5)", [](PaperLoopConfig& c) -> double& { return c.settings.atol; }));
     t.push_back(NumberAt("integrator.max_step", "largest step [s] (inf = none)", [](PaperLoopConfig& c) -> double& { return c.settings.max_step; }));
     t.push_back(NumberAt("integrator.fixed_step", "rk4 step [s]", [](PaperLoopConfig& c) -> double& { return c.settings.fixed_step; }));
+    t.push_back(NumberAt("integrator.initial_step", "first step after each event [s] (0 = automatic)", [](PaperLoopConfig& c) -> double& { return c.settings.initial_step; }));
     return t;
   }();
   return table;

@@ -2,7 +2,7 @@
 // simulated with each integrator. The smallest complete forcesync program: copy it.
 //
 //   reference ──(r, ṙ)──▶ [+−] ──(e, ė)──▶ DiscretePd ──▶ Saturation ──u──▶ MassSpringDamper ──┐
-//   (SineSource)            ▲               (1 kHz)        (±30 N)                            │
+//   (SineSource)            ▲               (1 kHz)        (±10 N)                            │
 //                           └───────────────────────── (x, ẋ) ────────────────────────────────┘
 //
 // Usage: mass_spring_damper [output_dir]   (default ".")
@@ -127,15 +127,14 @@ Loop BuildLoop() {
       Eigen::Vector2d::Constant(kOmega), Eigen::Vector2d(0.0, std::numbers::pi / 2));
   auto* error = builder.AddSystem<primitives::Adder<Eigen::Vector2d>>("error", "+-");
   auto* pd = builder.AddSystem<DiscretePd>("pd", 1e-3, 400.0, 40.0);
-  auto* limit = builder.AddSystem<primitives::Saturation<double>>("limit", -30.0, 30.0);
+  auto* limit = builder.AddSystem<primitives::Saturation<double>>("limit", -10.0, 10.0);
   auto* plant = builder.AddSystem<MassSpringDamper>("plant", 1.0, 0.5, 20.0);
   builder.Connect(reference->get_output(), error->get_input(0));
   builder.Connect(plant->get_state_output(), error->get_input(1));
   builder.Connect(error->get_output(), pd->get_input());
   builder.Connect(pd->get_output(), limit->get_input());
   builder.Connect(limit->get_output(), plant->get_input());
-  return {builder.Build(), reference->get_output(), plant->get_state_output(),
-          limit->get_output()};
+  return {builder.Build(), reference->get_output(), plant->get_state_output(), limit->get_output()};
 }
 
 }  // namespace msd

@@ -59,8 +59,7 @@ CsvIntentionSource::CsvIntentionSource(std::string name, const std::string& path
     if (!header) {
       if (comma == std::string::npos || Trim(line.substr(0, comma)) != "t" ||
           Trim(line.substr(comma + 1)) != "x_h")
-        throw systems::ParameterError(where + "bad header '" + Trim(line) +
-                                      "'; expected 't,x_h'");
+        throw systems::ParameterError(where + "bad header '" + Trim(line) + "'; expected 't,x_h'");
       header = true;
       continue;
     }

@@ -27,14 +27,15 @@ HumanLimb::HumanLimb(std::string name, HumanLimbParameters p)
   X_ = DeclareInputPort<Eigen::Vector2d>("tip_position");
   V_ = DeclareInputPort<Eigen::Vector2d>("tip_velocity");
   f_ = DeclareOutputPort<double>(
-      "f", [this](const Context& c, double* y) { *y = Force(c); }, Feedthrough::All());
+      "f", [this](const Context& c, double* y) { *y = Force(c); },
+      Feedthrough::All().TimeInvariant());
   F_ = DeclareOutputPort<Eigen::Vector2d>(
       "force_on_robot",
       [this](const Context& c, Eigen::Vector2d* y) {
         y->setZero();
         (*y)[axis_] = -Force(c);
       },
-      Feedthrough::All());
+      Feedthrough::All().TimeInvariant());
 }
 
 double HumanLimb::Force(const Context& c) const {
@@ -42,8 +43,8 @@ double HumanLimb::Force(const Context& c) const {
   const double xd = EvalInput(c, V_)[axis_];
   const double xh = EvalInput(c, xh_);
   if (!delta_)
-    return PaperForce(parameter(c, c_h_), parameter(c, k_h_), parameter(c, k1_),
-                      parameter(c, k2_), x, xd, xh);
+    return PaperForce(parameter(c, c_h_), parameter(c, k_h_), parameter(c, k1_), parameter(c, k2_),
+                      x, xd, xh);
   return parameter(c, c_h_) * xd + parameter(c, k_h_) * (x - xh) + delta_(x, xd);
 }
 

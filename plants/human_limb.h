@@ -8,8 +8,8 @@
 
 namespace forcesync::plants {
 
-/// The non-linear part δ(x, ẋ) [N] of the limb model (13), as a function of the tip coordinate x [m]
-/// and velocity ẋ [m/s] along the human's axis. Property 1 asks |δ| < k1 |x| + k2 |ẋ|.
+/// The non-linear part δ(x, ẋ) [N] of the limb model (13), as a function of the tip coordinate x
+/// [m] and velocity ẋ [m/s] along the human's axis. Property 1 asks |δ| < k1 |x| + k2 |ẋ|.
 using LimbDisturbance = std::function<double(double x, double xdot)>;
 
 /// Parameters of HumanLimb (the paper's Section 5.1 values as defaults).
@@ -29,19 +29,21 @@ struct HumanLimbParameters {
 ///
 ///     f = c_h ẋ + k_h (x − x_h) + δ(x, ẋ),     default δ = −(k1 x − k2 ẋ) / (1 + x² + ẋ²),
 ///
-/// with x, ẋ the tip coordinate along `axis` and x_h the human's motion intention. Sign convention
-/// (EQUATIONS §1): f < 0 when the robot lags the intention (x < x_h); the human pushes the robot
-/// with −f along the axis, which is the "force_on_robot" output (to the arm plant's tip-force
-/// input). With the defaults, x = 0.2, ẋ = 0, x_h = 0.25 give f = −2.5769 N (the paper's f(0)).
-/// Continuous and stateless: evaluated at every integrator stage.
+/// with x, ẋ the tip coordinate along `axis` and x_h the human's motion intention. Sign
+/// convention (EQUATIONS §1): f < 0 when the robot lags the intention (x < x_h); the human pushes
+/// the robot with −f along the axis, which is the "force_on_robot" output (to the arm plant's
+/// tip-force input). With the defaults, x = 0.2, ẋ = 0, x_h = 0.25 give f = −2.5769 N (the
+/// paper's f(0)). Continuous and stateless: evaluated at every integrator stage.
 ///
-///                 ┌───────────┐──▶ f                double [N]     interaction force (paper's sign)
-///   x_h ─────────▶│           │
+///                 ┌───────────┐
+///   x_h ─────────▶│           │──▶ f                double [N]     the paper's sign
 ///   tip_position ▶│ HumanLimb │
-///   tip_velocity ▶│ (4), (13) │──▶ force_on_robot   Vector2d [N]   −f along `axis`, 0 on the other
+///   tip_velocity ▶│ (4), (13) │──▶ force_on_robot   Vector2d [N]   −f on `axis`, 0 on the other
 ///                 └───────────┘
+///
 /// Inputs: x_h double [m] (an intention source), tip_position Vector2d [m], tip_velocity Vector2d
-/// [m/s] (the arm plant, base X, Y). Both outputs have direct feedthrough from all inputs.
+/// [m/s] (the arm plant, base X, Y). Both outputs have direct feedthrough from all inputs and read
+/// neither time nor state (Feedthrough::All().TimeInvariant()).
 /// Parameters: numeric "c_h" [N s/m] in [0, 1e12], "k_h" [N/m] in (0, 1e12], "k1" [N/m] and "k2"
 /// [N s/m] in [0, 1e12]; structural axis ∈ {0, 1} and delta.
 class HumanLimb final : public systems::LeafSystem {

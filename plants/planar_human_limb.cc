@@ -26,8 +26,8 @@ PlanarHumanLimb::PlanarHumanLimb(std::string name, PlanarHumanLimbParameters p)
     systems::CheckNonNegative(who + "k1" + a + " [N/m]", p.k1[i]);
     systems::CheckNonNegative(who + "k2" + a + " [N s/m]", p.k2[i]);
     c_h_[i] = DeclareNumericParameter("c_h" + a, p.c_h[i], 0.0, kMax);
-    k_h_[i] = DeclareNumericParameter("k_h" + a, p.k_h[i], std::numeric_limits<double>::min(),
-                                      kMax);
+    k_h_[i] =
+        DeclareNumericParameter("k_h" + a, p.k_h[i], std::numeric_limits<double>::min(), kMax);
     k1_[i] = DeclareNumericParameter("k1" + a, p.k1[i], 0.0, kMax);
     k2_[i] = DeclareNumericParameter("k2" + a, p.k2[i], 0.0, kMax);
   }
@@ -35,10 +35,11 @@ PlanarHumanLimb::PlanarHumanLimb(std::string name, PlanarHumanLimbParameters p)
   X_ = DeclareInputPort<Eigen::Vector2d>("tip_position");
   V_ = DeclareInputPort<Eigen::Vector2d>("tip_velocity");
   f_ = DeclareOutputPort<Eigen::Vector2d>(
-      "f", [this](const Context& c, Eigen::Vector2d* y) { *y = Force(c); }, Feedthrough::All());
+      "f", [this](const Context& c, Eigen::Vector2d* y) { *y = Force(c); },
+      Feedthrough::All().TimeInvariant());
   F_ = DeclareOutputPort<Eigen::Vector2d>(
       "force_on_robot", [this](const Context& c, Eigen::Vector2d* y) { *y = -Force(c); },
-      Feedthrough::All());
+      Feedthrough::All().TimeInvariant());
 }
 
 Eigen::Vector2d PlanarHumanLimb::Force(const Context& c) const {

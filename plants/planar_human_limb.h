@@ -26,17 +26,19 @@ struct PlanarHumanLimbParameters {
 ///
 ///     f_i = c_h,i ẋ_i + k_h,i (x_i − x_h,i) + δ_i(x_i, ẋ_i),   f_i = 0 on an inactive axis,
 ///
-/// same sign convention (EQUATIONS §1: f_i < 0 when x_i < x_h,i; the human pushes the robot with
-/// −f). Continuous and stateless.
+/// with the same sign convention (EQUATIONS §1: f_i < 0 when x_i < x_h,i; the human pushes the
+/// robot with −f). Continuous and stateless.
 ///
-///                 ┌─────────────────┐──▶ f                Vector2d [N]   per-axis force (paper's sign)
-///   x_h ─────────▶│                 │
+///                 ┌─────────────────┐
+///   x_h ─────────▶│                 │──▶ f                Vector2d [N]   per axis, paper's sign
 ///   tip_position ▶│ PlanarHumanLimb │
 ///   tip_velocity ▶│                 │──▶ force_on_robot   Vector2d [N]   −f
 ///                 └─────────────────┘
+///
 /// Inputs: x_h Vector2d [m] (the intention per axis; an inactive component is ignored),
-/// tip_position Vector2d [m], tip_velocity Vector2d [m/s]. Outputs: direct feedthrough from all.
-/// Parameters: numeric "c_h[i]", "k_h[i]", "k1[i]", "k2[i]" for the active axes i (ranges as
+/// tip_position Vector2d [m], tip_velocity Vector2d [m/s]. Outputs: direct feedthrough from all
+/// (Feedthrough::All().TimeInvariant()).
+/// Parameters: numeric "c_h[i]", "k_h[i]", "k1[i]", "k2[i]" for the active axes i (ranges as in
 /// HumanLimb); structural: active, delta.
 class PlanarHumanLimb final : public systems::LeafSystem {
  public:

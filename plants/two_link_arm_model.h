@@ -37,6 +37,21 @@ class TwoLinkArmModel {
   /// Tip position X = φ(q) [m], (1).
   Eigen::Vector2d ForwardKinematics(const Eigen::Vector2d& q) const;
 
+  /// sin and cos of q1, q2 and q1 + q2: what every function of q below needs. Computing them once
+  /// per state and passing them to the overloads that take them saves the transcendental calls
+  /// (the plant does so: its outputs and derivatives share one evaluation per state).
+  struct Trig {
+    double s1, c1, s2, c2, s12, c12;
+  };
+  static Trig ComputeTrig(const Eigen::Vector2d& q);
+  /// The same quantities from precomputed sin/cos (results identical to the q overloads up to the
+  /// angle-sum identity's rounding).
+  Eigen::Vector2d ForwardKinematicsOf(const Trig& t) const;
+  Eigen::Matrix2d JacobianOf(const Trig& t) const;
+  Eigen::Vector2d ForwardDynamicsOf(const Trig& t, const Eigen::Vector2d& qdot,
+                                    const Eigen::Vector2d& tau,
+                                    const Eigen::Vector2d& tip_force) const;
+
   /// Tip Jacobian J(q) = ∂φ/∂q [m/rad], so that Ẋ = J q̇ (2).
   Eigen::Matrix2d Jacobian(const Eigen::Vector2d& q) const;
 

@@ -81,20 +81,20 @@ TwoLinkArmPlant::TwoLinkArmPlant(std::string name, const TwoLinkArmPlantConfig& 
       "tip_position",
       [this](const systems::Context& c, Eigen::Vector2d* X) {
         *X = simbody_ ? simbody_->ForwardKinematics(Positions(c))
-                      : closed_form_.ForwardKinematics(Positions(c));
+                      : closed_form_.ForwardKinematicsOf(TrigOf(c));
       },
       systems::Feedthrough::None());
   tip_velocity_ = DeclareOutputPort<Eigen::Vector2d>(
       "tip_velocity",
       [this](const systems::Context& c, Eigen::Vector2d* Xdot) {
         *Xdot = simbody_ ? simbody_->TipVelocity(Positions(c), Rates(c))
-                         : closed_form_.TipVelocity(Positions(c), Rates(c));
+                         : Eigen::Vector2d(closed_form_.JacobianOf(TrigOf(c)) * Rates(c));
       },
       systems::Feedthrough::None());
   jacobian_ = DeclareOutputPort<Eigen::Matrix2d>(
       "jacobian",
       [this](const systems::Context& c, Eigen::Matrix2d* J) {
-        *J = simbody_ ? simbody_->Jacobian(Positions(c)) : closed_form_.Jacobian(Positions(c));
+        *J = simbody_ ? simbody_->Jacobian(Positions(c)) : closed_form_.JacobianOf(TrigOf(c));
       },
       systems::Feedthrough::None());
 }
@@ -107,6 +107,15 @@ Eigen::Vector2d TwoLinkArmPlant::Positions(const systems::Context& context) cons
 
 Eigen::Vector2d TwoLinkArmPlant::Rates(const systems::Context& context) const {
   return continuous_state<4>(context).tail<2>();
+}
+
+const TwoLinkArmModel::Trig& TwoLinkArmPlant::TrigOf(const systems::Context& context) const {
+  const auto x = continuous_state<4>(context);
+  if (x[0] != trig_q_[0] || x[1] != trig_q_[1]) {
+    trig_q_ = x.head<2>();
+    trig_ = TwoLinkArmModel::ComputeTrig(trig_q_);
+  }
+  return trig_;
 }
 
 void TwoLinkArmPlant::SetJointState(systems::Context& context, const Eigen::Vector2d& q,
@@ -122,8 +131,9 @@ void TwoLinkArmPlant::DoCalcTimeDerivatives(const systems::Context& context,
   const Eigen::Vector2d qdot = Rates(context);
   const Eigen::Vector2d& tau = EvalInput(context, joint_torque_);
   const Eigen::Vector2d& force = EvalInput(context, tip_force_);
-  const Eigen::Vector2d qddot = simbody_ ? simbody_->ForwardDynamics(q, qdot, tau, force)
-                                         : closed_form_.ForwardDynamics(q, qdot, tau, force);
+  const Eigen::Vector2d qddot =
+      simbody_ ? simbody_->ForwardDynamics(q, qdot, tau, force)
+               : closed_form_.ForwardDynamicsOf(TrigOf(context), qdot, tau, force);
   derivatives[0] = qdot[0];
   derivatives[1] = qdot[1];
   derivatives[2] = qddot[0];

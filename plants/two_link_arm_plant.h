@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <span>
@@ -96,10 +97,16 @@ class TwoLinkArmPlant final : public systems::LeafSystem {
  private:
   Eigen::Vector2d Positions(const systems::Context& context) const;
   Eigen::Vector2d Rates(const systems::Context& context) const;
+  /// sin/cos of the context's q, computed once per distinct q (the outputs and the derivatives of
+  /// one right-hand-side evaluation share them). A cache, not state: it only saves time.
+  const TwoLinkArmModel::Trig& TrigOf(const systems::Context& context) const;
 
   ArmBackend backend_;
   TwoLinkArmModel closed_form_;
   std::unique_ptr<SimbodyTwoLinkArmModel> simbody_;  // null unless backend_ == kSimbody
+  mutable Eigen::Vector2d trig_q_ =
+      Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
+  mutable TwoLinkArmModel::Trig trig_{};
   systems::InputPort<Eigen::Vector2d> joint_torque_;
   systems::InputPort<Eigen::Vector2d> tip_force_;
   systems::OutputPort<Eigen::Vector4d> joint_state_;

@@ -39,7 +39,7 @@ AdaptiveEstimator::AdaptiveEstimator(std::string name, double gamma,
         const auto s = discrete_state(c);
         *e = {s[0], s[1], s[2], s[3]};
       },
-      Feedthrough::None());
+      Feedthrough::None().TimeInvariant());
 }
 
 }  // namespace forcesync::control

@@ -9,7 +9,8 @@ namespace forcesync::control {
 
 /// Intention estimator for a constant intention (point-to-point), the adaptive law (18):
 ///
-///     dx̂_h/dt = −γ f,  dĉ_h/dt = −γ ẋ f,  dk̂1/dt = −γ sgn(x f) x f,  dk̂2/dt = −γ sgn(ẋ f) ẋ f.
+///     dx̂_h/dt = −γ f,   dĉ_h/dt = −γ ẋ f,
+///     dk̂1/dt = −γ sgn(x f) x f,   dk̂2/dt = −γ sgn(ẋ f) ẋ f.
 ///
 /// Discrete at the controller period dt (default 1 ms, offset 0), forward Euler
 /// (docs/controller_recipe.md §3, §4 stage 2): at tick k the output is the pre-update estimate
@@ -17,15 +18,16 @@ namespace forcesync::control {
 ///
 ///           ┌───────────────────┐
 ///   f ─────▶│                   │
-///   x ─────▶│ AdaptiveEstimator │──▶ estimate   IntentionEstimate (x̂_h [m], ĉ_h [s], k̂1 [-], k̂2 [s])
-///   xdot ──▶│       (18)        │
+///   x ─────▶│ AdaptiveEstimator │──▶ estimate   IntentionEstimate
+///   xdot ──▶│       (18)        │               (x̂_h [m], ĉ_h [s], k̂1 [-], k̂2 [s])
 ///           └───────────────────┘
-/// Inputs: f double [N] (sampled, paper's sign), x double [m], xdot double [m/s] (sampled tip
-/// coordinate along the human's axis; MeasurementSampler's "f", "x", "xdot").
-/// Output: shows the discrete state (Feedthrough::None), held over [t_k, t_{k+1}).
+///
+/// Inputs: f double [N] (sampled, paper's sign), x double [m], xdot double [m/s] (the sampled tip
+/// coordinate along the human's axis): MeasurementSampler's "f", "x", "xdot".
+/// Output: shows the discrete state (Feedthrough::None().TimeInvariant()), held over a tick.
 /// Parameters: numeric "gamma" γ [m/(N s)] in (0, 1e12]; structural: the initial estimate (the
-/// recipe's x̂_h(0) = x_start = 0.2 m, ĉ_h = k̂1 = k̂2 = 0; any finite values), period dt > 0 [s].
-/// Discrete state (8): [θ̂_k held for output (4), θ̂_{k+1} (4)], θ̂ = (x̂_h, ĉ_h, k̂1, k̂2).
+/// recipe's x̂_h(0) = x_start = 0.2 m, ĉ_h = k̂1 = k̂2 = 0; finite), period dt > 0 [s].
+/// Discrete state (8): [θ̂_k held for the output (4), θ̂_{k+1} (4)], θ̂ = (x̂_h, ĉ_h, k̂1, k̂2).
 class AdaptiveEstimator final : public systems::LeafSystem {
  public:
   AdaptiveEstimator(std::string name, double gamma, const IntentionEstimate& initial,

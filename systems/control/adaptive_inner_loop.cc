@@ -38,10 +38,9 @@ AdaptiveInnerLoop::AdaptiveInnerLoop(std::string name, std::shared_ptr<const Reg
                                   " parameters");
   if (options.initial_upsilon.size() == 0) options.initial_upsilon = Eigen::VectorXd::Zero(P_);
   if (options.initial_upsilon.size() != P_)
-    throw systems::ParameterError(who + "initial_upsilon has " +
-                                  std::to_string(options.initial_upsilon.size()) +
-                                  " entries; the regressor has " + std::to_string(P_) +
-                                  " parameters");
+    throw systems::ParameterError(
+        who + "initial_upsilon has " + std::to_string(options.initial_upsilon.size()) +
+        " entries; the regressor has " + std::to_string(P_) + " parameters");
   for (int i = 0; i < P_; ++i) {
     systems::CheckNonNegative(who + "Gamma" + std::to_string(i + 1), options.Gamma[i]);
     systems::CheckParameterRange(who + "initial_upsilon[" + std::to_string(i) + "]",
@@ -51,8 +50,8 @@ AdaptiveInnerLoop::AdaptiveInnerLoop(std::string name, std::shared_ptr<const Reg
   K_[0] = DeclareNumericParameter("K1", options.K[0], kTiny, kMax);
   K_[1] = DeclareNumericParameter("K2", options.K[1], kTiny, kMax);
   for (int i = 0; i < P_; ++i)
-    gamma_[i] = DeclareNumericParameter("Gamma" + std::to_string(i + 1), options.Gamma[i], 0.0,
-                                        kMax);
+    gamma_[i] =
+        DeclareNumericParameter("Gamma" + std::to_string(i + 1), options.Gamma[i], 0.0, kMax);
 
   qd_ = DeclareInputPort<Eigen::Vector2d>("q_d");
   wd_ = DeclareInputPort<Eigen::Vector2d>("qdot_d");
@@ -112,15 +111,15 @@ AdaptiveInnerLoop::AdaptiveInnerLoop(std::string name, std::shared_ptr<const Reg
       *y = Eigen::Vector2d(s[begin], s[begin + 1]);
     };
   };
-  u_ = DeclareOutputPort<Eigen::Vector2d>("u", pair(0), Feedthrough::None());
+  u_ = DeclareOutputPort<Eigen::Vector2d>("u", pair(0), Feedthrough::None().TimeInvariant());
   ups_ = DeclareOutputPort<Eigen::VectorXd>(
       "upsilon_hat",
       [this](const Context& c, Eigen::VectorXd* y) {
         const auto s = discrete_state(c);
         for (int k = 0; k < P_; ++k) (*y)[k] = s[4 + k];
       },
-      Feedthrough::None(), Eigen::VectorXd::Zero(P_));
-  e_ = DeclareOutputPort<Eigen::Vector2d>("e", pair(2), Feedthrough::None());
+      Feedthrough::None().TimeInvariant(), Eigen::VectorXd::Zero(P_));
+  e_ = DeclareOutputPort<Eigen::Vector2d>("e", pair(2), Feedthrough::None().TimeInvariant());
 }
 
 }  // namespace forcesync::control

@@ -12,7 +12,7 @@ namespace forcesync::control {
 
 /// Gains and settings of AdaptiveInnerLoop (the recipe's values as defaults).
 struct AdaptiveInnerLoopOptions {
-  double alpha = 1.0;                         ///< α [1/s], > 0
+  double alpha = 1.0;                           ///< α [1/s], > 0
   Eigen::Vector2d K = Eigen::Vector2d(5, 7.5);  ///< K = diag(K1, K2) [N m s/rad], > 0
   /// Γ = diag(Γ1..ΓP), ≥ 0 (0 freezes that parameter); empty: 0.5 for every parameter (the paper).
   Eigen::VectorXd Gamma = Eigen::VectorXd();
@@ -44,7 +44,8 @@ struct AdaptiveInnerLoopOptions {
 ///   F ───────▶│                   │
 ///             └───────────────────┘
 /// Inputs: q_d [rad], qdot_d [rad/s], qddot_d [rad/s²] (InverseKinematics), q [rad], qdot [rad/s],
-/// F [N] (MeasurementSampler), all Vector2d. Outputs show the discrete state (Feedthrough::None).
+/// F [N] (MeasurementSampler), all Vector2d. Outputs show the discrete state (no feedthrough,
+/// TimeInvariant).
 /// Parameters: numeric "alpha" in (0, 1e12], "K1", "K2" in (0, 1e12], "Gamma1".."GammaP" in
 /// [0, 1e12]; structural: the regressor (P = its num_parameters()), the link lengths for J(q)
 /// (> 0 [m]), Υ̂(0), compensate_force, period.

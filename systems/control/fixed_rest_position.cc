@@ -16,18 +16,18 @@ FixedRestPosition::FixedRestPosition(std::string name, double x_rest, int axis,
   fp_ = DeclareInputPort<double>("f_filtered");
   x0_ = DeclareOutputPort<double>(
       "x0", [this](const Context& c, double* y) { *y = parameter(c, x_rest_); },
-      Feedthrough::None());
+      Feedthrough::None().TimeInvariant());
   xd_ = DeclareOutputPort<double>(
       "x_d",
       [this](const Context& c, double* y) { *y = parameter(c, x_rest_) - EvalInput(c, fp_); },
-      Feedthrough::All());
+      Feedthrough::All().TimeInvariant());
   Xd_ = DeclareOutputPort<Eigen::Vector2d>(
       "X_d",
       [this](const Context& c, Eigen::Vector2d* y) {
         (*y)[axis_] = parameter(c, x_rest_) - EvalInput(c, fp_);
         (*y)[1 - axis_] = other_;
       },
-      Feedthrough::All());
+      Feedthrough::All().TimeInvariant());
 }
 
 }  // namespace forcesync::control

@@ -11,13 +11,13 @@ namespace forcesync::control {
 /// x0 fixed at the start position, so x_d = x0 − f' (11). Use it with an ImpedanceFilter whose
 /// g_d = 0 (pure damping c_d; the recipe's c_d = 150 N s/m, m_d = 1.5 kg) and no estimator.
 ///
-///                ┌───────────────────┐
-///                │                   │──▶ x0    double [m]     = x_rest
+///                ┌───────────────────┐──▶ x0    double [m]     x_rest
 ///   f_filtered ─▶│ FixedRestPosition │──▶ x_d   double [m]     x_rest − f'
-///                │                   │──▶ X_d   Vector2d [m]   x_d on `axis`, other_axis_value on the other
-///                └───────────────────┘
+///                └───────────────────┘──▶ X_d   Vector2d [m]   x_d on `axis`, other_axis_value
+///                                                               on the other
+///
 /// Input: f_filtered double [m] (f'_k, ImpedanceFilter). x0 has no feedthrough; x_d and X_d read
-/// f_filtered directly. Stateless.
+/// f_filtered directly (all TimeInvariant). Stateless.
 /// Parameters: numeric "x_rest" [m] (any finite value; the recipe's x_start = 0.2 m); structural
 /// axis ∈ {0, 1}, other_axis_value [m] (finite; the recipe's y_d = 0).
 class FixedRestPosition final : public systems::LeafSystem {

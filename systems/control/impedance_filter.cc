@@ -49,8 +49,8 @@ ImpedanceFilter<N>::ImpedanceFilter(std::string name, const Signal& m_d, const S
       double* a = s.data() + kStatePerAxis * i;
       const double m = parameter(ctx, m_[i]), c = parameter(ctx, c_[i]), g = parameter(ctx, g_[i]);
       if (!CachedSecondOrderStep::Matches(a + 4, m, c, g))
-        CachedSecondOrderStep::Store(m, c, g,
-                                     DiscretiseSecondOrder(-g / m, -c / m, 1.0 / m, period_), a + 4);
+        CachedSecondOrderStep::Store(
+            m, c, g, DiscretiseSecondOrder(-g / m, -c / m, 1.0 / m, period_), a + 4);
       const SecondOrderStep p = CachedSecondOrderStep::Load(a + 4);
       const double w = a[0], v = a[1], fi = AxisComponent<N>(f, i);
       a[2] = w;  // outputs of tick k: the state at t_k
@@ -65,8 +65,8 @@ ImpedanceFilter<N>::ImpedanceFilter(std::string name, const Signal& m_d, const S
       for (int i = 0; i < N; ++i) AxisComponent<N>(*y, i) = s[kStatePerAxis * i + offset];
     };
   };
-  y_ = DeclareOutputPort<Signal>("f_filtered", held(2), Feedthrough::None());
-  ydot_ = DeclareOutputPort<Signal>("f_filtered_dot", held(3), Feedthrough::None());
+  y_ = DeclareOutputPort<Signal>("f_filtered", held(2), Feedthrough::None().TimeInvariant());
+  ydot_ = DeclareOutputPort<Signal>("f_filtered_dot", held(3), Feedthrough::None().TimeInvariant());
 }
 
 template class ImpedanceFilter<1>;

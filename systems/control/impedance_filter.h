@@ -12,27 +12,28 @@ namespace forcesync::control {
 ///     m_d f̈' + c_d ḟ' + g_d f' = f,
 ///
 /// so that the impedance model (10) becomes x = x0 − f' (11). Discrete at the controller period
-/// dt (default 1 ms, offset 0), exact zero-order-hold discretisation (docs/controller_recipe.md §4
-/// stage 1): with state (w, v) = (f', ḟ'), (w, v)_0 = (0, 0),
+/// dt (default 1 ms, offset 0), exact zero-order-hold discretisation (docs/controller_recipe.md
+/// §4 stage 1), state (w, v) = (f', ḟ'), (w, v)_0 = (0, 0):
 ///
-///     output for tick k:  f'_k = w_k,  ḟ'_k = v_k        (the state at t_k: never the tick-k input)
-///     update:             [w; v]_{k+1} = Φ [w; v]_k + Γ f_k,
-///                         [Φ Γ; 0 1] = expm([[0, 1, 0], [−g_d/m_d, −c_d/m_d, 1/m_d], [0, 0, 0]] dt).
+///     output for tick k:  f'_k = w_k,  ḟ'_k = v_k   (the state at t_k: never the tick-k input);
+///     update:  [w; v]_{k+1} = Φ [w; v]_k + Γ f_k,
+///              [Φ Γ; 0 1] = expm([[0, 1, 0], [−g_d/m_d, −c_d/m_d, 1/m_d], [0, 0, 0]] dt).
 ///
 ///            ┌─────────────────┐
 ///   f ──────▶│ ImpedanceFilter │──▶ f_filtered       f'  [m]
 ///            │      (12)       │──▶ f_filtered_dot   ḟ'  [m/s]
 ///            └─────────────────┘
-/// Ports: AxisVector<N> (double for N = 1, Eigen::Matrix<double, N, 1> otherwise). Input f [N], the
-/// sampled interaction force with the paper's sign (MeasurementSampler's "f"). Outputs show the
-/// discrete state (Feedthrough::None), held over [t_k, t_{k+1}).
 ///
-/// Parameters (numeric, per axis; named "m_d", "c_d", "g_d" for N = 1 and "m_d[i]", … otherwise):
+/// Ports: AxisVector<N> (double for N = 1, Eigen::Matrix<double, N, 1> otherwise). Input f [N],
+/// the sampled interaction force with the paper's sign (MeasurementSampler's "f"). Outputs show
+/// the discrete state (Feedthrough::None().TimeInvariant()), held over [t_k, t_{k+1}).
+///
+/// Parameters (numeric, per axis; "m_d", "c_d", "g_d" for N = 1, "m_d[i]", … otherwise):
 /// m_d [kg] in (0, 1e12], c_d [N s/m] in (0, 1e12], g_d [N/m] in [0, 1e12]. The recipe's values
 /// are m_d = 1.5, c_d = 150, g_d = 0 (the damping-control baseline and the estimator laws alike).
 /// Structural: period dt > 0 [s].
 ///
-/// Discrete state, 13 per axis: [w, v, f'_k, ḟ'_k, cache(9)], where the cache holds Φ, Γ and the
+/// Discrete state, 13 per axis: [w, v, f'_k, ḟ'_k, cache (9)], where the cache holds Φ, Γ and the
 /// (m_d, c_d, g_d) they were computed for (CachedSecondOrderStep): a parameter changed in the
 /// Context is picked up at the next tick. Only w, v are dynamic state; f'_k, ḟ'_k are the held
 /// outputs.

@@ -12,10 +12,7 @@ using systems::Feedthrough;
 IntegratedInverseKinematics::IntegratedInverseKinematics(
     std::string name, const TwoLinkGeometry& geometry, const Eigen::Vector2d& initial_q_d,
     const IntegratedInverseKinematicsOptions& options)
-    : LeafSystem(std::move(name)),
-      geometry_(geometry),
-      options_(options),
-      period_(options.period) {
+    : LeafSystem(std::move(name)), geometry_(geometry), options_(options), period_(options.period) {
   const std::string who = "IntegratedInverseKinematics '" + this->name() + "': ";
   internal::CheckGeometry(who, geometry);
   systems::CheckPositive(who + "period [s]", options.period);
@@ -29,8 +26,7 @@ IntegratedInverseKinematics::IntegratedInverseKinematics(
   s0.head<2>() = initial_q_d;
   s0.segment<2>(2) = initial_q_d;
   DeclareDiscreteState(s0);
-  DeclarePeriodicDiscreteUpdate(options.period, 0.0, [this](const Context& c,
-                                                            std::span<double> s) {
+  DeclarePeriodicDiscreteUpdate(options.period, 0.0, [this](const Context& c, std::span<double> s) {
     const Eigen::Vector2d& V = EvalInput(c, V_);
     const Eigen::Vector2d& A = EvalInput(c, A_);
     const Eigen::Vector2d& q = EvalInput(c, q_in_);
@@ -80,12 +76,13 @@ IntegratedInverseKinematics::IntegratedInverseKinematics(
       *y = Eigen::Vector2d(s[begin], s[begin + 1]);
     };
   };
-  q_ = DeclareOutputPort<Eigen::Vector2d>("q_d", held(2), Feedthrough::None());
-  qd_ = DeclareOutputPort<Eigen::Vector2d>("qdot_d", held(4), Feedthrough::None());
-  qdd_ = DeclareOutputPort<Eigen::Vector2d>("qddot_d", held(6), Feedthrough::None());
+  q_ = DeclareOutputPort<Eigen::Vector2d>("q_d", held(2), Feedthrough::None().TimeInvariant());
+  qd_ = DeclareOutputPort<Eigen::Vector2d>("qdot_d", held(4), Feedthrough::None().TimeInvariant());
+  qdd_ =
+      DeclareOutputPort<Eigen::Vector2d>("qddot_d", held(6), Feedthrough::None().TimeInvariant());
   bad_ = DeclareOutputPort<double>(
       "singular_ticks", [this](const Context& c, double* y) { *y = discrete_state(c)[8]; },
-      Feedthrough::None());
+      Feedthrough::None().TimeInvariant());
 }
 
 }  // namespace forcesync::control

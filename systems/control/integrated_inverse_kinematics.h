@@ -36,7 +36,7 @@ struct IntegratedInverseKinematicsOptions {
 ///   qdot ────▶│                             │
 ///             └─────────────────────────────┘
 /// Inputs: Xdot_r [m/s], Xddot_r [m/s²] (ReferenceShaper), q [rad], qdot [rad/s] (sampled,
-/// MeasurementSampler), all Vector2d. Outputs held (Feedthrough::None).
+/// MeasurementSampler), all Vector2d. Outputs held (no feedthrough, TimeInvariant).
 /// Parameters (structural): link lengths l1, l2 > 0 [m], the initial q_d [rad] (finite; the arm's
 /// start q0), the options above.
 /// Discrete state (9): [q_d,k+1 (2), held q_d, q̇_d, q̈_d (6), singular ticks].

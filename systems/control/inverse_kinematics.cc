@@ -20,8 +20,7 @@ InverseKinematics::InverseKinematics(std::string name, const TwoLinkGeometry& ge
   V_ = DeclareInputPort<Eigen::Vector2d>("Xdot_r");
   A_ = DeclareInputPort<Eigen::Vector2d>("Xddot_r");
   DeclareDiscreteState(Eigen::VectorXd::Zero(8));
-  DeclarePeriodicDiscreteUpdate(options.period, 0.0, [this](const Context& c,
-                                                            std::span<double> s) {
+  DeclarePeriodicDiscreteUpdate(options.period, 0.0, [this](const Context& c, std::span<double> s) {
     const Eigen::Vector2d& X = EvalInput(c, X_);
     Eigen::Vector2d q, qd, qdd;
     if (Solve(X, EvalInput(c, V_), EvalInput(c, A_), &q, &qd, &qdd)) {
@@ -55,12 +54,13 @@ InverseKinematics::InverseKinematics(std::string name, const TwoLinkGeometry& ge
       *y = Eigen::Vector2d(s[begin], s[begin + 1]);
     };
   };
-  q_ = DeclareOutputPort<Eigen::Vector2d>("q_d", held(0), Feedthrough::None());
-  qd_ = DeclareOutputPort<Eigen::Vector2d>("qdot_d", held(2), Feedthrough::None());
-  qdd_ = DeclareOutputPort<Eigen::Vector2d>("qddot_d", held(4), Feedthrough::None());
+  q_ = DeclareOutputPort<Eigen::Vector2d>("q_d", held(0), Feedthrough::None().TimeInvariant());
+  qd_ = DeclareOutputPort<Eigen::Vector2d>("qdot_d", held(2), Feedthrough::None().TimeInvariant());
+  qdd_ =
+      DeclareOutputPort<Eigen::Vector2d>("qddot_d", held(4), Feedthrough::None().TimeInvariant());
   bad_ = DeclareOutputPort<double>(
       "unreachable_ticks", [this](const Context& c, double* y) { *y = discrete_state(c)[6]; },
-      Feedthrough::None());
+      Feedthrough::None().TimeInvariant());
 }
 
 bool InverseKinematics::Solve(const Eigen::Vector2d& X, const Eigen::Vector2d& V,
@@ -72,8 +72,8 @@ bool InverseKinematics::Solve(const Eigen::Vector2d& X, const Eigen::Vector2d& V
   if (!(cq2 >= -1.0 && cq2 <= 1.0)) return false;  // also refuses NaN
   const double sq = std::sqrt(1.0 - cq2 * cq2);
   if (!(sq >= options_.min_abs_sin_q2) || !V.allFinite() || !A.allFinite()) return false;
-  const double qd2 = options_.elbow == ElbowBranch::kPositive ? std::atan2(sq, cq2)
-                                                              : std::atan2(-sq, cq2);
+  const double qd2 =
+      options_.elbow == ElbowBranch::kPositive ? std::atan2(sq, cq2) : std::atan2(-sq, cq2);
   const double qd1 = std::atan2(yr, xr) - std::atan2(l2 * std::sin(qd2), l1 + l2 * std::cos(qd2));
   const double ds1 = std::sin(qd1), dc1 = std::cos(qd1);
   const double ds12 = std::sin(qd1 + qd2), dc12 = std::cos(qd1 + qd2);

@@ -38,7 +38,7 @@ struct InverseKinematicsOptions {
 ///   Xddot_r ─▶│                   │──▶ unreachable_ticks  double, ticks held so far (kHoldLast)
 ///             └───────────────────┘
 /// Inputs: X_r [m], Xdot_r [m/s], Xddot_r [m/s²], Vector2d (ReferenceShaper). Outputs are the
-/// solution of the last tick, held (Feedthrough::None).
+/// solution of the last tick, held (no feedthrough, TimeInvariant).
 /// Parameters (structural): link lengths l1, l2 [m] > 0, the options above.
 /// Discrete state (8): [q_d, q̇_d, q̈_d (6), unreachable ticks, 1 once a solution exists].
 class InverseKinematics final : public systems::LeafSystem {

@@ -16,8 +16,7 @@ namespace {
 int WholeTicks(const std::string& who, double span, double dt) {
   const double n = span / dt;
   const double rounded = std::round(n);
-  if (!(std::abs(n - rounded) <= 1e-9 * std::max(1.0, rounded)) || rounded < 1.0 ||
-      rounded > 1e8) {
+  if (!(std::abs(n - rounded) <= 1e-9 * std::max(1.0, rounded)) || rounded < 1.0 || rounded > 1e8) {
     std::ostringstream s;
     s.precision(10);
     s << who << "learning period T [s] = " << span
@@ -48,8 +47,8 @@ LearningEstimator::LearningEstimator(std::string name, double gamma, double lear
   fp_ = DeclareInputPort<double>("f_filtered");
 
   Eigen::VectorXd s0 = Eigen::VectorXd::Zero(kMemoryBegin + n_);
-  s0.head<7>() << initial.x_h_hat, initial.c_h_hat, initial.k1_hat, initial.k2_hat,
-      initial.c_h_hat, initial.k1_hat, initial.k2_hat;
+  s0.head<7>() << initial.x_h_hat, initial.c_h_hat, initial.k1_hat, initial.k2_hat, initial.c_h_hat,
+      initial.k1_hat, initial.k2_hat;
   DeclareDiscreteState(s0);
   DeclarePeriodicDiscreteUpdate(period, 0.0, [this](const Context& c, std::span<double> s) {
     const double f = EvalInput(c, f_), x = EvalInput(c, x_), xd = EvalInput(c, xd_);
@@ -93,7 +92,7 @@ LearningEstimator::LearningEstimator(std::string name, double gamma, double lear
         const auto s = discrete_state(c);
         *e = {s[0], s[1], s[2], s[3]};
       },
-      Feedthrough::None());
+      Feedthrough::None().TimeInvariant());
 }
 
 }  // namespace forcesync::control

@@ -24,29 +24,31 @@ enum class LearningSeed {
 ///
 ///     x̂_h(t) = x̂_h(t − T) − γ f(t),
 ///
-/// with ĉ_h, k̂1, k̂2 updated by (18) as in AdaptiveEstimator. Discrete at the controller period dt
-/// (default 1 ms, offset 0); T must be a whole number N = T/dt ≥ 1 of ticks. The memory holds the
-/// last N values of x̂_h, slot m[k mod N] (recipe §4 stage 2):
+/// with ĉ_h, k̂1, k̂2 updated by (18) as in AdaptiveEstimator. Discrete at the controller period
+/// dt (default 1 ms, offset 0); T must be a whole number N = T/dt ≥ 1 of ticks. The memory holds
+/// the last N values of x̂_h, slot m[k mod N] (docs/controller_recipe.md §4 stage 2):
 ///
-///     k < N  (first period, LearningSeed::kImpedance):
-///             output x̂_{h,k} = x_start − f'_k,   store m[k] = x̂_{h,k} − γ f_k;
-///     k ≥ N:  output x̂_{h,k} = m[k mod N] − γ f_k,   store m[k mod N] = x̂_{h,k}.
+///     k < N (first period, LearningSeed::kImpedance):
+///            output x̂_{h,k} = x_start − f'_k,     store m[k] = x̂_{h,k} − γ f_k;
+///     k ≥ N: output x̂_{h,k} = m[k mod N] − γ f_k,  store m[k mod N] = x̂_{h,k}.
 ///
-/// x̂_h is algebraic in the tick-k force (it depends on f_k); ĉ_h, k̂1, k̂2 are output pre-update
-/// and stepped by forward Euler (recipe §3).
+/// x̂_h is algebraic in the tick-k force (it uses f_k); ĉ_h, k̂1, k̂2 are output pre-update and
+/// stepped by forward Euler (recipe §3). All computed in the tick's update and held.
 ///
 ///               ┌───────────────────┐
 ///   f ─────────▶│                   │
-///   x ─────────▶│ LearningEstimator │──▶ estimate   IntentionEstimate (x̂_h [m], ĉ_h [s], k̂1 [-], k̂2 [s])
-///   xdot ──────▶│       (20)        │
+///   x ─────────▶│ LearningEstimator │──▶ estimate   IntentionEstimate
+///   xdot ──────▶│       (20)        │               (x̂_h [m], ĉ_h [s], k̂1 [-], k̂2 [s])
 ///   f_filtered ▶│                   │
 ///               └───────────────────┘
-/// Inputs: f double [N], x double [m], xdot double [m/s] (sampled; MeasurementSampler), f_filtered
-/// double [m] (f'_k, ImpedanceFilter's "f_filtered"; read only in the first period by the kImpedance
-/// seed, but it must be connected). Output: computed at the tick and held (Feedthrough::None).
-/// Parameters: numeric "gamma" γ in (0, 1e12] (the same gain in (20) and (18), as in the paper;
-/// λ of its proof); structural: T [s] (> 0, whole multiple of dt, else refused), the initial
-/// estimate (x_h_hat = x_start, the seed's base position [m]; ĉ_h, k̂1, k̂2 initial values), the
+///
+/// Inputs: f double [N], x double [m], xdot double [m/s] (sampled; MeasurementSampler);
+/// f_filtered double [m] (f'_k, ImpedanceFilter's "f_filtered"; read only in the first period by
+/// the kImpedance seed, but it must be connected).
+/// Output: computed at the tick and held (Feedthrough::None().TimeInvariant()).
+/// Parameters: numeric "gamma" γ in (0, 1e12] (the same gain in (20) and (18), as in the paper; λ
+/// of its proof); structural: T [s] (> 0, a whole multiple of dt, else refused), the initial
+/// estimate (x_h_hat = x_start, the seed's base position [m]; the initial ĉ_h, k̂1, k̂2), the
 /// seed, period dt > 0 [s].
 /// Discrete state (9 + N): [held output (4), ĉ_h, k̂1, k̂2 (3), k mod N, min(k, N), m[0..N−1]].
 class LearningEstimator final : public systems::LeafSystem {

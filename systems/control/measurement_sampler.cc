@@ -1,6 +1,5 @@
 #include "systems/control/measurement_sampler.h"
 
-
 namespace forcesync::control {
 
 using systems::Context;
@@ -32,7 +31,7 @@ MeasurementSampler::MeasurementSampler(std::string name, int axis, double period
     for (int i = 0; i < 4; ++i) s[5 + i] = js[i];
   });
 
-  const auto none = Feedthrough::None();
+  const auto none = Feedthrough::None().TimeInvariant();
   f_out_ = DeclareOutputPort<double>(
       "f", [this](const Context& c, double* y) { *y = discrete_state(c)[0]; }, none);
   x_out_ = DeclareOutputPort<double>(

@@ -8,26 +8,29 @@
 namespace forcesync::control {
 
 /// The controller's sensor read: samples the interaction force and the arm's state at every
-/// controller tick and holds them until the next (recipe §2: f_k, x_k, ẋ_k, q_k, q̇_k, no noise, no
-/// delay). Discrete, period `period` [s] (default 1 ms), offset 0.
+/// controller tick and holds them until the next (recipe §2: f_k, x_k, ẋ_k, q_k, q̇_k, no noise,
+/// no delay). Discrete, period `period` [s] (default 1 ms), offset 0.
 ///
-///                 ┌────────────────────┐
-///   f_measured ──▶│                    │──▶ f             double [N]   f_k + f_bias
-///   tip_position ▶│ MeasurementSampler │──▶ x, xdot       double [m], [m/s]  (component `axis`)
-///   tip_velocity ▶│   (sample & hold)  │──▶ F             Vector2d [N]  f_k along `axis`, 0 on the other
-///   joint_state ─▶│                    │──▶ X, Xdot       Vector2d [m], [m/s]  tip position, velocity
-///                 │                    │──▶ q, qdot       Vector2d [rad], [rad/s]
-///                 └────────────────────┘
-/// Inputs: f_measured double [N] (interaction force with the paper's sign, EQUATIONS §1: f < 0 when the
-/// robot lags the intention; from plants::HumanLimb's "f"), tip_position / tip_velocity Vector2d
-/// [m], [m/s] (base X, Y), joint_state Eigen::Vector4d (q1, q2 [rad], q̇1, q̇2 [rad/s]) — the
-/// outputs of plants::TwoLinkArmPlant.
-/// Outputs: all show the discrete state (Feedthrough::None): the values sampled at the last tick,
-/// held. "F" is the measured interaction force as a planar vector in the paper's sign (the force
-/// the human applies to the robot is −F); AdaptiveInnerLoop compensates it.
-/// State: 9 discrete: [f, X(2), Ẋ(2), q(2), q̇(2)], initially 0 (overwritten at t = 0).
-/// Parameters: numeric "f_bias" [N] (constant sensor offset added to f, default 0, any finite
-/// value); structural `axis` ∈ {0 (X), 1 (Y)}, the direction the human acts along; period > 0.
+///                 ┌────────────────────┐──▶ f       double [N]     f_k + f_bias
+///   f_measured ──▶│                    │──▶ x       double [m]     X_k[axis]
+///   tip_position ▶│ MeasurementSampler │──▶ xdot    double [m/s]   Ẋ_k[axis]
+///   tip_velocity ▶│  (sample & hold)   │──▶ F       Vector2d [N]   f_k on `axis`, 0 on the other
+///   joint_state ─▶│                    │──▶ X, Xdot Vector2d [m], [m/s]  tip position, velocity
+///                 └────────────────────┘──▶ q, qdot Vector2d [rad], [rad/s]
+///
+/// Inputs: f_measured double [N], the interaction force with the paper's sign (EQUATIONS §1:
+/// f < 0 when the robot lags the intention; plants::HumanLimb's "f"); tip_position, tip_velocity
+/// Vector2d [m], [m/s] (base X, Y); joint_state Eigen::Vector4d (q1, q2 [rad], q̇1, q̇2 [rad/s]),
+/// as output by plants::TwoLinkArmPlant.
+///
+/// Outputs: all show the discrete state (Feedthrough::None().TimeInvariant()): the values sampled
+/// at the last tick, held. "F" is the measured interaction force as a planar vector in the paper's
+/// sign (the force the human applies to the robot is −F); AdaptiveInnerLoop compensates it.
+///
+/// State: 9 discrete, [f, X (2), Ẋ (2), q (2), q̇ (2)], initially 0 (overwritten at t = 0).
+///
+/// Parameters: numeric "f_bias" [N] (a constant sensor offset added to f; default 0, any finite
+/// value); structural `axis` ∈ {0 (X), 1 (Y)}, the direction the human acts along; period > 0 [s].
 class MeasurementSampler final : public systems::LeafSystem {
  public:
   MeasurementSampler(std::string name, int axis = 0, double period = 1e-3, double f_bias = 0.0);

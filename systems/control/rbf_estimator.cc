@@ -55,8 +55,9 @@ RbfEstimator::RbfEstimator(std::string name, double gamma, RbfNetwork network,
   grid_ = any_level;
   if (grid_ == !network_.centres.empty())
     throw systems::ParameterError(
-        who + "centres: give either grid_levels (all three dimensions) or a list of centres, "
-              "not " +
+        who +
+        "centres: give either grid_levels (all three dimensions) or a list of centres, "
+        "not " +
         (grid_ ? "both" : "neither"));
   if (grid_) {
     for (int d = 0; d < 3; ++d) {
@@ -141,14 +142,14 @@ RbfEstimator::RbfEstimator(std::string name, double gamma, RbfNetwork network,
         const auto s = discrete_state(ctx);
         *e = {s[0], s[1], s[2], s[3]};
       },
-      Feedthrough::None());
+      Feedthrough::None().TimeInvariant());
   weights_out_ = DeclareOutputPort<Eigen::VectorXd>(
       "weights",
       [this](const Context& ctx, Eigen::VectorXd* y) {
         const auto s = discrete_state(ctx);
         for (int i = 0; i < num_weights_; ++i) (*y)[i] = s[7 + i];
       },
-      Feedthrough::None(), Eigen::VectorXd::Zero(P));
+      Feedthrough::None().TimeInvariant(), Eigen::VectorXd::Zero(P));
 }
 
 void RbfEstimator::EvaluateBasis(double f, double x, double xdot, double* s) const {

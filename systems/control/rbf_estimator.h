@@ -33,7 +33,7 @@ struct RbfNetwork {
   std::array<std::vector<double>, 3> grid_levels;
   std::vector<Eigen::Vector3d> centres;
   std::vector<double> widths;
-  double epsilon = 0.0;         ///< ε [m] of the robust term −sgn(f) ε of (21) (numeric parameter)
+  double epsilon = 0.0;  ///< ε [m] of the robust term −sgn(f) ε of (21) (numeric parameter)
   bool constant_basis = false;  ///< add s_0 = 1 (its initial weight is the initial x̂_h)
   /// Initial weights ŵ_i(0) of the Gaussians (empty: all 0; else one per basis).
   std::vector<double> initial_weights;
@@ -50,31 +50,32 @@ struct RbfNetwork {
 ///
 ///     x̂_h = Σ_i ŵ_i s_i(z) − sgn(f) ε,   dŵ_i/dt = −γ s_i(z) f,   z from [f, x, ẋ],
 ///
-/// with ĉ_h, k̂1, k̂2 updated by (18) as in AdaptiveEstimator. Discrete at the controller period dt
-/// (default 1 ms, offset 0), recipe §3/§4 stage 2: at tick k, with z_k from the samples,
+/// with ĉ_h, k̂1, k̂2 updated by (18) as in AdaptiveEstimator. Discrete at the controller period
+/// dt (default 1 ms, offset 0), recipe §3 and §4 stage 2: at tick k, z_k from the samples,
 ///
-///     output   x̂_{h,k} = ŵ_{0,k} + Σ_i ŵ_{i,k} s_i(z_k) − sgn(f_k) ε   (algebraic in f_k, x_k, ẋ_k),
-///     update   ŵ_{i,k+1} = ŵ_{i,k} − dt γ s_i(z_k) f_k   (i = 0..p, s_0 = 1 if present).
+///     output  x̂_{h,k} = ŵ_{0,k} + Σ_i ŵ_{i,k} s_i(z_k) − sgn(f_k) ε   (algebraic in the samples),
+///     update  ŵ_{i,k+1} = ŵ_{i,k} − dt γ s_i(z_k) f_k   (i = 0..p; s_0 = 1 if present).
 ///
 ///           ┌──────────────┐
 ///   f ─────▶│              │──▶ estimate   IntentionEstimate (x̂_h [m], ĉ_h [s], k̂1 [-], k̂2 [s])
 ///   x ─────▶│ RbfEstimator │
-///   xdot ──▶│     (21)     │──▶ weights    Eigen::VectorXd, [ŵ_0 (if constant basis), ŵ_1..ŵ_p]
-///           └──────────────┘                of tick k (pre-update) [m]
-/// Inputs: f double [N], x double [m], xdot double [m/s] (sampled; MeasurementSampler). Outputs are
-/// computed at the tick and held (Feedthrough::None).
+///   xdot ──▶│     (21)     │──▶ weights    Eigen::VectorXd (P) [m]: [ŵ_0 (constant basis, if
+///           └──────────────┘               any), ŵ_1..ŵ_p] of tick k (pre-update)
+///
+/// Inputs: f double [N], x double [m], xdot double [m/s] (sampled; MeasurementSampler). Outputs
+/// are computed at the tick and held (Feedthrough::None().TimeInvariant()).
 /// Parameters: numeric "gamma" γ in (0, 1e12], "epsilon" ε [m] in [0, 1e12]; structural: the
 /// network, the initial estimate (initial.x_h_hat is ŵ_0(0) with a constant basis — the recipe's
-/// x_start — and is ignored without one; ĉ_h, k̂1, k̂2 initial values), period dt > 0 [s].
-/// Discrete state (7 + 2P), P = p + constant: [held output (4), ĉ_h, k̂1, k̂2, held weights (P),
-/// weights (P)].
+/// x_start — and is ignored without one; the initial ĉ_h, k̂1, k̂2), period dt > 0 [s].
+/// Discrete state (7 + 2P), P = p + constant basis: [held output (4), ĉ_h, k̂1, k̂2,
+/// held weights (P), weights (P)].
 class RbfEstimator final : public systems::LeafSystem {
  public:
   static constexpr int kMaxBases = 1024;
   static constexpr int kMaxLevels = 64;
 
-  RbfEstimator(std::string name, double gamma, RbfNetwork network,
-               const IntentionEstimate& initial, double period = 1e-3);
+  RbfEstimator(std::string name, double gamma, RbfNetwork network, const IntentionEstimate& initial,
+               double period = 1e-3);
 
   const systems::InputPort<double>& get_force_input() const { return f_; }
   const systems::InputPort<double>& get_x_input() const { return x_; }

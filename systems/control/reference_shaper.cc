@@ -57,9 +57,9 @@ ReferenceShaper::ReferenceShaper(std::string name, double omega,
       *y = Eigen::Vector2d(s[begin], s[begin + 1]);
     };
   };
-  xr_ = DeclareOutputPort<Eigen::Vector2d>("X_r", held(4), Feedthrough::None());
-  vr_ = DeclareOutputPort<Eigen::Vector2d>("Xdot_r", held(6), Feedthrough::None());
-  ar_ = DeclareOutputPort<Eigen::Vector2d>("Xddot_r", held(8), Feedthrough::None());
+  xr_ = DeclareOutputPort<Eigen::Vector2d>("X_r", held(4), Feedthrough::None().TimeInvariant());
+  vr_ = DeclareOutputPort<Eigen::Vector2d>("Xdot_r", held(6), Feedthrough::None().TimeInvariant());
+  ar_ = DeclareOutputPort<Eigen::Vector2d>("Xddot_r", held(8), Feedthrough::None().TimeInvariant());
 }
 
 }  // namespace forcesync::control

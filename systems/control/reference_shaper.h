@@ -25,7 +25,7 @@ namespace forcesync::control {
 ///   X_d ─▶│ ReferenceShaper │──▶ Xdot_r    Vector2d [m/s]
 ///         └─────────────────┘──▶ Xddot_r   Vector2d [m/s²]
 /// Input: X_d Vector2d [m] (RestPosition's or FixedRestPosition's "X_d"). Outputs are computed at
-/// the tick and held (Feedthrough::None).
+/// the tick and held (no feedthrough, TimeInvariant).
 /// Parameters: numeric "omega" ω_n [rad/s] in (0, 1e6] (the recipe's 25; EQUATIONS §8 and recipe
 /// §9 for the stability boundary); structural: the initial X_r [m] (finite; the start tip position
 /// φ(q0)), initial Ẋ_r = 0, period dt > 0 [s].

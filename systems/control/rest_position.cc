@@ -20,17 +20,17 @@ RestPosition::RestPosition(std::string name, int axis, double other_axis_value)
                    EvalInput(c, xd_));
   };
   x0_ = DeclareOutputPort<double>(
-      "x0", [x0](const Context& c, double* y) { *y = x0(c); }, Feedthrough::All());
+      "x0", [x0](const Context& c, double* y) { *y = x0(c); }, Feedthrough::All().TimeInvariant());
   xd_out_ = DeclareOutputPort<double>(
       "x_d", [this, x0](const Context& c, double* y) { *y = x0(c) - EvalInput(c, fp_); },
-      Feedthrough::All());
+      Feedthrough::All().TimeInvariant());
   Xd_ = DeclareOutputPort<Eigen::Vector2d>(
       "X_d",
       [this, x0](const Context& c, Eigen::Vector2d* y) {
         (*y)[axis_] = x0(c) - EvalInput(c, fp_);
         (*y)[1 - axis_] = other_;
       },
-      Feedthrough::All());
+      Feedthrough::All().TimeInvariant());
 }
 
 }  // namespace forcesync::control

@@ -25,10 +25,10 @@ namespace forcesync::control {
 ///                └──────────────┘
 /// Inputs: f_filtered double [m] (f'_k, ImpedanceFilter), estimate IntentionEstimate (an intention
 /// estimator's "estimate"), f double [N], x double [m], xdot double [m/s] (sampled,
-/// MeasurementSampler). All outputs have direct feedthrough from all inputs.
-/// Parameters (structural): axis ∈ {0, 1} along which the human acts; other_axis_value [m] (finite),
-/// the constant command on the interaction-free axis (the recipe holds y_d = 0).
-/// The x_d output makes a separate subtraction block unnecessary.
+/// MeasurementSampler). All outputs have direct feedthrough from all inputs (TimeInvariant).
+/// Parameters (structural): axis ∈ {0, 1} along which the human acts; other_axis_value [m]
+/// (finite), the constant command on the interaction-free axis (the recipe holds y_d = 0). The x_d
+/// output makes a separate subtraction block unnecessary.
 class RestPosition final : public systems::LeafSystem {
  public:
   explicit RestPosition(std::string name, int axis = 0, double other_axis_value = 0.0);

@@ -10,7 +10,7 @@ namespace forcesync::systems {
 /// Assembles a Diagram: add systems, connect typed ports, export ports, Build().
 ///
 ///     DiagramBuilder builder("loop");
-///     auto* gain = builder.AddSystem<Gain<2>>("gain", 3.0);
+///     auto* gain = builder.AddSystem<primitives::Gain<Eigen::Vector2d>>("gain", 3.0);
 ///     builder.Connect(source->get_output(), gain->get_input());   // types must match to compile
 ///     builder.ExportOutput(gain->get_output(), "y");
 ///     std::unique_ptr<Diagram> diagram = builder.Build();

@@ -16,8 +16,9 @@ using systems::OutputPort;
 ///   ┌────────────────┐
 ///   │ ConstantSource │──▶ y        y: T (double or fixed-size Eigen vector) [any unit]
 ///   └────────────────┘
-/// No inputs (Feedthrough::None(), time-invariant: evaluated at events only), no state. Parameter (fixed at construction): `value`, every
-/// component finite; refused otherwise with systems::ParameterError.
+/// No inputs (Feedthrough::None(), time-invariant: evaluated at events only), no state. Parameter
+/// (fixed at construction): `value`, every component finite; refused otherwise with
+/// systems::ParameterError.
 template <Signal T>
 class ConstantSource final : public LeafSystem {
  public:

@@ -42,8 +42,8 @@ template <Signal T>
 class DelayLine final : public LeafSystem {
  public:
   /// N samples of memory, all equal to `initial`.
-  DelayLine(std::string name, double period, int length,
-            const T& initial = SignalConstant<T>(0.0), double offset = 0.0)
+  DelayLine(std::string name, double period, int length, const T& initial = SignalConstant<T>(0.0),
+            double offset = 0.0)
       : DelayLine(name, period, Filled(name, length, initial), offset) {}
 
   /// N = memory.size() samples of memory, memory[0] the first to come out.
@@ -71,8 +71,8 @@ class DelayLine final : public LeafSystem {
       const double h = x[head_index_];
       if (!(h >= 0 && h < length_))  // only if someone wrote a bad state by hand
         throw std::logic_error("DelayLine '" + path() + "': head index " + std::to_string(h) +
-                               " in the discrete state is not in [0, " +
-                               std::to_string(length_) + ")");
+                               " in the discrete state is not in [0, " + std::to_string(length_) +
+                               ")");
       const int head = static_cast<int>(h);
       double* slot = x.data() + kN * (1 + head);
       std::copy_n(slot, kN, x.data());      // y = the oldest sample

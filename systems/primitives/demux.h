@@ -27,8 +27,7 @@ using systems::OutputPort;
 /// direct feedthrough from u and is time-invariant (re-evaluated between events only if u can
 /// change). No state, no parameters. The inverse of Mux<Ts...>.
 template <Signal... Ts>
-  requires(sizeof...(Ts) >= 1)
-class Demux final : public LeafSystem {
+requires(sizeof...(Ts) >= 1) class Demux final : public LeafSystem {
  public:
   static constexpr int kSize = (kSignalSize<Ts> + ...);
   using Input = Eigen::Matrix<double, kSize, 1>;

@@ -16,12 +16,13 @@ using systems::OutputPort;
 /// y = k·u, elementwise.
 ///
 ///        ┌──────┐
-///   u ──▶│ Gain │──▶ y        u, y: T (double or fixed-size Eigen vector) [y unit = k unit · u unit]
+///   u ──▶│ Gain │──▶ y        u, y: T (double or fixed-size Eigen vector) [y unit = k unit · u
+///   unit]
 ///        └──────┘
-/// Direct feedthrough u → y; time-invariant (Feedthrough::TimeInvariant(): it reads only u and k, so
-/// between events it is re-evaluated only if u can change). No state.
-/// Parameter "k" (numeric, in the Context, so sweeps can set it): any finite value; a non-finite
-/// k is refused with systems::ParameterError.
+/// Direct feedthrough u → y; time-invariant (Feedthrough::TimeInvariant(): it reads only u and k,
+/// so between events it is re-evaluated only if u can change). No state. Parameter "k" (numeric, in
+/// the Context, so sweeps can set it): any finite value; a non-finite k is refused with
+/// systems::ParameterError.
 template <Signal T>
 class Gain final : public LeafSystem {
  public:

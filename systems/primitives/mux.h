@@ -27,8 +27,7 @@ using systems::OutputPort;
 /// input; time-invariant (re-evaluated between events only if an input can change). No state, no
 /// parameters. Demux<Ts...> is the inverse.
 template <Signal... Ts>
-  requires(sizeof...(Ts) >= 1)
-class Mux final : public LeafSystem {
+requires(sizeof...(Ts) >= 1) class Mux final : public LeafSystem {
  public:
   static constexpr int kSize = (kSignalSize<Ts> + ...);
   using Output = Eigen::Matrix<double, kSize, 1>;
@@ -57,7 +56,8 @@ class Mux final : public LeafSystem {
   }();
   template <size_t... I>
   void DeclareInputs(std::index_sequence<I...>) {
-    ((std::get<I>(inputs_) = DeclareInputPort<Ts>(internal::Numbered("u", static_cast<int>(I)))), ...);
+    ((std::get<I>(inputs_) = DeclareInputPort<Ts>(internal::Numbered("u", static_cast<int>(I)))),
+     ...);
   }
   template <size_t... I>
   void Stack(const Context& c, Output* y, std::index_sequence<I...>) const {

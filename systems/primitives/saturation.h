@@ -60,8 +60,7 @@ class Saturation final : public LeafSystem {
         Feedthrough::All().TimeInvariant());
   }
   /// The same limits for every component.
-  Saturation(std::string name, double lower, double upper)
-    requires(!std::is_same_v<T, double>)
+  Saturation(std::string name, double lower, double upper) requires(!std::is_same_v<T, double>)
       : Saturation(std::move(name), SignalConstant<T>(lower), SignalConstant<T>(upper)) {}
 
   const InputPort<T>& get_input() const { return u_; }

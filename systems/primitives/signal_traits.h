@@ -26,8 +26,7 @@ struct SignalTraits<double> {
 };
 
 template <int R, int C, int O, int MR, int MC>
-  requires(R > 0 && C > 0)
-struct SignalTraits<Eigen::Matrix<double, R, C, O, MR, MC>> {
+requires(R > 0 && C > 0) struct SignalTraits<Eigen::Matrix<double, R, C, O, MR, MC>> {
   using Type = Eigen::Matrix<double, R, C, O, MR, MC>;
   static constexpr int kSize = R * C;
   static Type Constant(double v) { return Type::Constant(v); }
@@ -39,7 +38,9 @@ struct SignalTraits<Eigen::Matrix<double, R, C, O, MR, MC>> {
 
 /// A type the primitives accept: double or a fixed-size Eigen matrix of doubles.
 template <typename T>
-concept Signal = requires { SignalTraits<T>::kSize; };
+concept Signal = requires {
+  SignalTraits<T>::kSize;
+};
 
 /// Number of doubles in a signal of type T.
 template <Signal T>

@@ -51,16 +51,15 @@ class SineSource final : public LeafSystem {
         [this](const Context& c, T* y) {
           const double t = c.time();
           for (int i = 0; i < kSignalSize<T>; ++i)
-            Component(*y, i) =
-                Component(offset_, i) +
-                Component(amplitude_, i) * std::sin(Component(omega_, i) * t + Component(phase_, i));
+            Component(*y, i) = Component(offset_, i) +
+                               Component(amplitude_, i) *
+                                   std::sin(Component(omega_, i) * t + Component(phase_, i));
         },
         Feedthrough::None());
   }
   /// The same amplitude, ω, phase and offset for every component.
   SineSource(std::string name, double amplitude, double omega, double phase = 0.0,
-             double offset = 0.0)
-    requires(!std::is_same_v<T, double>)
+             double offset = 0.0) requires(!std::is_same_v<T, double>)
       : SineSource(std::move(name), SignalConstant<T>(amplitude), SignalConstant<T>(omega),
                    SignalConstant<T>(phase), SignalConstant<T>(offset)) {}
 

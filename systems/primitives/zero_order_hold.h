@@ -20,11 +20,10 @@ using systems::OutputPort;
 ///   u ──▶│ ZeroOrderHold │──▶ y        u, y: T (double or fixed-size Eigen vector), one unit
 ///        └───────────────┘
 /// State: the held sample (kSignalSize<T> discrete), `initial` (default 0) before the first sample.
-/// No direct feedthrough (y reads the discrete state only), so it breaks algebraic loops; the output
-/// is time-invariant (evaluated at events only), and within one event blocks downstream see the
-/// new sample.
-/// Parameters (fixed at construction): `period` [s] > 0, `offset` [s] ≥ 0 (both finite),
-/// `initial` every component finite. Refused otherwise with systems::ParameterError.
+/// No direct feedthrough (y reads the discrete state only), so it breaks algebraic loops; the
+/// output is time-invariant (evaluated at events only), and within one event blocks downstream see
+/// the new sample. Parameters (fixed at construction): `period` [s] > 0, `offset` [s] ≥ 0 (both
+/// finite), `initial` every component finite. Refused otherwise with systems::ParameterError.
 template <Signal T>
 class ZeroOrderHold final : public LeafSystem {
  public:

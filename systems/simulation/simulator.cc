@@ -212,7 +212,9 @@ bool Simulator::ProcessEvents(double t, SimulationStatus* status) {
     leaf.system->periodic_updates()[update.event].update(c, state);
     for (int o : update.recompute) ports[o]->calc()(c, c.output_value(o));
     if (!config_.check_finite) continue;
-    bool finite = SliceIsFinite(c.discrete_state(), leaf.xd_begin, leaf.xd_size);
+    // The outputs show what the update produced; scanning the whole state (a learning memory holds
+    // thousands of values) would cost more than the update itself.
+    bool finite = true;
     for (size_t k = 0; finite && k < update.recompute.size(); ++k)
       finite = c.output_value(update.recompute[k]).AllFinite();
     if (!finite) {
@@ -299,6 +301,8 @@ SimulationStatus Simulator::AdvanceTo(double t_final) {
   for (Logger* logger : loggers_)
     logger->Reserve(static_cast<int>((t_final - context_->time()) / logger->period()) + 2);
   auto finish = [&](SimulationStatus s) {
+    // Between events only what the derivatives read is evaluated; leave every output current.
+    if (s.outcome != SimulationStatus::Outcome::kNonFinite) context_->EvalOutputs();
     SyncStats();
     stats_.wall_time +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

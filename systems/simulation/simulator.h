@@ -48,7 +48,8 @@ class Simulator {
   /// Prepares the run from the context's time and state (done by the first AdvanceTo otherwise).
   /// Change the context's state before this; changing it afterwards needs Initialize() again.
   void Initialize();
-  /// Runs to t_final; events at t_final are processed. Returns how the run ended.
+  /// Runs to t_final; events at t_final are processed. Returns how the run ended. Afterwards every
+  /// output of the context is evaluated at the final (or last good) instant.
   SimulationStatus AdvanceTo(double t_final);
 
   const SimulatorStats& stats() const { return stats_; }

@@ -49,8 +49,8 @@ TEST(CsvIntentionSourceTest, InterpolatesLinearlyAndHoldsTheEnds) {
 
 TEST(CsvIntentionSourceTest, MissingFileNamesTheFile) {
   EXPECT_THAT(ErrorOf("/nonexistent/dir/intention.csv"),
-              AllOf(HasSubstr("CsvIntentionSource 'xh'"), HasSubstr("/nonexistent/dir/intention.csv"),
-                    HasSubstr("cannot be opened")));
+              AllOf(HasSubstr("CsvIntentionSource 'xh'"),
+                    HasSubstr("/nonexistent/dir/intention.csv"), HasSubstr("cannot be opened")));
 }
 
 TEST(CsvIntentionSourceTest, BadHeaderNamesFileAndLine) {

@@ -99,9 +99,8 @@ TEST(HumanLimbTest, RefusesBadParameters) {
   };
   HumanLimbParameters p;
   p.k_h = 0.0;
-  EXPECT_THAT(message(p),
-              AllOf(HasSubstr("HumanLimb 'human'"), HasSubstr("k_h"), HasSubstr("= 0"),
-                    HasSubstr("> 0")));
+  EXPECT_THAT(message(p), AllOf(HasSubstr("HumanLimb 'human'"), HasSubstr("k_h"), HasSubstr("= 0"),
+                                HasSubstr("> 0")));
   p = {};
   p.c_h = -1;
   EXPECT_THAT(message(p), AllOf(HasSubstr("c_h"), HasSubstr("-1"), HasSubstr(">= 0")));

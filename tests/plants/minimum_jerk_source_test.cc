@@ -20,7 +20,8 @@ TEST(MinimumJerkSourceTest, ProfileEndpointsMidpointAndVelocity) {
   for (int r = 0; r < log.num_rows(); ++r) {
     const double t = log.at(r, 0), x = log.at(r, 1), v = log.at(r, 2);
     const double tau = std::clamp((t - 1.0) / 2.0, 0.0, 1.0);
-    EXPECT_NEAR(x, 0.2 + 0.1 * (10 * std::pow(tau, 3) - 15 * std::pow(tau, 4) + 6 * std::pow(tau, 5)),
+    EXPECT_NEAR(x,
+                0.2 + 0.1 * (10 * std::pow(tau, 3) - 15 * std::pow(tau, 4) + 6 * std::pow(tau, 5)),
                 1e-15);
     if (t <= 1.0 || t >= 3.0) {
       EXPECT_EQ(v, 0.0) << t;

@@ -54,9 +54,9 @@ TEST(PlanarHumanLimbTest, RefusesBadParameters) {
     PlanarHumanLimb("planar", p);
     FAIL();
   } catch (const systems::ParameterError& e) {
-    EXPECT_THAT(e.what(), ::testing::AllOf(::testing::HasSubstr("PlanarHumanLimb 'planar'"),
-                                           ::testing::HasSubstr("k_h[1]"),
-                                           ::testing::HasSubstr("-1")));
+    EXPECT_THAT(e.what(),
+                ::testing::AllOf(::testing::HasSubstr("PlanarHumanLimb 'planar'"),
+                                 ::testing::HasSubstr("k_h[1]"), ::testing::HasSubstr("-1")));
   }
 }
 

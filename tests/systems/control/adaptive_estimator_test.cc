@@ -95,9 +95,8 @@ TEST(AdaptiveEstimatorTest, RefusesBadParameters) {
     AdaptiveEstimator("est", -0.01, {}, kDt);
     FAIL() << "accepted gamma < 0";
   } catch (const systems::ParameterError& e) {
-    EXPECT_THAT(e.what(),
-                AllOf(HasSubstr("AdaptiveEstimator 'est'"), HasSubstr("gamma"), HasSubstr("-0.01"),
-                      HasSubstr("> 0")));
+    EXPECT_THAT(e.what(), AllOf(HasSubstr("AdaptiveEstimator 'est'"), HasSubstr("gamma"),
+                                HasSubstr("-0.01"), HasSubstr("> 0")));
   }
   EXPECT_THROW(AdaptiveEstimator("est", 0.01, {NAN, 0, 0, 0}, kDt), systems::ParameterError);
   EXPECT_THROW(AdaptiveEstimator("est", 0.01, {}, -1e-3), systems::ParameterError);

@@ -69,8 +69,8 @@ void Fix(systems::Context& c, const AdaptiveInnerLoop& loop, const Inputs& in) {
   c.FixInputPort(loop.get_force_input(), in.F);
 }
 
-const Inputs kInputs{{-1.0, 2.1}, {0.1, -0.2}, {0.5, 0.3}, {-1.01, 2.08}, {0.12, -0.15},
-                     {-2.5, 0.0}};
+const Inputs kInputs{{-1.0, 2.1},   {0.1, -0.2},   {0.5, 0.3},
+                     {-1.01, 2.08}, {0.12, -0.15}, {-2.5, 0.0}};
 
 // u = Y Υ̂ + K r + Jᵀ F, i.e. M̂(q) q̈_r + Ĉ(q, q̇) q̇_r + K r + Jᵀ(q) F (6)-(8).
 TEST(AdaptiveInnerLoopTest, TorqueMatchesEquation6) {
@@ -110,7 +110,8 @@ TEST(AdaptiveInnerLoopTest, ParameterUpdateIsForwardEulerOfEquation7) {
   const Eigen::VectorXd ups1 = sim.context().GetOutput(loop.get_parameter_estimate_output());
   EXPECT_NEAR((ups1 - expected).norm(), 0.0, 1e-17);
   // Tick 1's torque uses Υ̂_1.
-  const Eigen::Vector2d u = Y(ar, vr, in.q, in.w) * expected + Eigen::Vector2d(5, 7.5).cwiseProduct(r) +
+  const Eigen::Vector2d u = Y(ar, vr, in.q, in.w) * expected +
+                            Eigen::Vector2d(5, 7.5).cwiseProduct(r) +
                             NumericJacobian(in.q).transpose() * in.F;
   EXPECT_NEAR((sim.context().GetOutput(loop.get_torque_output()) - u).norm(), 0.0, 1e-9);
 }
@@ -122,8 +123,8 @@ TEST(AdaptiveInnerLoopTest, CompensatesTheMeasuredForce) {
   AdaptiveInnerLoop off("off", std::make_shared<TwoLinkRegressor>(), {0.2, 0.2},
                         {.compensate_force = false});
   const Eigen::Vector2d q(-1.0471975511965976, 2.0943951023931953);
-  const Inputs in{q, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), q, Eigen::Vector2d::Zero(),
-                  Eigen::Vector2d(-2.576923, 0.0)};
+  const Inputs in{q, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(),
+                  q, Eigen::Vector2d::Zero(), Eigen::Vector2d(-2.576923, 0.0)};
   for (const AdaptiveInnerLoop* l : {&loop, &off}) {
     systems::Simulator sim(*l, l->CreateDefaultContext());
     Fix(sim.context(), *l, in);
@@ -131,10 +132,11 @@ TEST(AdaptiveInnerLoopTest, CompensatesTheMeasuredForce) {
     sim.context().EvalOutputs();
     const Eigen::Vector2d u = sim.context().GetOutput(l->get_torque_output());
     const Eigen::Vector2d push = NumericJacobian(q).transpose() * (-in.F);
-    if (l == &loop)
+    if (l == &loop) {
       EXPECT_NEAR((u + push).norm(), 0.0, 1e-9);
-    else
+    } else {
       EXPECT_EQ(u, Eigen::Vector2d::Zero());
+    }
   }
 }
 
@@ -143,10 +145,10 @@ TEST(AdaptiveInnerLoopTest, TorqueIsHeldBetweenTicks) {
   systems::DiagramBuilder b("loop");
   auto* q = b.AddSystem<primitives::TimeFunctionSource<Eigen::Vector2d>>(
       "q", [](double t) { return Eigen::Vector2d(-1.0 + 10 * t, 2.0); });
-  auto* zero = b.AddSystem<primitives::ConstantSource<Eigen::Vector2d>>("zero",
-                                                                        Eigen::Vector2d::Zero());
-  auto* qd = b.AddSystem<primitives::ConstantSource<Eigen::Vector2d>>("qd",
-                                                                      Eigen::Vector2d(-1.0, 2.0));
+  auto* zero =
+      b.AddSystem<primitives::ConstantSource<Eigen::Vector2d>>("zero", Eigen::Vector2d::Zero());
+  auto* qd =
+      b.AddSystem<primitives::ConstantSource<Eigen::Vector2d>>("qd", Eigen::Vector2d(-1.0, 2.0));
   auto* inner = b.AddSystem<AdaptiveInnerLoop>("inner", std::make_shared<TwoLinkRegressor>(),
                                                TwoLinkGeometry{0.2, 0.2});
   b.Connect(qd->get_output(), inner->get_q_desired_input());
@@ -180,22 +182,26 @@ TEST(AdaptiveInnerLoopTest, RefusesBadParameters) {
     return std::string("(no error)");
   };
   auto reg = std::make_shared<TwoLinkRegressor>();
-  EXPECT_THAT(message([&] { AdaptiveInnerLoop("inner", reg, {0.2, 0.2}, {.alpha = 0.0}); }),
+  EXPECT_THAT(message([&] {
+                AdaptiveInnerLoop("inner", reg, {0.2, 0.2}, {.alpha = 0.0});
+              }),
               AllOf(HasSubstr("AdaptiveInnerLoop 'inner'"), HasSubstr("alpha"), HasSubstr("> 0")));
   EXPECT_THAT(message([&] {
                 AdaptiveInnerLoop("inner", reg, {0.2, 0.2}, {.K = Eigen::Vector2d(5, -1)});
               }),
               AllOf(HasSubstr("K2"), HasSubstr("-1")));
-  EXPECT_THAT(message([&] {
-                AdaptiveInnerLoop("inner", reg, {0.2, 0.2},
-                                  {.Gamma = Eigen::Vector3d(0.5, -0.5, 0.5)});
-              }),
-              AllOf(HasSubstr("Gamma2"), HasSubstr("-0.5"), HasSubstr(">= 0")));
+  EXPECT_THAT(
+      message([&] {
+        AdaptiveInnerLoop("inner", reg, {0.2, 0.2}, {.Gamma = Eigen::Vector3d(0.5, -0.5, 0.5)});
+      }),
+      AllOf(HasSubstr("Gamma2"), HasSubstr("-0.5"), HasSubstr(">= 0")));
   EXPECT_THAT(message([&] {
                 AdaptiveInnerLoop("inner", reg, {0.2, 0.2}, {.Gamma = Eigen::Vector2d(0.5, 0.5)});
               }),
               HasSubstr("Gamma has 2 entries"));
-  EXPECT_THAT(message([&] { AdaptiveInnerLoop("inner", nullptr, {0.2, 0.2}); }),
+  EXPECT_THAT(message([&] {
+                AdaptiveInnerLoop("inner", nullptr, {0.2, 0.2});
+              }),
               HasSubstr("regressor is null"));
 }
 

@@ -58,7 +58,8 @@ TEST(ImpedanceFilterTest, UnderdampedStepResponseMatchesContinuousSolutionAtTick
     const double t = log.at(k, 0);
     const double decay = std::exp(-zeta * wn * t);
     const double w =
-        F / g * (1 - decay * (std::cos(wd * t) + zeta / std::sqrt(1 - zeta * zeta) * std::sin(wd * t)));
+        F / g *
+        (1 - decay * (std::cos(wd * t) + zeta / std::sqrt(1 - zeta * zeta) * std::sin(wd * t)));
     const double v = F / g * wn / std::sqrt(1 - zeta * zeta) * decay * std::sin(wd * t);
     EXPECT_NEAR(log.at(k, 1), w, 1e-12) << "t = " << t;
     EXPECT_NEAR(log.at(k, 2), v, 1e-11) << "t = " << t;
@@ -114,11 +115,12 @@ TEST(ImpedanceFilterTest, PlanarAxesAreIndependent) {
   const double t = 0.5;
   EXPECT_NEAR(y[0], -2.5 / 150 * (t - (1 - std::exp(-100 * t)) / 100), 1e-14);
   const double wn = 10.0, zeta = 0.1, wd = wn * std::sqrt(1 - zeta * zeta);
-  EXPECT_NEAR(y[1],
-              3.0 / 100 *
-                  (1 - std::exp(-zeta * wn * t) *
-                           (std::cos(wd * t) + zeta / std::sqrt(1 - zeta * zeta) * std::sin(wd * t))),
-              1e-12);
+  EXPECT_NEAR(
+      y[1],
+      3.0 / 100 *
+          (1 - std::exp(-zeta * wn * t) *
+                   (std::cos(wd * t) + zeta / std::sqrt(1 - zeta * zeta) * std::sin(wd * t))),
+      1e-12);
 }
 
 TEST(ImpedanceFilterTest, RefusesBadParameters) {

@@ -100,9 +100,9 @@ TEST(InverseKinematicsTest, OutOfReachTargetThrowsNamingBlockTimeAndTarget) {
   sim.context().FixInputPort(ik.get_position_input(), Eigen::Vector2d(0.45, 0.0));
   const systems::SimulationStatus status = sim.AdvanceTo(10 * kDt);
   EXPECT_EQ(status.outcome, systems::SimulationStatus::Outcome::kBlockError);
-  EXPECT_THAT(status.message, AllOf(HasSubstr("InverseKinematics 'ik'"), HasSubstr("t = 0.006"),
-                                    HasSubstr("0.45"), HasSubstr("out of reach"),
-                                    HasSubstr("0.4 m")));
+  EXPECT_THAT(status.message,
+              AllOf(HasSubstr("InverseKinematics 'ik'"), HasSubstr("t = 0.006"), HasSubstr("0.45"),
+                    HasSubstr("out of reach"), HasSubstr("0.4 m")));
   // The outputs still show the last solution (no NaN).
   sim.context().EvalOutputs();
   EXPECT_TRUE(sim.context().GetOutput(ik.get_q_output()).allFinite());

@@ -20,7 +20,8 @@ double Force(int k) { return std::sin(0.37 * k) + 0.2 * std::cos(1.3 * k); }
 double Filtered(int k) { return 0.01 * std::cos(0.11 * k); }
 
 /// Runs ticks 0..n−1 with f_k = Force(k), f'_k = Filtered(k), and returns x̂_{h,k}.
-std::vector<double> RunTicks(LearningEstimator& est, int n, std::unique_ptr<systems::Context> context) {
+std::vector<double> RunTicks(LearningEstimator& est, int n,
+                             std::unique_ptr<systems::Context> context) {
   systems::Simulator sim(est, std::move(context));
   std::vector<double> xh;
   for (int k = 0; k < n; ++k) {
@@ -57,8 +58,7 @@ TEST(LearningEstimatorTest, FirstPeriodIsSeededWithTheImpedanceCommand) {
   const std::vector<double> xh = RunTicks(est, 20, est.CreateDefaultContext());
   for (int k = 0; k < 10; ++k) EXPECT_EQ(xh[k], x_start - Filtered(k)) << "k = " << k;
   for (int k = 10; k < 20; ++k)
-    EXPECT_NEAR(xh[k], x_start - Filtered(k - 10) - gamma * Force(k - 10) - gamma * Force(k),
-                1e-16)
+    EXPECT_NEAR(xh[k], x_start - Filtered(k - 10) - gamma * Force(k - 10) - gamma * Force(k), 1e-16)
         << "k = " << k;
 }
 
@@ -102,9 +102,9 @@ TEST(LearningEstimatorTest, RefusesAPeriodThatIsNotAWholeNumberOfTicks) {
     LearningEstimator("learn", 0.01, 4.0005, {0.2, 0, 0, 0}, LearningSeed::kImpedance, 1e-3);
     FAIL() << "accepted T = 4.0005 s at dt = 1 ms";
   } catch (const systems::ParameterError& e) {
-    EXPECT_THAT(e.what(), AllOf(HasSubstr("LearningEstimator 'learn'"), HasSubstr("T"),
-                                HasSubstr("4.0005"), HasSubstr("whole multiple"),
-                                HasSubstr("0.001")));
+    EXPECT_THAT(e.what(),
+                AllOf(HasSubstr("LearningEstimator 'learn'"), HasSubstr("T"), HasSubstr("4.0005"),
+                      HasSubstr("whole multiple"), HasSubstr("0.001")));
   }
   EXPECT_THROW(LearningEstimator("learn", 0.01, 0.0004, {}, LearningSeed::kImpedance, 1e-3),
                systems::ParameterError);

@@ -122,8 +122,8 @@ TEST(RbfEstimatorTest, RefusesBadNetworks) {
   };
   RbfNetwork n = RbfNetwork::Recipe();
   n.widths = {0.0};
-  EXPECT_THAT(message(n), AllOf(HasSubstr("RbfEstimator 'nn'"), HasSubstr("widths[0]"),
-                                HasSubstr("> 0")));
+  EXPECT_THAT(message(n),
+              AllOf(HasSubstr("RbfEstimator 'nn'"), HasSubstr("widths[0]"), HasSubstr("> 0")));
   n = RbfNetwork::Recipe();
   n.scaling.f_scale = -5;
   EXPECT_THAT(message(n), AllOf(HasSubstr("f_scale"), HasSubstr("-5")));

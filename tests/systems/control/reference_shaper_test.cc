@@ -87,9 +87,9 @@ TEST(ReferenceShaperTest, RefusesBadParameters) {
     ReferenceShaper("shaper", 0.0, Eigen::Vector2d::Zero());
     FAIL();
   } catch (const systems::ParameterError& e) {
-    EXPECT_THAT(e.what(), ::testing::AllOf(::testing::HasSubstr("ReferenceShaper 'shaper'"),
-                                           ::testing::HasSubstr("omega"),
-                                           ::testing::HasSubstr("> 0")));
+    EXPECT_THAT(e.what(),
+                ::testing::AllOf(::testing::HasSubstr("ReferenceShaper 'shaper'"),
+                                 ::testing::HasSubstr("omega"), ::testing::HasSubstr("> 0")));
   }
   EXPECT_THROW(ReferenceShaper("s", 25.0, Eigen::Vector2d(NAN, 0)), systems::ParameterError);
   EXPECT_THROW(ReferenceShaper("s", 25.0, Eigen::Vector2d::Zero(), 0.0), systems::ParameterError);

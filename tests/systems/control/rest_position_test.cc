@@ -24,7 +24,8 @@ Outputs Evaluate(const RestPosition& rp, double fp, const IntentionEstimate& e, 
           c->GetOutput(rp.get_planar_command_output())};
 }
 
-// (15)-(16) for chosen numbers: x0 = f' + x̂_h − ĉ_h ẋ + k̂1 sgn(x f) x + k̂2 sgn(ẋ f) ẋ, x_d = x0 − f'.
+// (15)-(16) for chosen numbers: x0 = f' + x̂_h − ĉ_h ẋ + k̂1 sgn(x f) x + k̂2 sgn(ẋ f) ẋ, x_d = x0 −
+// f'.
 TEST(RestPositionTest, ComputesEquations15And16) {
   RestPosition rp("rest");
   const IntentionEstimate e{0.24, 0.02, -0.04, 0.01};
@@ -62,9 +63,9 @@ TEST(RestPositionTest, RefusesBadParameters) {
     RestPosition("rest", 2);
     FAIL();
   } catch (const systems::ParameterError& e) {
-    EXPECT_THAT(e.what(), ::testing::AllOf(::testing::HasSubstr("RestPosition 'rest'"),
-                                           ::testing::HasSubstr("axis"),
-                                           ::testing::HasSubstr("2")));
+    EXPECT_THAT(e.what(),
+                ::testing::AllOf(::testing::HasSubstr("RestPosition 'rest'"),
+                                 ::testing::HasSubstr("axis"), ::testing::HasSubstr("2")));
   }
   EXPECT_THROW(RestPosition("rest", 0, INFINITY), systems::ParameterError);
 }

@@ -37,8 +37,8 @@ struct Arm {
 TEST(TwoLinkRegressorTest, ReproducesTheArmDynamics) {
   const TwoLinkRegressor regressor;
   ASSERT_EQ(regressor.num_parameters(), 3);
-  for (const Arm& arm : {Arm{2.0, 2.0, 0.2, 0.1, 0.1, 0.027, 0.027},
-                         Arm{1.3, 0.7, 0.35, 0.12, 0.2, 0.04, 0.011}}) {
+  for (const Arm& arm :
+       {Arm{2.0, 2.0, 0.2, 0.1, 0.1, 0.027, 0.027}, Arm{1.3, 0.7, 0.35, 0.12, 0.2, 0.04, 0.011}}) {
     const Eigen::Vector3d ups = arm.Upsilon();
     for (int trial = 0; trial < 20; ++trial) {
       const Eigen::Vector2d a(std::sin(1.1 * trial), std::cos(0.7 * trial) * 3.0);

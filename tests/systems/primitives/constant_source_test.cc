@@ -18,8 +18,8 @@ using ::testing::HasSubstr;
 TEST(ConstantSourceTest, OutputsItsValueAtEveryTime) {
   systems::DiagramBuilder builder("d");
   auto* scalar = builder.AddSystem<ConstantSource<double>>("scalar", -2.5);
-  auto* vector = builder.AddSystem<ConstantSource<Eigen::Vector2d>>("vector",
-                                                                    Eigen::Vector2d(1.0, 3.0));
+  auto* vector =
+      builder.AddSystem<ConstantSource<Eigen::Vector2d>>("vector", Eigen::Vector2d(1.0, 3.0));
   auto diagram = builder.Build();
   systems::Simulator sim(*diagram);
   systems::Logger log(0.1);

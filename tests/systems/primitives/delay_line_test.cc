@@ -83,8 +83,8 @@ TEST(DelayLineTest, DelaysVectorsWithAConstantMemory) {
   systems::DiagramBuilder builder("d");
   auto* source = builder.AddSystem<TimeFunctionSource<Eigen::Vector2d>>(
       "source", [](double t) { return Eigen::Vector2d(t, 1.0 - t); });
-  auto* delay = builder.AddSystem<DelayLine<Eigen::Vector2d>>("delay", 0.25, 2,
-                                                              Eigen::Vector2d(7, 8));
+  auto* delay =
+      builder.AddSystem<DelayLine<Eigen::Vector2d>>("delay", 0.25, 2, Eigen::Vector2d(7, 8));
   builder.Connect(source->get_output(), delay->get_input());
   auto diagram = builder.Build();
   EXPECT_EQ(delay->discrete_state_size(), 2 * 3 + 1);
@@ -114,16 +114,16 @@ TEST(DelayLineTest, RefusesBadParameters) {
   EXPECT_THAT(e, HasSubstr(">= 1"));
   e = test::ParameterErrorOf([] { DelayLine<double>("transport", 0.001, -4); });
   EXPECT_THAT(e, HasSubstr("length N = -4"));
-  e = test::ParameterErrorOf(
-      [] { DelayLine<double>("transport", 0.001, std::vector<double>{}); });
+  e = test::ParameterErrorOf([] { DelayLine<double>("transport", 0.001, std::vector<double>{}); });
   EXPECT_THAT(e, HasSubstr("length N = 0"));
   e = test::ParameterErrorOf([] { DelayLine<double>("transport", -0.001, 3); });
   EXPECT_THAT(e, HasSubstr("period [s] = -0.001"));
   EXPECT_THAT(e, HasSubstr("> 0"));
   e = test::ParameterErrorOf([] { DelayLine<double>("transport", 0.001, 3, 0.0, -1.0); });
   EXPECT_THAT(e, HasSubstr("offset [s] = -1"));
-  e = test::ParameterErrorOf(
-      [] { DelayLine<double>("transport", 0.001, std::vector<double>{0.0, NAN}); });
+  e = test::ParameterErrorOf([] {
+    DelayLine<double>("transport", 0.001, std::vector<double>{0.0, NAN});
+  });
   EXPECT_THAT(e, HasSubstr("memory[1] = nan"));
 }
 

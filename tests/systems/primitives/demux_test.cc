@@ -32,9 +32,8 @@ TEST(DemuxTest, SplitsIntoConsecutivePieces) {
   log.AddPort(split->get_output<2>(), "third");
   sim.AddLogger(&log);
   ASSERT_TRUE(sim.AdvanceTo(1.0).ok());
-  EXPECT_THAT(log.column_names(),
-              ::testing::ElementsAre("t", "first[0]", "first[1]", "second", "third[0]",
-                                     "third[1]", "third[2]"));
+  EXPECT_THAT(log.column_names(), ::testing::ElementsAre("t", "first[0]", "first[1]", "second",
+                                                         "third[0]", "third[1]", "third[2]"));
   for (int r = 0; r < log.num_rows(); ++r)
     for (int c = 1; c <= 6; ++c) EXPECT_EQ(log.at(r, c), static_cast<double>(c));
   EXPECT_EQ(sim.context().GetOutput(split->get_output<2>()), Eigen::Vector3d(4, 5, 6));

@@ -18,8 +18,8 @@ using ::testing::HasSubstr;
 
 TEST(GainTest, ScalesASignalElementwise) {
   systems::DiagramBuilder builder("d");
-  auto* sine = builder.AddSystem<SineSource<Eigen::Vector3d>>(
-      "sine", Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(1, 2, 3));
+  auto* sine = builder.AddSystem<SineSource<Eigen::Vector3d>>("sine", Eigen::Vector3d(1, 2, 3),
+                                                              Eigen::Vector3d(1, 2, 3));
   auto* gain = builder.AddSystem<Gain<Eigen::Vector3d>>("gain", -2.5);
   builder.Connect(sine->get_output(), gain->get_input());
   auto diagram = builder.Build();

@@ -19,7 +19,8 @@ using ::testing::HasSubstr;
 
 class IntegratorTest : public ::testing::TestWithParam<systems::IntegratorKind> {};
 
-// a' = 2, a(0) = 1  →  a = 1 + 2t;   b' = (cos 3t, 2 cos t), b(0) = (−1, 0)  →  b = (−1 + sin(3t)/3, 2 sin t).
+// a' = 2, a(0) = 1  →  a = 1 + 2t;   b' = (cos 3t, 2 cos t), b(0) = (−1, 0)  →  b = (−1 +
+// sin(3t)/3, 2 sin t).
 TEST_P(IntegratorTest, IntegratesToTheClosedForm) {
   systems::DiagramBuilder builder("d");
   auto* two = builder.AddSystem<ConstantSource<double>>("two", 2.0);

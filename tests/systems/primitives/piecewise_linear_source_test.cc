@@ -64,8 +64,9 @@ TEST(PiecewiseLinearSourceTest, VectorValuesAndASinglePoint) {
 }
 
 TEST(PiecewiseLinearSourceTest, RefusesUnsortedTimes) {
-  std::string e = test::ParameterErrorOf(
-      [] { PiecewiseLinearSource<double>("profile", {0.0, 2.0, 1.5}, {0, 1, 2}); });
+  std::string e = test::ParameterErrorOf([] {
+    PiecewiseLinearSource<double>("profile", {0.0, 2.0, 1.5}, {0, 1, 2});
+  });
   EXPECT_THAT(e, HasSubstr("PiecewiseLinearSource 'profile'"));
   EXPECT_THAT(e, HasSubstr("times[2] = 1.5"));
   EXPECT_THAT(e, HasSubstr("strictly increasing"));
@@ -75,15 +76,17 @@ TEST(PiecewiseLinearSourceTest, RefusesUnsortedTimes) {
 }
 
 TEST(PiecewiseLinearSourceTest, RefusesMismatchedOrEmptyOrNonFinite) {
-  std::string e = test::ParameterErrorOf(
-      [] { PiecewiseLinearSource<double>("profile", {0.0, 1.0, 2.0}, {0, 1}); });
+  std::string e = test::ParameterErrorOf([] {
+    PiecewiseLinearSource<double>("profile", {0.0, 1.0, 2.0}, {0, 1});
+  });
   EXPECT_THAT(e, HasSubstr("PiecewiseLinearSource 'profile'"));
   EXPECT_THAT(e, HasSubstr("3 times and 2 values"));
   e = test::ParameterErrorOf([] { PiecewiseLinearSource<double>("profile", {}, {}); });
   EXPECT_THAT(e, HasSubstr("0 times and 0 values"));
   EXPECT_THAT(e, HasSubstr("at least 1"));
-  e = test::ParameterErrorOf(
-      [] { PiecewiseLinearSource<double>("profile", {0.0, NAN}, {0.0, 1.0}); });
+  e = test::ParameterErrorOf([] {
+    PiecewiseLinearSource<double>("profile", {0.0, NAN}, {0.0, 1.0});
+  });
   EXPECT_THAT(e, HasSubstr("times [s][1] = nan"));
   e = test::ParameterErrorOf([] {
     PiecewiseLinearSource<Eigen::Vector2d>("profile", {0.0, 1.0},

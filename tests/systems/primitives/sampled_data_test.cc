@@ -60,8 +60,8 @@ TEST_P(SampledDataTest, ZeroOrderHoldAndGainAroundAnIntegrator) {
   EXPECT_EQ(sim.stats().events, 51);
 }
 
-// With one sample of computation delay, u_k = −K x_{k−1}:  x_{k+1} = x_k − K dt x_{k−1}, x_{−1} := 0
-// (the DelayLine's initial memory).
+// With one sample of computation delay, u_k = −K x_{k−1}:  x_{k+1} = x_k − K dt x_{k−1}, x_{−1} :=
+// 0 (the DelayLine's initial memory).
 TEST_P(SampledDataTest, OneSampleDelayInTheLoop) {
   systems::DiagramBuilder builder("loop");
   auto* plant = builder.AddSystem<Integrator<double>>("plant", kX0);

@@ -58,8 +58,8 @@ TEST(SecondOrderFilterShapeTest, UnderdampedStepResponse) {
   RunStep(w, z, systems::IntegratorKind::kDopri5, &log);
   for (int r = 0; r < log.num_rows(); ++r) {
     const double t = log.at(r, 0);
-    const double y =
-        1.0 - std::exp(-z * w * t) * (std::cos(wd * t) + z / std::sqrt(1 - z * z) * std::sin(wd * t));
+    const double y = 1.0 - std::exp(-z * w * t) *
+                               (std::cos(wd * t) + z / std::sqrt(1 - z * z) * std::sin(wd * t));
     EXPECT_NEAR(log.at(r, 1), y, 1e-8) << "t = " << t;
   }
 }
@@ -89,8 +89,7 @@ TEST(SecondOrderFilterShapeTest, RefusesNonPositiveOmegaOrZeta) {
   e = test::ParameterErrorOf([] { SecondOrderFilter<double>("shaper", 10.0, -0.5); });
   EXPECT_THAT(e, HasSubstr("zeta = -0.5"));
   EXPECT_THAT(e, HasSubstr("> 0"));
-  e = test::ParameterErrorOf(
-      [] { SecondOrderFilter<double>("shaper", 10.0, 1.0, 0.0, INFINITY); });
+  e = test::ParameterErrorOf([] { SecondOrderFilter<double>("shaper", 10.0, 1.0, 0.0, INFINITY); });
   EXPECT_THAT(e, HasSubstr("initial_ydot = inf"));
 }
 

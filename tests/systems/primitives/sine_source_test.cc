@@ -16,8 +16,7 @@ namespace {
 using ::testing::HasSubstr;
 
 TEST(SineSourceTest, MatchesTheClosedFormPerComponent) {
-  const Eigen::Vector2d amplitude(2.0, 0.5), omega(3.0, 10.0), phase(0.25, -1.0),
-      offset(1.0, -4.0);
+  const Eigen::Vector2d amplitude(2.0, 0.5), omega(3.0, 10.0), phase(0.25, -1.0), offset(1.0, -4.0);
   systems::DiagramBuilder builder("d");
   auto* sine =
       builder.AddSystem<SineSource<Eigen::Vector2d>>("sine", amplitude, omega, phase, offset);
@@ -33,7 +32,8 @@ TEST(SineSourceTest, MatchesTheClosedFormPerComponent) {
   for (int r = 0; r < log.num_rows(); ++r) {
     const double t = log.at(r, 0);
     for (int i = 0; i < 2; ++i)
-      EXPECT_DOUBLE_EQ(log.at(r, 1 + i), offset[i] + amplitude[i] * std::sin(omega[i] * t + phase[i]));
+      EXPECT_DOUBLE_EQ(log.at(r, 1 + i),
+                       offset[i] + amplitude[i] * std::sin(omega[i] * t + phase[i]));
     EXPECT_DOUBLE_EQ(log.at(r, 3), 1.5 * std::sin(2.0 * t));
   }
 }

@@ -90,8 +90,9 @@ TEST(StepSourceTest, RefusesNonFiniteParameters) {
   EXPECT_THAT(e, HasSubstr("finite"));
   e = test::ParameterErrorOf([] { StepSource<double>("s", 1.0, INFINITY, 1.0); });
   EXPECT_THAT(e, HasSubstr("initial = inf"));
-  e = test::ParameterErrorOf(
-      [] { StepSource<Eigen::Vector2d>("s", 1.0, Eigen::Vector2d(0, 0), Eigen::Vector2d(1, NAN)); });
+  e = test::ParameterErrorOf([] {
+    StepSource<Eigen::Vector2d>("s", 1.0, Eigen::Vector2d(0, 0), Eigen::Vector2d(1, NAN));
+  });
   EXPECT_THAT(e, HasSubstr("final[1] = nan"));
 }
 

@@ -1,0 +1,23 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace forcesync::cli {
+
+/// The flags of `forcesync paper` (docs/cli.md). Empty strings: not given.
+struct PaperOptions {
+  std::string out;
+  std::string plant, integrator;
+  std::string config_file;
+  std::vector<std::string> sets;
+  bool quiet = false;
+  std::vector<std::string> command_line;  ///< argv, recorded in the report and summary.json
+};
+
+/// Runs `forcesync paper`: the six runs of the study, their files, the figures and report.md.
+/// Returns 0 if every run completed (whether or not the acceptance bounds hold), 1 if a run
+/// stopped early or the results could not be written, 2 for a usage error.
+int RunPaper(const PaperOptions& options);
+
+}  // namespace forcesync::cli

@@ -1,0 +1,72 @@
+#pragma once
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "diagrams/paper_case.h"
+
+namespace forcesync::cli {
+
+/// One run of the study and where its files go (DIR/<scenario>-<controller>/).
+struct StudyRun {
+  diagrams::PaperLoopConfig config;
+  std::string name;  ///< "point-to-point-impedance", …
+  diagrams::PaperCaseResult result;
+  bool ran = false;          ///< RunPaperCase returned (false if it threw)
+  std::string error;         ///< what it threw
+  double total_wall_time = 0.0;  ///< [s] build + simulate + metrics
+
+  /// Ran and reached the end.
+  bool ok() const { return ran && result.status.ok(); }
+  /// Has at least two logged rows (can be plotted).
+  bool plottable() const {
+    return ran && result.trajectory && result.trajectory->num_rows() >= 2;
+  }
+};
+
+/// The six runs of Section 5.1 in their fixed order: point-to-point impedance, adaptive; periodic
+/// impedance, learning; arbitrary impedance, nn.
+struct Study {
+  std::vector<StudyRun> runs;
+  /// The run of (scenario, controller), or nullptr.
+  const StudyRun* Find(diagrams::Scenario scenario, diagrams::Controller controller) const;
+};
+
+/// One acceptance bound of the study (EQUATIONS §8, docs/controller_recipe.md §8), evaluated on the
+/// runs: a failed or missing run fails its bounds.
+struct BoundCheck {
+  std::string name;
+  std::string bound;
+  std::string measured;
+  bool pass = false;
+};
+std::vector<BoundCheck> EvaluateBounds(const Study& study);
+
+/// A figure of the report: its file under DIR/figures/, a caption, and whether it was drawn (it is
+/// not when none of its runs logged data).
+struct StudyFigure {
+  std::string file;
+  std::string caption;
+  bool written = false;
+};
+/// Draws the figures in the spirit of the paper's Figs. 4–12 into `dir` (created by the caller).
+/// Throws std::runtime_error if gnuplot fails or a file cannot be written.
+std::vector<StudyFigure> WriteStudyFigures(const Study& study, const std::filesystem::path& dir);
+
+/// Everything the report says besides the runs.
+struct ReportContext {
+  std::vector<std::string> command_line;
+  std::vector<std::string> changed_keys;  ///< "key=value" that differ from the defaults
+  double wall_time = 0.0;                 ///< [s] of the whole `paper` command so far
+};
+/// Writes DIR/report.md atomically.
+void WriteStudyReport(const Study& study, const std::vector<BoundCheck>& checks,
+                      const std::vector<StudyFigure>& figures, const ReportContext& context,
+                      const std::filesystem::path& dir);
+/// The study's DIR/summary.json: runs (status, metrics, statistics), bounds, verdicts.
+nlohmann::json StudySummaryJson(const Study& study, const std::vector<BoundCheck>& checks,
+                                const ReportContext& context);
+
+}  // namespace forcesync::cli

@@ -1,0 +1,23 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace forcesync::cli {
+
+/// The flags of `forcesync simulate` (docs/cli.md). Empty strings: not given.
+struct SimulateOptions {
+  std::string scenario, controller, plant, integrator, duration;
+  std::string config_file;
+  std::vector<std::string> sets;
+  std::string out;
+  bool quiet = false;
+  bool no_plots = false;
+  bool list_keys = false;
+  std::vector<std::string> command_line;  ///< argv, recorded in summary.json
+};
+
+/// Runs `forcesync simulate`; returns the exit status (0, 1 or 2) after printing any error.
+int RunSimulate(const SimulateOptions& options);
+
+}  // namespace forcesync::cli

@@ -1,0 +1,60 @@
+// Google Benchmarks of the paper's closed loop against the hand-fused reference loop
+// (bench/reference), in one process so the ratios are measured under the same load:
+// - FusedReference/periodic_learning: RunFused, closed-form arm, RK4 h = 1e-4 s, 20 s.
+// - Framework/periodic_learning_closed_form_rk4: the same case through the block diagram
+//   (PaperLoop + Simulator), closed-form arm, rk4 with the same step.
+// - Framework/periodic_learning_simbody_<integrator>: the default path (Simbody arm).
+// The ratio Framework / FusedReference is the framework's cost over the lower bound.
+//
+//   ./build/bench/paper_loop_bench --benchmark_min_time=1
+
+#include <benchmark/benchmark.h>
+
+#include "bench/reference/fused_reference.h"
+#include "diagrams/paper_case.h"
+
+namespace forcesync {
+namespace {
+
+void FusedReference(benchmark::State& state) {
+  reference::FusedConfig config;
+  config.scenario = reference::Scenario::kPeriodic;
+  config.controller = reference::Controller::kLearning;
+  for (auto _ : state) {
+    reference::FusedResult r = reference::RunFused(config);
+    benchmark::DoNotOptimize(r.f.back());
+  }
+}
+BENCHMARK(FusedReference)->Name("FusedReference/periodic_learning")->Unit(benchmark::kMillisecond);
+
+void Framework(benchmark::State& state, plants::ArmBackend backend, const char* integrator) {
+  diagrams::PaperLoopConfig config;
+  config.scenario = diagrams::Scenario::kPeriodic;
+  config.controller = diagrams::Controller::kLearning;
+  config.arm.backend = backend;
+  config.integrator = systems::ParseIntegratorKind(integrator);
+  config.settings.fixed_step = 1e-4;
+  long rhs = 0, steps = 0;
+  for (auto _ : state) {
+    diagrams::PaperCaseResult r = diagrams::RunPaperCase(config);
+    benchmark::DoNotOptimize(r.force.rms);
+    rhs = r.stats.rhs_evaluations;
+    steps = r.stats.steps;
+  }
+  state.counters["rhs"] = static_cast<double>(rhs);
+  state.counters["steps"] = static_cast<double>(steps);
+}
+BENCHMARK_CAPTURE(Framework, periodic_learning_closed_form_rk4, plants::ArmBackend::kClosedForm,
+                  "rk4")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(Framework, periodic_learning_simbody_cvode_adams, plants::ArmBackend::kSimbody,
+                  "cvode-adams")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(Framework, periodic_learning_simbody_cvode_bdf, plants::ArmBackend::kSimbody,
+                  "cvode-bdf")
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace forcesync
+
+BENCHMARK_MAIN();
