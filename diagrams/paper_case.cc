@@ -54,8 +54,8 @@ PaperCaseResult RunPaperCase(const PaperLoopConfig& config, const ProgressCallba
   if (log.num_rows() > 0) {
     analysis::MetricsOptions options;
     options.threshold = 0.1;
-    options.period = config.scenario == Scenario::kPeriodic ? config.EffectiveLearningPeriod()
-                                                             : t_final;
+    options.period =
+        config.scenario == Scenario::kPeriodic ? config.EffectiveLearningPeriod() : t_final;
     if (log.num_rows() >= 2) {
       result.force = analysis::ComputeForceMetrics(log.Column("t"), log.Column("f"), options);
     } else {

@@ -32,8 +32,8 @@ PaperLoop BuildPaperLoop(const PaperLoopConfig& config) {
     auto* source = b.AddSystem<primitives::ConstantSource<double>>("intention", config.target);
     loop.intention = &source->get_output().base();
   } else {
-    auto* source = b.AddSystem<primitives::SineSource<double>>(
-        "intention", config.amplitude, config.omega, 0.0, config.mean);
+    auto* source = b.AddSystem<primitives::SineSource<double>>("intention", config.amplitude,
+                                                               config.omega, 0.0, config.mean);
     loop.intention = &source->get_output().base();
   }
   const auto intention = systems::OutputPort<double>(loop.intention);
@@ -83,16 +83,25 @@ PaperLoop BuildPaperLoop(const PaperLoopConfig& config) {
     const systems::InputPort<double>* f_in = nullptr;
     const systems::InputPort<double>* x_in = nullptr;
     const systems::InputPort<double>* xdot_in = nullptr;
-    if (config.controller == Controller::kAdaptive) {
+    if (config.estimator_factory) {
+      const EstimatorPorts ports = config.estimator_factory(b, initial, dt);
+      if (ports.estimate == nullptr)
+        throw std::invalid_argument("estimator_factory returned no estimate output port");
+      if (ports.filtered_force) b.Connect(filter->get_output(), *ports.filtered_force);
+      estimate = ports.estimate;
+      f_in = ports.force;
+      x_in = ports.x;
+      xdot_in = ports.xdot;
+    } else if (config.controller == Controller::kAdaptive) {
       auto* e = b.AddSystem<control::AdaptiveEstimator>("estimator", config.gamma, initial, dt);
       estimate = &e->get_estimate_output();
       f_in = &e->get_force_input();
       x_in = &e->get_x_input();
       xdot_in = &e->get_xdot_input();
     } else if (config.controller == Controller::kLearning) {
-      auto* e = b.AddSystem<control::LearningEstimator>(
-          "estimator", config.gamma, config.EffectiveLearningPeriod(), initial,
-          config.learning_seed, dt);
+      auto* e = b.AddSystem<control::LearningEstimator>("estimator", config.gamma,
+                                                        config.EffectiveLearningPeriod(), initial,
+                                                        config.learning_seed, dt);
       b.Connect(filter->get_output(), e->get_filtered_force_input());
       estimate = &e->get_estimate_output();
       f_in = &e->get_force_input();
@@ -108,9 +117,9 @@ PaperLoop BuildPaperLoop(const PaperLoopConfig& config) {
       x_in = &e->get_x_input();
       xdot_in = &e->get_xdot_input();
     }
-    b.Connect(loop.sensor->get_force_output(), *f_in);
-    b.Connect(loop.sensor->get_x_output(), *x_in);
-    b.Connect(loop.sensor->get_xdot_output(), *xdot_in);
+    if (f_in) b.Connect(loop.sensor->get_force_output(), *f_in);
+    if (x_in) b.Connect(loop.sensor->get_x_output(), *x_in);
+    if (xdot_in) b.Connect(loop.sensor->get_xdot_output(), *xdot_in);
     auto* rest = b.AddSystem<control::RestPosition>("rest_position", 0, start.y());
     b.Connect(filter->get_output(), rest->get_filtered_force_input());
     b.Connect(*estimate, rest->get_estimate_input());

@@ -27,7 +27,8 @@ namespace forcesync::diagrams {
 ///  intention x_h(t) ─▶ HumanLimb ─f─▶ MeasurementSampler ─f─┬─▶ ImpedanceFilter ─f'─┐
 ///                        ▲  ▲ −f (tip force)                 └─▶ estimator ─▶ RestPosition ─X_d─▶
 ///                        │  └──────────────┐                                   ReferenceShaper
-///                 X, Ẋ   │                 ▼                                        │ X_r, Ẋ_r, Ẍ_r
+///                 X, Ẋ   │                 ▼                                        │ X_r, Ẋ_r,
+///                 Ẍ_r
 ///                   TwoLinkArmPlant ◀── u ── AdaptiveInnerLoop ◀── q_d … ── InverseKinematics
 ///
 /// The arm and the limb are continuous; every controller block is discrete at

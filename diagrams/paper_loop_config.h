@@ -7,17 +7,40 @@
 #include <vector>
 
 #include "plants/two_link_arm_plant.h"
+#include "systems/control/intention_estimate.h"
 #include "systems/control/learning_estimator.h"
 #include "systems/control/rbf_estimator.h"
+#include "systems/framework/input_port.h"
+#include "systems/framework/output_port.h"
 #include "systems/simulation/integrator.h"
 
+namespace forcesync::systems {
+class DiagramBuilder;
+}  // namespace forcesync::systems
+
 namespace forcesync::diagrams {
+
+/// The ports of an intention estimator, for plugging a user-written estimator into the paper's
+/// loop (PaperLoopConfig::estimator_factory). The loop connects the sampled f, x, ẋ (and f' when
+/// `filtered_force` is set) and feeds `estimate` to RestPosition (15)-(16). Inputs left null are
+/// not connected (the block must then not declare them).
+struct EstimatorPorts {
+  const systems::InputPort<double>* force = nullptr;           ///< f [N]
+  const systems::InputPort<double>* x = nullptr;               ///< x [m]
+  const systems::InputPort<double>* xdot = nullptr;            ///< ẋ [m/s]
+  const systems::InputPort<double>* filtered_force = nullptr;  ///< f' [m] (optional)
+  const systems::OutputPort<control::IntentionEstimate>* estimate = nullptr;
+};
+/// Adds an estimator named "estimator" to `builder` and returns its ports. `initial` holds
+/// x̂_h(0) = the start position and ĉ_h = k̂1 = k̂2 = 0; `period` is the controller period [s].
+using EstimatorFactory = std::function<EstimatorPorts(
+    systems::DiagramBuilder& builder, const control::IntentionEstimate& initial, double period)>;
 
 /// The three cases of the paper's simulation study (Section 5.1).
 enum class Scenario {
   kPointToPoint,  ///< x_h = target (0.25 m), 15 s
-  kPeriodic,      ///< x_h = mean + amplitude·sin(ω t) (0.2 + 0.1 sin(πt/2)), T = 2π/ω = 4 s, 20 s
-  kArbitrary,     ///< the same curve over one period, 4 s (non-periodic for the controller)
+  kPeriodic,   ///< x_h = mean + amplitude·sin(ω t) (0.2 + 0.1 sin(πt/2)), T = 2π/ω = 4 s, 20 s
+  kArbitrary,  ///< the same curve over one period, 4 s (non-periodic for the controller)
 };
 /// The controllers compared in Section 5.1.
 enum class Controller {
@@ -54,9 +77,9 @@ struct PaperLoopConfig {
   double k2 = 0.1;    ///< [N s/m] ≥ 0
 
   // Intention x_h(t).
-  double target = 0.25;                  ///< point-to-point x_h [m]
-  double mean = 0.2;                     ///< periodic/arbitrary centre [m]
-  double amplitude = 0.1;                ///< periodic/arbitrary amplitude [m]
+  double target = 0.25;                         ///< point-to-point x_h [m]
+  double mean = 0.2;                            ///< periodic/arbitrary centre [m]
+  double amplitude = 0.1;                       ///< periodic/arbitrary amplitude [m]
   double omega = 3.14159265358979323846 / 2.0;  ///< periodic/arbitrary ω [rad/s] > 0
 
   // Impedance model (10)/(12), per direction.
@@ -65,23 +88,28 @@ struct PaperLoopConfig {
   double g_d = 0.0;    ///< [N/m] ≥ 0 (the baseline needs 0)
 
   // Intention estimators.
-  double gamma = 0.01;  ///< γ of (18), (20), (21), > 0
+  double gamma = 0.01;           ///< γ of (18), (20), (21), > 0
   double learning_period = 0.0;  ///< T of (20) [s]; 0 = 2π/ω (4 s); a whole number of dt
   control::LearningSeed learning_seed = control::LearningSeed::kImpedance;
   control::RbfNetwork network = control::RbfNetwork::Recipe();  ///< law (21)
   double nn_width = 2.0;  ///< η of every Gaussian (normalised units) > 0; overrides network.widths
+  /// If set, replaces the built-in estimator of the adaptive/learning/nn controllers (the
+  /// controller then only names the run). Not settable by key; for C++ users (see
+  /// examples/custom_estimator.cc).
+  EstimatorFactory estimator_factory;
 
   double shaper_omega = 25.0;  ///< reference shaper natural frequency [rad/s] > 0
 
   // Inner loop (6)-(8).
-  double alpha = 1.0;                          ///< [1/s] > 0
-  Eigen::Vector2d K = Eigen::Vector2d(5, 7.5);  ///< [N m s/rad] > 0
+  double alpha = 1.0;                                      ///< [1/s] > 0
+  Eigen::Vector2d K = Eigen::Vector2d(5, 7.5);             ///< [N m s/rad] > 0
   Eigen::Vector3d Gamma = Eigen::Vector3d::Constant(0.5);  ///< ≥ 0
 
   // Integration.
   systems::IntegratorKind integrator = systems::IntegratorKind::kCvodeAdams;
   systems::IntegratorSettings settings = DefaultIntegratorSettings();
 
+  /// rtol 1e-6, atol 1e-8, first step after each event 1e-4 s, rk4 step 1e-4 s.
   static systems::IntegratorSettings DefaultIntegratorSettings();
 
   /// The duration in effect (the scenario's default when `duration` is 0).
