@@ -1,4 +1,5 @@
 #include "systems/simulation/dopri5_integrator.h"
+#include "systems/simulation/odeint_system.h"
 
 #include <algorithm>
 #include <boost/numeric/odeint/stepper/controlled_runge_kutta.hpp>
@@ -68,22 +69,8 @@ using Controlled = odeint::controlled_runge_kutta<
     Stepper, ToleranceErrorChecker, odeint::default_step_adjuster<double, double>,
     odeint::initially_resizer, odeint::explicit_error_stepper_fsal_tag>;
 
-// The OdeRhs in odeint's system signature, counting evaluations.
-struct CountingSystem {
-  OdeRhs* rhs;
-  long* evaluations;
-  void operator()(const State& x, State& dxdt, double t) const {
-    ++*evaluations;
-    (*rhs)(t, x.data(), dxdt.data());
-  }
-};
-
-std::string Describe(double value) {
-  std::ostringstream out;
-  out.precision(17);
-  out << value;
-  return out.str();
-}
+using CountingSystem = internal::OdeintCountingSystem;
+using internal::DescribeDouble;
 
 }  // namespace
 
@@ -220,8 +207,8 @@ double Dopri5Integrator::Step(double t_stop) {
   Impl& m = *impl_;
   m.RequireInitialized("Step");
   if (!(t_stop >= m.t)) {
-    throw std::invalid_argument("dopri5: Step: t_stop = " + Describe(t_stop) +
-                                " is before the current time t = " + Describe(m.t));
+    throw std::invalid_argument("dopri5: Step: t_stop = " + DescribeDouble(t_stop) +
+                                " is before the current time t = " + DescribeDouble(m.t));
   }
   if (t_stop == m.t) return m.t;
   if (t_stop != m.current_t_stop) {
@@ -230,8 +217,8 @@ double Dopri5Integrator::Step(double t_stop) {
   }
   if (m.steps_towards_stop >= m.settings.max_steps) {
     throw IntegratorError("dopri5: max_steps = " + std::to_string(m.settings.max_steps) +
-                          " steps taken at t = " + Describe(m.t) +
-                          " without reaching t_stop = " + Describe(t_stop));
+                          " steps taken at t = " + DescribeDouble(m.t) +
+                          " without reaching t_stop = " + DescribeDouble(t_stop));
   }
 
   if (!m.started) m.Start();  // here, not in (Re)Initialize: those never call the rhs
@@ -262,8 +249,8 @@ double Dopri5Integrator::Step(double t_stop) {
     ++m.stats.error_test_failures;
     m.dt = dt_io;
     if (!(m.dt > 0.0) || m.t + m.dt == m.t || attempt >= kMaxAttemptsPerStep) {
-      std::string message = "dopri5: step size underflow at t = " + Describe(m.t) +
-                            " (proposed dt = " + Describe(m.dt) + " after " +
+      std::string message = "dopri5: step size underflow at t = " + DescribeDouble(m.t) +
+                            " (proposed dt = " + DescribeDouble(m.dt) + " after " +
                             std::to_string(attempt) + " rejected attempts";
       if (m.error_non_finite) message += "; the error estimate is NaN or Inf";
       message += ")";
@@ -286,9 +273,9 @@ void Dopri5Integrator::InterpolateState(double t, double* x) const {
   const double t_end = m.t_old + m.h_last;
   const double fuzz = 4.0 * kEpsilon * std::max(std::abs(m.t_old), std::abs(m.t));
   if (m.steps_since_init == 0 || t < m.t_old - fuzz || t > std::max(t_end, m.t) + fuzz) {
-    throw std::out_of_range("dopri5: InterpolateState: t = " + Describe(t) +
-                            " is outside the last step [" + Describe(m.t_old) + ", " +
-                            Describe(m.t) + "]");
+    throw std::out_of_range("dopri5: InterpolateState: t = " + DescribeDouble(t) +
+                            " is outside the last step [" + DescribeDouble(m.t_old) + ", " +
+                            DescribeDouble(m.t) + "]");
   }
   auto out = boost::make_iterator_range(x, x + m.n);
   m.controlled.stepper().calc_state(t, out, m.x_old, m.dxdt_old, m.t_old, m.x, m.dxdt, t_end);

@@ -1,4 +1,5 @@
 #include "systems/simulation/rk4_integrator.h"
+#include "systems/simulation/odeint_system.h"
 
 #include <algorithm>
 #include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
@@ -17,21 +18,8 @@ using State = std::vector<double>;
 // A step this close (relative to fixed_step) to t_stop is stretched to land on it.
 constexpr double kLandingSlack = 1e-6;
 
-struct CountingSystem {
-  OdeRhs* rhs;
-  long* evaluations;
-  void operator()(const State& x, State& dxdt, double t) const {
-    ++*evaluations;
-    (*rhs)(t, x.data(), dxdt.data());
-  }
-};
-
-std::string Describe(double value) {
-  std::ostringstream out;
-  out.precision(17);
-  out << value;
-  return out.str();
-}
+using CountingSystem = internal::OdeintCountingSystem;
+using internal::DescribeDouble;
 
 }  // namespace
 
@@ -111,8 +99,8 @@ double Rk4Integrator::Step(double t_stop) {
   Impl& m = *impl_;
   m.RequireInitialized("Step");
   if (!(t_stop >= m.t)) {
-    throw std::invalid_argument("rk4: Step: t_stop = " + Describe(t_stop) +
-                                " is before the current time t = " + Describe(m.t));
+    throw std::invalid_argument("rk4: Step: t_stop = " + DescribeDouble(t_stop) +
+                                " is before the current time t = " + DescribeDouble(m.t));
   }
   if (t_stop == m.t) return m.t;
   const double h_fixed = m.settings.fixed_step;
@@ -162,9 +150,9 @@ void Rk4Integrator::InterpolateState(double t, double* x) const {
     return;
   }
   if (m.steps_since_init == 0 || !(t > m.t_old && t < m.t)) {
-    throw std::out_of_range("rk4: InterpolateState: t = " + Describe(t) +
-                            " is outside the last step [" + Describe(m.t_old) + ", " +
-                            Describe(m.t) + "]");
+    throw std::out_of_range("rk4: InterpolateState: t = " + DescribeDouble(t) +
+                            " is outside the last step [" + DescribeDouble(m.t_old) + ", " +
+                            DescribeDouble(m.t) + "]");
   }
   // Cubic Hermite on [t_old, t] with the end values and end derivatives.
   const double h = m.t - m.t_old;
