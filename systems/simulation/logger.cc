@@ -1,5 +1,6 @@
 #include "systems/simulation/logger.h"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -91,14 +92,19 @@ std::vector<double> Logger::Column(const std::string& name) const {
 void Logger::WriteCsv(std::ostream& out) const {
   for (int c = 0; c < num_columns(); ++c) out << (c ? "," : "") << names_[c];
   out << '\n';
+  // Shortest representation that reads back to the same double (std::to_chars), one row at a time.
+  std::string line;
+  line.reserve(static_cast<size_t>(num_columns()) * 25);
   char buffer[32];
   for (int r = 0; r < num_rows(); ++r) {
+    line.clear();
     for (int c = 0; c < num_columns(); ++c) {
-      std::snprintf(buffer, sizeof buffer, "%.17g", at(r, c));
-      if (c) out << ',';
-      out << buffer;
+      if (c) line += ',';
+      const auto result = std::to_chars(buffer, buffer + sizeof buffer, at(r, c));
+      line.append(buffer, result.ptr);
     }
-    out << '\n';
+    line += '\n';
+    out.write(line.data(), static_cast<std::streamsize>(line.size()));
   }
 }
 

@@ -40,7 +40,8 @@ class Logger {
   std::vector<double> Column(const std::string& name) const;
   int ColumnIndex(const std::string& name) const;
 
-  /// Writes CSV. The path form writes to "<path>.tmp" and renames, so a failed write leaves no
+  /// Writes CSV: the header row, then one row per record, every value in the shortest form that
+  /// reads back to the same double ("nan"/"inf" for non-finite values). The path form writes to "<path>.tmp" and renames, so a failed write leaves no
   /// half file; it throws std::runtime_error naming the path.
   void WriteCsv(std::ostream& out) const;
   void WriteCsv(const std::string& path) const;
