@@ -11,8 +11,9 @@ function(forcesync_library name)
 endfunction()
 
 # forcesync_test(<name> DEPS <targets...>)
-# One GoogleTest executable per tests/ folder, made of every *_test.cc in it, registered with ctest.
-# Tests whose name contains "Slow" get the ctest label "slow" so they can be run as their own group.
+# One GoogleTest executable per tests/ folder, made of every *_test.cc in it, registered with ctest
+# under the label "unit" plus LABELS (gtest_discover_tests takes one label value, so the extra labels
+# are attached to the directory's tests).
 function(forcesync_test name)
   cmake_parse_arguments(ARG "" "" "DEPS;LABELS" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
@@ -22,10 +23,12 @@ function(forcesync_test name)
   add_executable(${name} ${sources})
   target_compile_options(${name} PRIVATE ${FORCESYNC_WARNINGS})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
-  set(labels unit ${ARG_LABELS})
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
-    PROPERTIES LABELS "${labels}" ENVIRONMENT "FORCESYNC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    PROPERTIES LABELS unit ENVIRONMENT "FORCESYNC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  if(ARG_LABELS)
+    set_property(DIRECTORY APPEND PROPERTY LABELS ${ARG_LABELS})
+  endif()
 endfunction()
 
 # Simbody's headers warn under -Wall -Wextra: make them system headers.

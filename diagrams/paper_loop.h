@@ -51,7 +51,8 @@ struct PaperLoop {
   const systems::OutputPortBase* command = nullptr;         ///< x_d [m]
   const systems::OutputPortBase* estimate = nullptr;        ///< IntentionEstimate, or nullptr
 
-  /// Adds the trajectory columns to `logger`: t, x, y, xh, f, x0, xd, q1, q2, e1, e2, then
+  /// Adds the trajectory columns to `logger`: t, x, y, xh, f, x0, xd, q1, q2, q1dot, q2dot, e1, e2,
+  /// then
   /// xh_hat, ch_hat, k1_hat, k2_hat (estimator controllers only), upsilon1..3, f_filtered,
   /// qd1, qd2.
   void AddTrajectoryColumns(systems::Logger* logger) const;

@@ -298,10 +298,12 @@ void PaperLoopConfig::Validate() const {
   Require(finite(gamma) && gamma > 0, "estimator.gamma", gamma, "> 0");
   Require(finite(learning_period) && learning_period >= 0, "learning.period", learning_period,
           ">= 0 s");
-  const double periods = EffectiveLearningPeriod() / controller_period;
-  Require(std::abs(periods - std::round(periods)) < 1e-9 * periods && periods >= 1,
-          "learning.period", EffectiveLearningPeriod(),
-          "a whole number of controller periods (" + Format(controller_period) + " s)");
+  if (controller == Controller::kLearning && !estimator_factory) {
+    const double periods = EffectiveLearningPeriod() / controller_period;
+    Require(std::abs(periods - std::round(periods)) < 1e-9 * periods && periods >= 1,
+            "learning.period", EffectiveLearningPeriod(),
+            "a whole number of controller periods (" + Format(controller_period) + " s)");
+  }
   Require(finite(nn_width) && nn_width > 0, "nn.width", nn_width, "> 0");
   Require(finite(network.scaling.f_scale) && network.scaling.f_scale > 0, "nn.f_scale",
           network.scaling.f_scale, "> 0");

@@ -7,9 +7,10 @@
 namespace forcesync::cli {
 
 /// Exit statuses of the forcesync tool (docs/cli.md).
-inline constexpr int kExitOk = 0;         ///< success (paper: every run completed)
-inline constexpr int kExitRunFailed = 1;  ///< a run stopped early, or its results could not be written
-inline constexpr int kExitUsage = 2;      ///< bad flags, keys, values, config file or output directory
+inline constexpr int kExitOk = 0;  ///< success (paper: every run completed)
+inline constexpr int kExitRunFailed =
+    1;                                ///< a run stopped early, or its results could not be written
+inline constexpr int kExitUsage = 2;  ///< bad flags, keys, values, config file or output directory
 
 /// A problem found before anything is written: a bad flag, key or value, an unreadable or invalid
 /// config file, an output directory that cannot be created or written. Exit status 2.

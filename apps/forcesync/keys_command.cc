@@ -26,7 +26,8 @@ void PrintKeys(std::ostream& out, KeysFormat format) {
   }
   auto pad = [](const std::string& s, size_t w) { return s + std::string(w - s.size() + 2, ' '); };
   out << pad("KEY", key_width) << pad("DEFAULT", value_width) << "MEANING\n";
-  for (const auto& k : keys) out << pad(k.key, key_width) << pad(k.value, value_width) << k.help << '\n';
+  for (const auto& k : keys)
+    out << pad(k.key, key_width) << pad(k.value, value_width) << k.help << '\n';
 }
 
 }  // namespace forcesync::cli

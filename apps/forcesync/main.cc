@@ -68,14 +68,17 @@ int main(int argc, char** argv) {
   CLI::App* simulate = app.add_subcommand(
       "simulate",
       "Run one case of the study and write DIR/trajectory.csv, DIR/summary.json and PNG plots");
-  simulate->add_option("--scenario", sim.scenario,
-                       "point-to-point (default) | periodic | arbitrary (key scenario)")
+  simulate
+      ->add_option("--scenario", sim.scenario,
+                   "point-to-point (default) | periodic | arbitrary (key scenario)")
       ->type_name("NAME");
-  simulate->add_option("--controller", sim.controller,
-                       "impedance | adaptive (default) | learning | nn (key controller)")
+  simulate
+      ->add_option("--controller", sim.controller,
+                   "impedance | adaptive (default) | learning | nn (key controller)")
       ->type_name("NAME");
-  simulate->add_option("--duration", sim.duration,
-                       "Simulated time [s]; 0 = the scenario's (15, 20, 4 s) (key duration)")
+  simulate
+      ->add_option("--duration", sim.duration,
+                   "Simulated time [s]; 0 = the scenario's (15, 20, 4 s) (key duration)")
       ->type_name("S");
   AddCommonRunFlags(simulate, &sim.plant, &sim.integrator, &sim.config_file, &sim.sets, &sim.out,
                     &sim.quiet);
@@ -102,6 +105,18 @@ int main(int argc, char** argv) {
   CLI::App* keys = app.add_subcommand(
       "keys", "Print every config key (for --set and --config) with its default and meaning");
   keys->add_flag("--markdown", markdown, "As a Markdown table");
+
+  // CLI11 reports an unknown first word only as "A subcommand is required": name it instead.
+  const auto is_command = [&](const std::string& word) {
+    for (const CLI::App* sub : app.get_subcommands({}))
+      if (sub->check_name(word)) return true;
+    return false;
+  };
+  if (argc > 1 && argv[1][0] != '-' && !is_command(argv[1])) {
+    PrintError(std::string("unknown command '") + argv[1] +
+               "'; commands: simulate, paper, keys (see 'forcesync --help')");
+    return kExitUsage;
+  }
 
   try {
     app.parse(argc, argv);

@@ -26,9 +26,12 @@ double Seconds(std::chrono::steady_clock::time_point since) {
 /// usage error before anything runs.
 std::vector<StudyRun> PlanRuns(const ResolvedConfig& base) {
   const std::pair<Scenario, Controller> cases[] = {
-      {Scenario::kPointToPoint, Controller::kImpedance}, {Scenario::kPointToPoint, Controller::kAdaptive},
-      {Scenario::kPeriodic, Controller::kImpedance},     {Scenario::kPeriodic, Controller::kLearning},
-      {Scenario::kArbitrary, Controller::kImpedance},    {Scenario::kArbitrary, Controller::kNn}};
+      {Scenario::kPointToPoint, Controller::kImpedance},
+      {Scenario::kPointToPoint, Controller::kAdaptive},
+      {Scenario::kPeriodic, Controller::kImpedance},
+      {Scenario::kPeriodic, Controller::kLearning},
+      {Scenario::kArbitrary, Controller::kImpedance},
+      {Scenario::kArbitrary, Controller::kNn}};
   std::vector<StudyRun> runs;
   for (const auto& [scenario, controller] : cases) {
     StudyRun run;
@@ -87,7 +90,8 @@ int RunPaper(const PaperOptions& o) {
   bool all_ok = true;
   for (int i = 0; i < n; ++i) {
     StudyRun& run = study.runs[i];
-    const std::string prefix = Printf("paper: [%d/%d] %s: ", i + 1, n, RunLabel(run.config).c_str());
+    const std::string prefix =
+        Printf("paper: [%d/%d] %s: ", i + 1, n, RunLabel(run.config).c_str());
     const auto run_start = std::chrono::steady_clock::now();
     try {
       run.result = diagrams::RunPaperCase(run.config, progress.Callback(prefix));
@@ -105,8 +109,9 @@ int RunPaper(const PaperOptions& o) {
     const auto& r = run.result;
     if (!r.status.ok()) {
       all_ok = false;
-      PrintError(prefix + Printf("stopped early at t = %g s (%s): ", r.status.time,
-                                 std::string(OutcomeName(r.status.outcome)).c_str()) +
+      PrintError(prefix +
+                 Printf("stopped early at t = %g s (%s): ", r.status.time,
+                        std::string(OutcomeName(r.status.outcome)).c_str()) +
                  r.status.message);
     } else {
       progress.Info(prefix + Printf("done, %.3g s wall; f(end) = %.4g N, RMS %.4g N, peak %.4g N",
@@ -139,7 +144,7 @@ int RunPaper(const PaperOptions& o) {
     for (const BoundCheck& c : checks)
       if (!c.pass) {
         ++failed;
-        failed_names += (failed_names.empty() ? "" : "; ") + c.name + " (" + c.measured + ")";
+        failed_names += (failed_names.empty() ? "" : "; ") + c.name;
       }
     const std::string report = (out / "report.md").string();
     if (failed == 0) {

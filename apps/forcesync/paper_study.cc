@@ -117,7 +117,7 @@ std::vector<BoundCheck> EvaluateBounds(const Study& study) {
   }
   add("learning RMS |f| per period", "decreasing", {q_lrn}, [q_lrn](BoundCheck& c) {
     const auto& rms = q_lrn->result.force.rms_per_period;
-    c.measured = List(rms) + " N";
+    c.measured = rms.empty() ? "no whole period" : List(rms) + " N";
     c.pass = rms.size() >= 2;
     for (size_t i = 1; i < rms.size(); ++i) c.pass = c.pass && rms[i] < rms[i - 1];
   });
@@ -129,13 +129,13 @@ std::vector<BoundCheck> EvaluateBounds(const Study& study) {
       return;
     }
     const double ratio = rms[4] / rms[0];
-    c.measured = Number(rms[4], "%.3f") + " / " + Number(rms[0], "%.3f") + " N = " +
-                 Number(100 * ratio, "%.1f") + " %";
+    c.measured = Number(rms[4], "%.3f") + " / " + Number(rms[0], "%.3f") +
+                 " N = " + Number(100 * ratio, "%.1f") + " %";
     c.pass = ratio <= 0.12;
   });
   add("periodic impedance RMS |f| per period", "> 3 N each", {q_imp}, [q_imp](BoundCheck& c) {
     const auto& rms = q_imp->result.force.rms_per_period;
-    c.measured = List(rms) + " N";
+    c.measured = rms.empty() ? "no whole period" : List(rms) + " N";
     c.pass = !rms.empty();
     for (double v : rms) c.pass = c.pass && v > 3.0;
   });
@@ -148,8 +148,8 @@ std::vector<BoundCheck> EvaluateBounds(const Study& study) {
       [a_imp, a_nn](BoundCheck& c) {
         const double ri = a_imp->result.force.rms, rn = a_nn->result.force.rms;
         const double ratio = rn / ri;
-        c.measured = Number(rn, "%.3f") + " / " + Number(ri, "%.3f") + " N = " +
-                     Number(100 * ratio, "%.1f") + " %";
+        c.measured = Number(rn, "%.3f") + " / " + Number(ri, "%.3f") +
+                     " N = " + Number(100 * ratio, "%.1f") + " %";
         c.pass = ratio <= 0.40;
       });
   return checks;
@@ -222,7 +222,8 @@ std::vector<StudyFigure> WriteStudyFigures(const Study& study, const fs::path& d
   auto position = [&](const StudyRun* base, const StudyRun* method, const std::string& file,
                       const std::string& title, const std::string& caption) {
     GnuplotPlot plot(title);
-    auto& top = plot.panel().SetXLabel("t [s]").SetYLabel("x [m]").SetKey("bottom right");
+    auto& top =
+        plot.panel().SetXLabel("t [s]").SetYLabel("x [m]").SetKey("bottom right opaque box");
     AddRunSeries(top, base, "x, " + Method(base), "x");
     AddRunSeries(top, method, "x, " + Method(method), "x");
     AddIntention(top, base, method);
@@ -240,7 +241,8 @@ std::vector<StudyFigure> WriteStudyFigures(const Study& study, const fs::path& d
     AddRunSeries(top, base, Method(base), "f");
     AddRunSeries(top, method, Method(method), "f");
     top.AddHorizontalLine(0.0);
-    auto& bottom = plot.AddPanel().SetXLabel("t [s]").SetYLabel("|f| [N]").SetLogY();
+    auto& bottom = plot.AddPanel().SetXLabel("t [s]").SetYLabel("|f| [N]").SetLogY().SetKey(
+        "top right opaque box");
     AddAbsSeries(bottom, base, Method(base), "f");
     AddAbsSeries(bottom, method, Method(method), "f");
     bottom.AddHorizontalLine(0.1, "0.1 N");
@@ -249,10 +251,10 @@ std::vector<StudyFigure> WriteStudyFigures(const Study& study, const fs::path& d
 
   position(p_imp, p_ada, "fig04_position_point_to_point.png",
            "Fig. 4: point-to-point, tip position x and intention x_h",
-           "Fig. 4 — point-to-point: tip position of impedance and adaptive control against the "
-           "intention x_h = 0.25 m (below: x − x_h).");
-  force(p_imp, p_ada, "fig05_force_point_to_point.png",
-        "Fig. 5: point-to-point, interaction force",
+           Printf("Fig. 4 — point-to-point: tip position of impedance and adaptive control "
+                  "against the intention x_h = %g m (below: x − x_h).",
+                  p_ada ? p_ada->config.target : diagrams::PaperLoopConfig().target));
+  force(p_imp, p_ada, "fig05_force_point_to_point.png", "Fig. 5: point-to-point, interaction force",
         "Fig. 5 — point-to-point: interaction force f (below: |f| on a log scale with the 0.1 N "
         "threshold).");
   {
@@ -293,9 +295,14 @@ std::vector<StudyFigure> WriteStudyFigures(const Study& study, const fs::path& d
           "below).");
   }
   position(q_imp, q_lrn, "fig09_position_periodic.png",
-           "Fig. 9: periodic, tip position x and intention x_h",
-           "Fig. 9 — periodic: tip position of impedance and learning control against x_h = 0.2 + "
-           "0.1 sin(πt/2) (below: x − x_h).");
+           "Fig. 9: periodic, tip position x and intention x_h", [&] {
+             const diagrams::PaperLoopConfig c =
+                 q_lrn ? q_lrn->config : diagrams::PaperLoopConfig();
+             return Printf(
+                 "Fig. 9 — periodic: tip position of impedance and learning control "
+                 "against x_h = %g + %g sin(%g t) (below: x − x_h).",
+                 c.mean, c.amplitude, c.omega);
+           }());
   force(q_imp, q_lrn, "fig10_force_periodic.png", "Fig. 10: periodic, interaction force",
         "Fig. 10 — periodic: interaction force f.");
   {
@@ -315,8 +322,10 @@ std::vector<StudyFigure> WriteStudyFigures(const Study& study, const fs::path& d
       panel.SetXRange(0.5, static_cast<double>(panel.series().front().x.size()) + 0.5);
     }
     write(plot, "fig10b_rms_per_period_periodic.png",
-          "Learning per iteration — periodic: RMS force over each period T = 4 s, both methods "
-          "(log scale).");
+          Printf("Learning per iteration — periodic: RMS force over each period T = %g s, both "
+                 "methods (log scale).",
+                 q_lrn ? q_lrn->config.EffectiveLearningPeriod()
+                       : diagrams::PaperLoopConfig().EffectiveLearningPeriod()));
   }
   position(a_imp, a_nn, "fig11_position_arbitrary.png",
            "Fig. 11: arbitrary motion, tip position x and intention x_h",
@@ -357,12 +366,12 @@ void WriteStudyReport(const Study& study, const std::vector<BoundCheck>& checks,
   if (runs_failed > 0)
     verdict += "**" + std::to_string(runs_failed) + " of " + std::to_string(study.runs.size()) +
                " runs did not complete** (see the status column). ";
-  verdict += failed == 0 ? "**All " + std::to_string(checks.size()) +
-                               " acceptance bounds hold.**"
-                         : "**" + std::to_string(failed) + " of " +
-                               std::to_string(checks.size()) + " acceptance bounds FAIL.**";
+  verdict += failed == 0 ? "**All " + std::to_string(checks.size()) + " acceptance bounds hold.**"
+                         : "**" + std::to_string(failed) + " of " + std::to_string(checks.size()) +
+                               " acceptance bounds FAIL.**";
   report.AddHeading(2, "Acceptance bounds");
-  report.AddParagraph(verdict + " Bounds of EQUATIONS §8 and docs/controller_recipe.md §8, "
+  report.AddParagraph(verdict +
+                      " Bounds of EQUATIONS §8 and docs/controller_recipe.md §8, "
                       "evaluated on the runs below.");
   std::vector<std::vector<MarkdownReport::Cell>> rows;
   for (const auto& c : checks)
@@ -379,28 +388,26 @@ void WriteStudyReport(const Study& study, const std::vector<BoundCheck>& checks,
   for (const StudyRun& run : study.runs) {
     const std::string label = RunLabel(run.config);
     if (!run.ran) {
-      rows.push_back({label, "not run: " + run.error, "—", "—", "—", "—", "—", "—", "—", "—",
-                      "—"});
+      rows.push_back({label, "not run: " + run.error, "—", "—", "—", "—", "—", "—", "—", "—", "—"});
       continue;
     }
     const auto& r = run.result;
     const auto& f = r.force;
     const bool data = r.trajectory && r.trajectory->num_rows() > 0;
-    const std::string status =
-        r.status.ok() ? "ok"
-                      : std::string(OutcomeName(r.status.outcome)) + " at " +
-                            Number(r.status.time, "%g") + " s";
+    const std::string status = r.status.ok() ? "ok"
+                                             : std::string(OutcomeName(r.status.outcome)) + " at " +
+                                                   Number(r.status.time, "%g") + " s";
     if (!data) {
       rows.push_back({label, status, "—", "—", "—", "—", "—", "—", "—", "—", "—"});
       continue;
     }
     rows.push_back({label, status, f.initial_value, f.final_value, f.rms, f.peak_abs,
-                    f.settles ? Number(f.time_below) : std::string("—"),
-                    List(f.rms_per_period), r.max_joint_error, r.max_abs_estimate, r.final_x});
+                    f.settles ? Number(f.time_below) : std::string("—"), List(f.rms_per_period),
+                    r.max_joint_error, r.max_abs_estimate, r.final_x});
   }
-  report.AddTable({"run", "status", "f(0) [N]", "f(end) [N]", "RMS |f| [N]",
-                   "peak |f| [N]", "settling (|f| < 0.1 N) [s]", "RMS per period [N]",
-                   "max joint error [rad]", "max |estimate|", "final x [m]"},
+  report.AddTable({"run", "status", "f(0) [N]", "f(end) [N]", "RMS |f| [N]", "peak |f| [N]",
+                   "settling (|f| < 0.1 N) [s]", "RMS per period [N]", "max joint error [rad]",
+                   "max |estimate|", "final x [m]"},
                   rows);
 
   report.AddHeading(2, "Run statistics");
@@ -408,27 +415,26 @@ void WriteStudyReport(const Study& study, const std::vector<BoundCheck>& checks,
   for (const StudyRun& run : study.runs) {
     if (!run.ran) continue;
     const auto& s = run.result.stats;
-    const double simulated = run.result.trajectory && run.result.trajectory->num_rows() > 0
-                                 ? run.result.trajectory->at(run.result.trajectory->num_rows() - 1,
-                                                             0)
-                                 : run.result.status.time;
+    const double simulated =
+        run.result.trajectory && run.result.trajectory->num_rows() > 0
+            ? run.result.trajectory->at(run.result.trajectory->num_rows() - 1, 0)
+            : run.result.status.time;
     rows.push_back({RunLabel(run.config), simulated, s.wall_time, run.total_wall_time,
                     s.wall_time > 0 ? Number(simulated / s.wall_time, "%.3g") : std::string("—"),
                     s.steps, s.rhs_evaluations, s.events, s.discrete_updates,
                     s.integrator_restarts});
   }
-  report.AddTable({"run", "simulated [s]", "simulator wall [s]", "run wall [s]",
-                   "real-time factor", "steps", "rhs evaluations", "events", "discrete updates",
-                   "integrator restarts"},
+  report.AddTable({"run", "simulated [s]", "simulator wall [s]", "run wall [s]", "real-time factor",
+                   "steps", "rhs evaluations", "events", "discrete updates", "integrator restarts"},
                   rows);
   const StudyRun* any = study.runs.empty() ? nullptr : &study.runs.front();
   if (any)
-    report.AddParagraph(Printf(
-        "Arm backend %s, integrator %s, controller period %g s, log period %g s. Total wall "
-        "time of the runs and files before this report: %.2f s.",
-        std::string(plants::ToString(any->config.arm.backend)).c_str(),
-        std::string(systems::IntegratorKindName(any->config.integrator)).c_str(),
-        any->config.controller_period, any->config.log_period, context.wall_time));
+    report.AddParagraph(
+        Printf("Arm backend %s, integrator %s, controller period %g s, log period %g s. Total wall "
+               "time of the runs and files before this report: %.2f s.",
+               std::string(plants::ToString(any->config.arm.backend)).c_str(),
+               std::string(systems::IntegratorKindName(any->config.integrator)).c_str(),
+               any->config.controller_period, any->config.log_period, context.wall_time));
 
   auto section = [&](const std::string& heading, const std::vector<std::string>& prefixes) {
     report.AddHeading(2, heading);
@@ -480,8 +486,8 @@ nlohmann::json StudySummaryJson(const Study& study, const std::vector<BoundCheck
   nlohmann::json bounds = nlohmann::json::array();
   bool all_pass = true;
   for (const auto& c : checks) {
-    bounds.push_back({{"check", c.name}, {"bound", c.bound}, {"measured", c.measured},
-                      {"pass", c.pass}});
+    bounds.push_back(
+        {{"check", c.name}, {"bound", c.bound}, {"measured", c.measured}, {"pass", c.pass}});
     all_pass = all_pass && c.pass;
   }
   j["acceptance"] = bounds;

@@ -14,16 +14,14 @@ struct StudyRun {
   diagrams::PaperLoopConfig config;
   std::string name;  ///< "point-to-point-impedance", …
   diagrams::PaperCaseResult result;
-  bool ran = false;          ///< RunPaperCase returned (false if it threw)
-  std::string error;         ///< what it threw
+  bool ran = false;              ///< RunPaperCase returned (false if it threw)
+  std::string error;             ///< what it threw
   double total_wall_time = 0.0;  ///< [s] build + simulate + metrics
 
   /// Ran and reached the end.
   bool ok() const { return ran && result.status.ok(); }
   /// Has at least two logged rows (can be plotted).
-  bool plottable() const {
-    return ran && result.trajectory && result.trajectory->num_rows() >= 2;
-  }
+  bool plottable() const { return ran && result.trajectory && result.trajectory->num_rows() >= 2; }
 };
 
 /// The six runs of Section 5.1 in their fixed order: point-to-point impedance, adaptive; periodic

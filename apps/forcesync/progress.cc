@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 
@@ -33,6 +34,11 @@ diagrams::ProgressCallback Progress::Callback(std::string prefix) {
       std::fprintf(stderr, "\r%st = %.0f / %g s\x1b[K", prefix.c_str(), std::floor(t), t_final);
       open_line_ = true;
     } else {
+      const double now =
+          std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+              .count();
+      if (now - last_line_ < 1.0) return;
+      last_line_ = now;
       std::fprintf(stderr, "%st = %.0f / %g s\n", prefix.c_str(), std::floor(t), t_final);
     }
     std::fflush(stderr);

@@ -8,7 +8,8 @@ namespace forcesync::cli {
 
 /// Progress and information lines on stderr, silenced by --quiet (errors are printed regardless,
 /// with PrintError). When stderr is a terminal, the simulated-time updates of a run overwrite one
-/// line ("\r"); otherwise they are printed one line per simulated second.
+/// line ("\r"); otherwise a line is printed at most once per second of wall time (so a log of a
+/// `paper` run stays short).
 class Progress {
  public:
   explicit Progress(bool quiet);
@@ -28,6 +29,7 @@ class Progress {
   bool quiet_;
   bool tty_;
   bool open_line_ = false;
+  double last_line_ = -1e9;  ///< [s] steady clock of the last non-tty progress line
 };
 
 }  // namespace forcesync::cli

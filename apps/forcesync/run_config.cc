@@ -89,8 +89,8 @@ ResolvedConfig ResolveConfig(const ConfigRequest& request, diagrams::PaperLoopCo
   auto apply = [&](const std::string& key, const std::string& value, const std::string& where) {
     if (std::find(request.forbidden_keys.begin(), request.forbidden_keys.end(), key) !=
         request.forbidden_keys.end())
-      throw UsageError(where + ": key '" + key + "' cannot be set here: " +
-                       request.forbidden_reason);
+      throw UsageError(where + ": key '" + key +
+                       "' cannot be set here: " + request.forbidden_reason);
     try {
       out.config.SetValue(key, value);
     } catch (const std::exception& e) {
@@ -123,6 +123,14 @@ void ValidateConfig(const diagrams::PaperLoopConfig& config,
       if (message.size() > key.size() && message.compare(0, key.size(), key) == 0 &&
           (message[key.size()] == ' ' || message[key.size()] == ':') && key.size() > best.size())
         best = key;
+    // Nested settings are reported by their own name ("arm: TwoLinkArmParameters: l1 = -1 …").
+    if (best.empty())
+      for (const auto& [key, where] : origin) {
+        const size_t dot = key.rfind('.');
+        if (dot != std::string::npos &&
+            message.find(" " + key.substr(dot + 1) + " = ") != std::string::npos)
+          best = key;
+      }
     if (best.empty()) throw UsageError(message);
     throw UsageError(message + " (set by " + origin.at(best) + ")");
   }

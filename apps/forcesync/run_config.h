@@ -31,9 +31,9 @@ struct FlagValue {
 /// Where a run's config comes from. Precedence (later wins): the base config (the defaults) <
 /// the YAML file < the explicit flags < the --set assignments, each in the order given.
 struct ConfigRequest {
-  std::string config_file;           ///< "" = none
-  std::vector<FlagValue> flags;      ///< explicit flags that were given
-  std::vector<std::string> sets;     ///< "key=value" of every --set, in order
+  std::string config_file;                  ///< "" = none
+  std::vector<FlagValue> flags;             ///< explicit flags that were given
+  std::vector<std::string> sets;            ///< "key=value" of every --set, in order
   std::vector<std::string> forbidden_keys;  ///< keys that may not be set (paper: scenario, …)
   std::string forbidden_reason;             ///< why, for the error message
 };

@@ -47,8 +47,8 @@ void PrepareOutputDirectory(const fs::path& dir) {
   } else {
     fs::create_directories(dir, ec);
     if (ec)
-      throw UsageError("--out '" + dir.string() + "': cannot create the directory: " +
-                       ec.message());
+      throw UsageError("--out '" + dir.string() +
+                       "': cannot create the directory: " + ec.message());
   }
   fs::path probe;
   try {
@@ -63,11 +63,16 @@ void PrepareOutputDirectory(const fs::path& dir) {
 std::string_view OutcomeName(systems::SimulationStatus::Outcome outcome) {
   using O = systems::SimulationStatus::Outcome;
   switch (outcome) {
-    case O::kReachedEnd: return "reached_end";
-    case O::kStoppedByMonitor: return "stopped_by_monitor";
-    case O::kNonFinite: return "non_finite";
-    case O::kIntegratorFailure: return "integrator_failure";
-    case O::kBlockError: return "block_error";
+    case O::kReachedEnd:
+      return "reached_end";
+    case O::kStoppedByMonitor:
+      return "stopped_by_monitor";
+    case O::kNonFinite:
+      return "non_finite";
+    case O::kIntegratorFailure:
+      return "integrator_failure";
+    case O::kBlockError:
+      return "block_error";
   }
   return "unknown";
 }
@@ -124,8 +129,8 @@ nlohmann::json MetricsJson(const diagrams::PaperCaseResult& r) {
   m["max_abs_estimate"] = Finite(r.max_abs_estimate);
   m["final_x"] = Finite(r.final_x);
   nlohmann::json final_values;
-  for (const char* name : {"xh_hat", "ch_hat", "k1_hat", "k2_hat", "upsilon1", "upsilon2",
-                           "upsilon3", "x0", "xd"})
+  for (const char* name :
+       {"xh_hat", "ch_hat", "k1_hat", "k2_hat", "upsilon1", "upsilon2", "upsilon3", "x0", "xd"})
     if (HasColumn(log, name)) final_values[name] = Finite(log.at(rows - 1, log.ColumnIndex(name)));
   m["final_values"] = final_values;
   m["force_metrics"] = analysis::JsonSummary::ToJson(r.force);

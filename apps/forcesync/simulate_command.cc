@@ -24,8 +24,7 @@ ResolvedConfig Resolve(const SimulateOptions& o) {
   if (!o.scenario.empty()) request.flags.push_back({"--scenario", "scenario", o.scenario});
   if (!o.controller.empty()) request.flags.push_back({"--controller", "controller", o.controller});
   if (!o.plant.empty()) request.flags.push_back({"--plant", "arm.backend", PlantBackend(o.plant)});
-  if (!o.integrator.empty())
-    request.flags.push_back({"--integrator", "integrator", o.integrator});
+  if (!o.integrator.empty()) request.flags.push_back({"--integrator", "integrator", o.integrator});
   if (!o.duration.empty()) request.flags.push_back({"--duration", "duration", o.duration});
   request.sets = o.sets;
   ResolvedConfig resolved = ResolveConfig(request);
@@ -93,14 +92,12 @@ int RunSimulate(const SimulateOptions& o) {
     return kExitRunFailed;
   }
   const auto& f = result.force;
-  progress.Info(Printf("simulate: f(0) = %.4g N, f(end) = %.4g N, RMS %.4g N, peak %.4g N, "
-                       "|f| < 0.1 N from %s; wall %.3g s (%.3g x real time)",
-                       f.initial_value, f.final_value, f.rms, f.peak_abs,
-                       f.settles ? Printf("%.4g s", f.time_below).c_str() : "never",
-                       result.stats.wall_time,
-                       result.stats.wall_time > 0
-                           ? config.EffectiveDuration() / result.stats.wall_time
-                           : 0.0));
+  progress.Info(Printf(
+      "simulate: f(0) = %.4g N, f(end) = %.4g N, RMS %.4g N, peak %.4g N, "
+      "settling (|f| < 0.1 N) %s; wall %.3g s (%.3g x real time)",
+      f.initial_value, f.final_value, f.rms, f.peak_abs,
+      f.settles ? Printf("%.4g s", f.time_below).c_str() : "never", result.stats.wall_time,
+      result.stats.wall_time > 0 ? config.EffectiveDuration() / result.stats.wall_time : 0.0));
   progress.Info("simulate: wrote " + out.string() + "/{trajectory.csv,summary.json" +
                 (o.no_plots ? "" : ",*.png") + "}");
   return kExitOk;

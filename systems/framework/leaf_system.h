@@ -48,8 +48,9 @@ class LeafSystem : public System {
   /// Index of a parameter by name; throws ParameterError naming the block and its parameters.
   int GetParameterIndex(std::string_view name) const;
 
-  /// Writes the time derivatives of this block's continuous state. Called by the simulator with all
-  /// outputs of the diagram evaluated at the current (t, x).
+  /// Writes the time derivatives of this block's continuous state. Called by the simulator with the
+  /// outputs that blocks with continuous state read evaluated at the current (t, x) (the block's
+  /// own inputs are current; other outputs of the diagram may not be).
   virtual void DoCalcTimeDerivatives(const Context& context, std::span<double> derivatives) const;
 
   /// The block's index in its root's flat layout (assigned when the root makes a context).

@@ -1,6 +1,7 @@
 #include "systems/simulation/logger.h"
 
 #include <charconv>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -18,6 +19,9 @@ Logger::Logger(double period) : period_(period) { CheckPositive("Logger: period 
 
 void Logger::AddPortBase(const OutputPortBase& port, std::string name,
                          std::vector<std::string> columns) {
+  if (bound_)
+    throw DiagramError("Logger: cannot add " + port.FullName() +
+                       " after the logger was added to a simulator; add every port first");
   const int size = port.size();
   if (!columns.empty() && static_cast<int>(columns.size()) != size)
     throw DiagramError("Logger: " + std::to_string(columns.size()) + " column names given for " +
@@ -37,12 +41,15 @@ void Logger::AddPortBase(const OutputPortBase& port, std::string name,
         column = name + "." + (component.empty() ? std::to_string(i) : component);
     }
     for (const auto& existing : names_)
-      if (existing == column) throw DiagramError("Logger: duplicate column name '" + column + "'");
+      if (existing == column)
+        throw DiagramError("Logger: duplicate column name '" + column + "' (for " +
+                           port.FullName() + ")");
     names_.push_back(std::move(column));
   }
 }
 
 void Logger::Bind(const Context& context) {
+  bound_ = true;
   for (Entry& e : entries_) {
     e.flat_index = context.flat().FlatOutputIndex(*e.port);
     if (e.flat_index < 0)
@@ -53,7 +60,9 @@ void Logger::Bind(const Context& context) {
 }
 
 void Logger::Reserve(int more_rows) {
-  data_.reserve(data_.size() + static_cast<size_t>(more_rows) * num_columns());
+  const size_t needed = data_.size() + static_cast<size_t>(more_rows) * num_columns();
+  // Geometric growth, so that many short AdvanceTo calls do not copy the log each time.
+  if (needed > data_.capacity()) data_.reserve(std::max(needed, 2 * data_.capacity()));
 }
 
 int Logger::Record(const Context& context, double t) {
@@ -65,6 +74,10 @@ int Logger::Record(const Context& context, double t) {
   for (int c = 1; c < num_columns(); ++c)
     if (!std::isfinite(row[c])) return c;
   return -1;
+}
+
+void Logger::DropLastRow() {
+  if (num_rows() > 0) data_.resize(data_.size() - num_columns());
 }
 
 const OutputPortBase& Logger::PortOfColumn(int c) const {
@@ -115,7 +128,11 @@ void Logger::WriteCsv(const std::string& path) const {
     if (!file) throw std::runtime_error("cannot write '" + path + "': the file cannot be created");
     WriteCsv(file);
     file.flush();
-    if (!file) throw std::runtime_error("cannot write '" + path + "': write failed");
+    if (!file) {
+      file.close();
+      std::remove(tmp.c_str());
+      throw std::runtime_error("cannot write '" + path + "': write failed");
+    }
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     std::remove(tmp.c_str());

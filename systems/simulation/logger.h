@@ -51,6 +51,9 @@ class Logger {
   void Reserve(int more_rows);
   /// Appends the row for time t; returns the index of the first non-finite column or −1.
   int Record(const Context& context, double t);
+  /// Removes the last row (the Simulator drops a row that holds a NaN/Inf before it stops the run,
+  /// so that everything logged is finite).
+  void DropLastRow();
   /// The port behind column c (c ≥ 1).
   const OutputPortBase& PortOfColumn(int c) const;
 
@@ -61,6 +64,7 @@ class Logger {
     int first_column;
   };
   double period_;
+  bool bound_ = false;
   std::vector<Entry> entries_;
   std::vector<std::string> names_{"t"};
   std::vector<double> data_;

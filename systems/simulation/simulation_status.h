@@ -18,7 +18,7 @@ struct SimulationStatus {
   double time = 0.0;     ///< [s] when the run ended
   std::string message;   ///< one line for a person
   std::string block;     ///< path of the block at fault (kNonFinite)
-  std::string port;      ///< its port, or "derivatives" / "discrete state" (kNonFinite)
+  std::string port;      ///< its port's name, or "derivatives" / "discrete state" (kNonFinite)
 
   bool ok() const { return outcome == Outcome::kReachedEnd; }
 };

@@ -26,12 +26,20 @@ std::string FormatTime(double t) {
   return s.str();
 }
 
+/// Two scheduled instants computed by different rates (offset + k·period) can differ by a few ulps
+/// where they mean the same time; they are one instant if within this relative distance.
+bool SameInstant(double a, double b) {
+  if (!std::isfinite(a) || !std::isfinite(b)) return a == b;
+  return std::abs(a - b) <= 1e-12 * std::max(1.0, std::max(std::abs(a), std::abs(b)));
+}
+
 SimulationStatus NonFiniteStatus(double t, std::string block, std::string port) {
   SimulationStatus s;
   s.outcome = SimulationStatus::Outcome::kNonFinite;
   s.time = t;
+  const bool is_port = port != "derivatives" && port != "discrete state";
   s.message = "non-finite value (NaN or Inf) at t = " + FormatTime(t) + " s in block '" + block +
-              "', " + port;
+              "', " + (is_port ? "port '" + port + "'" : port);
   s.block = std::move(block);
   s.port = std::move(port);
   return s;
@@ -67,7 +75,7 @@ int FirstNonFiniteOutput(const Context& context) {
 
 }  // namespace
 
-/// The diagram as an ODE: copies x into the context, evaluates all outputs, asks every block with
+/// The diagram as an ODE: copies x into the context, evaluates what derivatives read, asks every block with
 /// continuous state for its derivatives.
 class Simulator::Rhs final : public OdeRhs {
  public:
@@ -96,7 +104,7 @@ class Simulator::Rhs final : public OdeRhs {
     const int bad = FirstNonFiniteOutput(c);
     if (bad >= 0) {
       const OutputPortBase& port = *flat.outputs()[bad];
-      throw NonFiniteError{t, port.system().path(), "port '" + port.name() + "'"};
+      throw NonFiniteError{t, port.system().path(), port.name()};
     }
     for (int l : flat.continuous_leaves()) {
       const FlatSystem::Leaf& leaf = flat.leaves()[l];
@@ -139,18 +147,23 @@ void Simulator::Initialize() {
   const FlatSystem& flat = context_->flat();
   const double t0 = context_->time();
   next_group_k_.clear();
-  for (const auto& g : flat.event_groups()) {
-    long k = t0 <= g.offset ? 0 : static_cast<long>(std::ceil((t0 - g.offset) / g.period));
-    while (k > 0 && g.offset + static_cast<double>(k - 1) * g.period >= t0) --k;
-    while (g.offset + static_cast<double>(k) * g.period < t0) ++k;
-    next_group_k_.push_back(k);
-  }
+  // The first instant at or after t0 — after t0 if this instant was already handled (a second
+  // Initialize() in the middle of a run must not repeat its events or rows).
+  const bool handled = t0 == handled_time_;
+  auto first_k = [&](double offset, double period) {
+    long k = t0 <= offset ? 0 : static_cast<long>(std::ceil((t0 - offset) / period));
+    while (k > 0 && offset + static_cast<double>(k - 1) * period >= t0) --k;
+    while (offset + static_cast<double>(k) * period < t0 &&
+           !SameInstant(offset + static_cast<double>(k) * period, t0))
+      ++k;
+    if (handled && SameInstant(offset + static_cast<double>(k) * period, t0)) ++k;
+    return k;
+  };
+  for (const auto& g : flat.event_groups()) next_group_k_.push_back(first_k(g.offset, g.period));
   next_log_k_.clear();
   for (Logger* logger : loggers_) {
-    long k = static_cast<long>(std::ceil(t0 / logger->period()));
-    while (k > 0 && static_cast<double>(k - 1) * logger->period() >= t0) --k;
-    while (static_cast<double>(k) * logger->period() < t0) ++k;
-    next_log_k_.push_back(k);
+    logger->Bind(*context_);
+    next_log_k_.push_back(first_k(0.0, logger->period()));
   }
   context_->EvalOutputs();
   const int n = flat.num_continuous_states();
@@ -195,7 +208,8 @@ bool Simulator::ProcessEvents(double t, SimulationStatus* status) {
   const auto& groups = flat.event_groups();
   due_.clear();
   for (size_t g = 0; g < groups.size(); ++g) {
-    if (groups[g].offset + static_cast<double>(next_group_k_[g]) * groups[g].period != t) continue;
+    if (!SameInstant(groups[g].offset + static_cast<double>(next_group_k_[g]) * groups[g].period, t))
+      continue;
     for (int u : groups[g].updates) due_.push_back(u);
     ++next_group_k_[g];
   }
@@ -222,8 +236,7 @@ bool Simulator::ProcessEvents(double t, SimulationStatus* status) {
       const bool own_state = bad < 0 || &ports[bad]->system() == leaf.system;
       *status = own_state && !SliceIsFinite(c.discrete_state(), leaf.xd_begin, leaf.xd_size)
                     ? NonFiniteStatus(t, leaf.system->path(), "discrete state")
-                    : NonFiniteStatus(t, ports[bad]->system().path(),
-                                      "port '" + ports[bad]->name() + "'");
+                    : NonFiniteStatus(t, ports[bad]->system().path(), ports[bad]->name());
       return false;
     }
   }
@@ -249,15 +262,19 @@ bool Simulator::RunMonitors(SimulationStatus* status) {
 
 bool Simulator::CheckRecorded(int logger, int column, double t, SimulationStatus* status) {
   if (column < 0 || !config_.check_finite) return true;
-  const OutputPortBase& port = loggers_[logger]->PortOfColumn(column);
-  *status = NonFiniteStatus(t, port.system().path(), "port '" + port.name() + "'");
+  loggers_[logger]->DropLastRow();
+  // Name where the value originates, not the logged port it reached.
+  const int origin = FirstNonFiniteOutput(*context_);
+  const OutputPortBase& port = origin >= 0 ? *context_->flat().outputs()[origin]
+                                           : loggers_[logger]->PortOfColumn(column);
+  *status = NonFiniteStatus(t, port.system().path(), port.name());
   return false;
 }
 
 bool Simulator::LogDue(double t, SimulationStatus* status) {
   for (size_t i = 0; i < loggers_.size(); ++i) {
     Logger& logger = *loggers_[i];
-    if (static_cast<double>(next_log_k_[i]) * logger.period() != t) continue;
+    if (!SameInstant(static_cast<double>(next_log_k_[i]) * logger.period(), t)) continue;
     context_->EvalContinuousOutputs();
     const int bad = logger.Record(*context_, t);
     ++next_log_k_[i];
@@ -267,7 +284,8 @@ bool Simulator::LogDue(double t, SimulationStatus* status) {
   return true;
 }
 
-bool Simulator::LogInside(double t_begin, double t_end, bool include_end, SimulationStatus* status) {
+bool Simulator::LogInside(double t_begin, double t_end, bool include_end, double target,
+                          SimulationStatus* status) {
   // Records rows at log times in (t_begin, t_end) — or (t_begin, t_end] — from the integrator's
   // dense output. A log time at the event or final time is left to LogDue, after the events.
   for (size_t i = 0; i < loggers_.size(); ++i) {
@@ -275,6 +293,7 @@ bool Simulator::LogInside(double t_begin, double t_end, bool include_end, Simula
     while (true) {
       const double tl = static_cast<double>(next_log_k_[i]) * logger.period();
       if (!(tl > t_begin && (tl < t_end || (include_end && tl == t_end)))) break;
+      if (SameInstant(tl, target)) break;  // at the event or final time: LogDue, after the events
       Context& c = *context_;
       if (integrator_) {
         integrator_->InterpolateState(tl, c.mutable_continuous_state().data());
@@ -292,17 +311,19 @@ bool Simulator::LogInside(double t_begin, double t_end, bool include_end, Simula
 
 SimulationStatus Simulator::AdvanceTo(double t_final) {
   const auto wall_start = std::chrono::steady_clock::now();
-  if (!initialized_) Initialize();
   SimulationStatus status;
-  if (!(t_final >= context_->time()))
+  if (!(t_final >= context_->time()) || !std::isfinite(t_final))
     throw std::invalid_argument("Simulator::AdvanceTo: final time " + FormatTime(t_final) +
-                                " s is before the current time " + FormatTime(context_->time()) +
-                                " s");
-  for (Logger* logger : loggers_)
-    logger->Reserve(static_cast<int>((t_final - context_->time()) / logger->period()) + 2);
+                                " s is not allowed; it must be finite and not before the current "
+                                "time " + FormatTime(context_->time()) + " s (to run until a "
+                                "monitor stops the run, give a large finite time)");
   auto finish = [&](SimulationStatus s) {
     // Between events only what the derivatives read is evaluated; leave every output current.
-    if (s.outcome != SimulationStatus::Outcome::kNonFinite) context_->EvalOutputs();
+    try {
+      context_->EvalOutputs();
+    } catch (const std::exception&) {
+      // The status already says why the run ended; outputs stay as they were.
+    }
     SyncStats();
     stats_.wall_time +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
@@ -311,21 +332,31 @@ SimulationStatus Simulator::AdvanceTo(double t_final) {
     return s;
   };
   try {
+    if (!initialized_) {
+      Initialize();
+    } else {
+      context_->EvalOutputs();  // inputs fixed or parameters set since the last call
+    }
+    for (Logger* logger : loggers_) {
+      const double rows = (t_final - context_->time()) / logger->period();
+      if (rows < 5e7) logger->Reserve(static_cast<int>(rows) + 2);  // else grow as needed
+    }
     while (true) {
       const double t = context_->time();
-      if (NextEventTime() == t && !ProcessEvents(t, &status)) return finish(status);
+      if (SameInstant(NextEventTime(), t) && !ProcessEvents(t, &status)) return finish(status);
       if (!LogDue(t, &status)) return finish(status);
+      handled_time_ = t;
       if (t >= t_final) break;
       const double target = std::min(NextEventTime(), t_final);
       if (!integrator_) {
-        if (!LogInside(t, target, false, &status)) return finish(status);
+        if (!LogInside(t, target, false, target, &status)) return finish(status);
         context_->SetTime(target);
         continue;
       }
       while (integrator_->time() < target) {
         const double before = integrator_->time();
         const double reached = integrator_->Step(target);
-        if (!LogInside(before, reached, reached < target, &status)) return finish(status);
+        if (!LogInside(before, reached, reached < target, target, &status)) return finish(status);
         SetContextFromIntegrator();
         if (!monitors_.empty()) {
           context_->EvalContinuousOutputs();

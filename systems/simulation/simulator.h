@@ -1,5 +1,6 @@
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -33,6 +34,8 @@ struct SimulatorConfig {
 class Simulator {
  public:
   /// Simulates `system` (a root) in a context of its own, or in `context` (made by the same system).
+  /// The simulator keeps a reference to `system`: it must outlive the simulator (as must loggers;
+  /// a Logger's rows stay readable after the diagram is gone, but it must not be bound again).
   explicit Simulator(const System& system, SimulatorConfig config = {});
   Simulator(const System& system, std::unique_ptr<Context> context, SimulatorConfig config = {});
   ~Simulator();
@@ -46,7 +49,9 @@ class Simulator {
   void AddLogger(Logger* logger);
 
   /// Prepares the run from the context's time and state (done by the first AdvanceTo otherwise).
-  /// Change the context's state before this; changing it afterwards needs Initialize() again.
+  /// After changing the continuous state in the middle of a run call it again: the integrator
+  /// restarts there; events and rows already handled at the current instant are not repeated.
+  /// Fixed inputs and parameters may be changed between AdvanceTo calls without it.
   void Initialize();
   /// Runs to t_final; events at t_final are processed. Returns how the run ended. Afterwards every
   /// output of the context is evaluated at the final (or last good) instant.
@@ -59,7 +64,8 @@ class Simulator {
   double NextEventTime() const;
   bool ProcessEvents(double t, SimulationStatus* status);
   bool LogDue(double t, SimulationStatus* status);
-  bool LogInside(double t_begin, double t_end, bool include_end, SimulationStatus* status);
+  bool LogInside(double t_begin, double t_end, bool include_end, double target,
+                 SimulationStatus* status);
   bool RunMonitors(SimulationStatus* status);
   bool CheckRecorded(int logger, int column, double t, SimulationStatus* status);
   void SetContextFromIntegrator();
@@ -77,6 +83,7 @@ class Simulator {
   std::vector<int> due_;
   std::vector<double> scratch_;
   bool initialized_ = false;
+  double handled_time_ = -std::numeric_limits<double>::infinity();  ///< events and rows done
   SimulatorStats stats_;
   long base_steps_ = 0, base_rhs_ = 0, base_restarts_ = 0;
 };

@@ -1,1 +1,23 @@
-forcesync_test(apps_tests DEPS forcesync_diagrams LABELS cli)
+# The forcesync tool, run as users run it (a real process, real files in a temporary directory).
+# Tests whose name contains "Slow" (the full `paper` study, ≈ 6–10 s) get the ctest label "slow";
+# the others "unit". All of them also "cli".
+if(TARGET forcesync)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+  add_executable(apps_tests ${sources})
+  target_compile_options(apps_tests PRIVATE ${FORCESYNC_WARNINGS})
+  target_compile_definitions(apps_tests PRIVATE FORCESYNC_BINARY="$<TARGET_FILE:forcesync>")
+  target_link_libraries(apps_tests PRIVATE forcesync_diagrams nlohmann_json::nlohmann_json
+    GTest::gtest GTest::gtest_main)
+  add_dependencies(apps_tests forcesync)
+  # One label per discovery call: a list value ("unit;cli") is split by gtest_discover_tests into
+  # separate property arguments. "cli" comes from the directory property instead.
+  set_property(DIRECTORY APPEND PROPERTY LABELS cli)
+  gtest_discover_tests(apps_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+    TEST_FILTER "-*Slow*"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+    PROPERTIES LABELS unit TIMEOUT 120)
+  gtest_discover_tests(apps_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+    TEST_FILTER "*Slow*"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+    PROPERTIES LABELS slow TIMEOUT 600)
+endif()

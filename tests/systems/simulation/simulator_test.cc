@@ -313,3 +313,158 @@ TEST(SimulatorTest, BadSettingsAndTimesAreRefused) {
 
 }  // namespace
 }  // namespace forcesync::systems
+
+namespace forcesync::systems {
+namespace {
+
+using ::testing::HasSubstr;
+using test::Clock;
+using test::PoisonAfter;
+using test::Recorder;
+using test::SampledGain;
+using test::ScalarIntegrator;
+
+TEST(SimulatorRegressionTest, InitializeAgainMidRunDoesNotRepeatTheCurrentInstant) {
+  std::vector<Recorder::Entry> journal;
+  DiagramBuilder b("d");
+  auto* clock = b.AddSystem<Clock>("clock");
+  auto* rec = b.AddSystem<Recorder>("rec", 1, 0.1, 0.0, &journal);
+  b.Connect(clock->y_, rec->u_);
+  auto d = b.Build();
+  Simulator sim(*d);
+  Logger log(0.5);
+  log.AddPort(clock->y_, "clock");
+  sim.AddLogger(&log);
+  ASSERT_TRUE(sim.AdvanceTo(1.0).ok());
+  EXPECT_EQ(journal.size(), 11u);
+  sim.Initialize();  // e.g. after changing the state
+  ASSERT_TRUE(sim.AdvanceTo(2.0).ok());
+  EXPECT_EQ(journal.size(), 21u);
+  EXPECT_EQ(log.num_rows(), 5);  // 0, 0.5, 1, 1.5, 2
+}
+
+TEST(SimulatorRegressionTest, RatesThatMeetInOneInstantAreOneEvent) {
+  // 3 × 0.1 ≠ 0.3 in floating point; the 0.3 s sampler must still see the 0.1 s counter's update.
+  std::vector<Recorder::Entry> journal;
+  DiagramBuilder b("d");
+  auto* clock = b.AddSystem<Clock>("clock");
+  auto* fast = b.AddSystem<Recorder>("fast", 0, 0.1, 0.0, &journal);
+  auto* slow = b.AddSystem<Recorder>("slow", 1, 0.3, 0.0, &journal);
+  b.Connect(clock->y_, fast->u_);
+  b.Connect(fast->y_, slow->u_);
+  auto d = b.Build();
+  Simulator sim(*d);
+  ASSERT_TRUE(sim.AdvanceTo(0.65).ok());
+  std::vector<double> seen;
+  for (const auto& e : journal)
+    if (e.id == 1) seen.push_back(e.input);
+  EXPECT_EQ(seen, (std::vector<double>{1, 4, 7}));
+  EXPECT_EQ(sim.stats().events, 7);  // 0, 0.1, …, 0.6
+}
+
+TEST(SimulatorRegressionTest, RowsAtAnEventInstantShowTheValuesAfterTheEvent) {
+  std::vector<Recorder::Entry> journal;
+  DiagramBuilder b("d");
+  auto* clock = b.AddSystem<Clock>("clock");
+  auto* ticks = b.AddSystem<Recorder>("ticks", 0, 1e-3, 0.0, &journal);
+  auto* plant = b.AddSystem<ScalarIntegrator>("plant", 0.0);  // continuous, so steps happen
+  b.Connect(clock->y_, ticks->u_);
+  b.Connect(clock->y_, plant->u_);
+  auto d = b.Build();
+  SimulatorConfig config;
+  config.integrator = IntegratorKind::kRk4;
+  config.settings.fixed_step = 1e-3;
+  Simulator sim(*d, config);
+  Logger log(0.03);
+  log.AddPort(ticks->y_, "count");
+  sim.AddLogger(&log);
+  ASSERT_TRUE(sim.AdvanceTo(1.0).ok());
+  ASSERT_EQ(log.num_rows(), 34);
+  for (int r = 0; r < log.num_rows(); ++r)
+    EXPECT_EQ(log.at(r, 1), 30 * r + 1) << "row at t = " << log.at(r, 0);
+}
+
+/// Throws from its output once t ≥ 0.5.
+class ThrowsAfter final : public LeafSystem {
+ public:
+  ThrowsAfter() : LeafSystem("fragile") {
+    y_ = DeclareOutputPort<double>(
+        "y",
+        [](const Context& c, double* y) {
+          if (c.time() >= 0.5) throw std::domain_error("out of its range");
+          *y = 0;
+        },
+        Feedthrough::None());
+  }
+  OutputPort<double> y_;
+};
+
+TEST(SimulatorRegressionTest, BlockErrorsBecomeAStatusAlsoAtTheStart) {
+  ThrowsAfter fragile;
+  auto context = fragile.CreateDefaultContext();
+  context->SetTime(0.6);
+  Simulator sim(fragile, std::move(context));
+  const SimulationStatus status = sim.AdvanceTo(1.0);
+  EXPECT_EQ(status.outcome, SimulationStatus::Outcome::kBlockError);
+  EXPECT_THAT(status.message, HasSubstr("out of its range"));
+}
+
+TEST(SimulatorRegressionTest, RunUntilAMonitorStopsIt) {
+  ScalarIntegrator plant("plant", 0.0);
+  SimulatorConfig config;
+  config.settings.max_step = 0.01;  // the monitor looks after every step
+  Simulator sim(plant, config);
+  sim.context().FixInputPort(plant.u_, 1.0);
+  Logger log(0.1);
+  log.AddPort(plant.y_, "x");
+  sim.AddLogger(&log);
+  sim.AddMonitor([](const Context& c) {
+    return c.continuous_state()[0] >= 1.0 ? MonitorDecision::Stop("x reached 1")
+                                          : MonitorDecision::Continue();
+  });
+  EXPECT_THROW(sim.AdvanceTo(std::numeric_limits<double>::infinity()), std::invalid_argument);
+  const SimulationStatus status = sim.AdvanceTo(1e6);
+  EXPECT_EQ(status.outcome, SimulationStatus::Outcome::kStoppedByMonitor);
+  EXPECT_NEAR(status.time, 1.0, 0.05);
+}
+
+TEST(SimulatorRegressionTest, FixedInputChangedBetweenCallsIsUsed) {
+  ScalarIntegrator plant("plant", 0.0);
+  Simulator sim(plant);
+  sim.context().FixInputPort(plant.u_, 1.0);
+  ASSERT_TRUE(sim.AdvanceTo(1.0).ok());
+  sim.context().FixInputPort(plant.u_, 2.0);
+  ASSERT_TRUE(sim.AdvanceTo(2.0).ok());
+  EXPECT_NEAR(sim.context().continuous_state()[0], 3.0, 1e-9);
+}
+
+TEST(SimulatorRegressionTest, PortAddedToABoundLoggerIsRefused) {
+  ScalarIntegrator plant("plant", 0.0);
+  Simulator sim(plant);
+  sim.context().FixInputPort(plant.u_, 1.0);
+  Logger log(0.1);
+  sim.AddLogger(&log);
+  EXPECT_THROW(log.AddPort(plant.y_, "x"), DiagramError);
+}
+
+TEST(SimulatorRegressionTest, NanSeenOnlyInALoggedDownstreamPortNamesItsOrigin) {
+  DiagramBuilder b("d");
+  auto* clock = b.AddSystem<Clock>("clock");
+  auto* origin = b.AddSystem<PoisonAfter>("origin", 0.25);
+  auto* downstream = b.AddSystem<PoisonAfter>("downstream", 1e9);
+  b.Connect(clock->y_, origin->u_);
+  b.Connect(origin->y_, downstream->u_);
+  auto d = b.Build();
+  Simulator sim(*d);
+  Logger log(0.05);
+  log.AddPort(downstream->y_, "g");
+  sim.AddLogger(&log);
+  const SimulationStatus status = sim.AdvanceTo(1.0);
+  EXPECT_EQ(status.outcome, SimulationStatus::Outcome::kNonFinite);
+  EXPECT_EQ(status.block, "origin");
+  EXPECT_EQ(status.port, "y");
+  EXPECT_EQ(log.num_rows(), 5);  // the NaN row is not kept
+}
+
+}  // namespace
+}  // namespace forcesync::systems
