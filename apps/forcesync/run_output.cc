@@ -194,9 +194,13 @@ nlohmann::json RunSummaryJson(const diagrams::PaperCaseResult& r, double total_w
 }
 
 void WriteTrajectoryCsv(const diagrams::PaperCaseResult& result, const fs::path& path) {
-  std::ostringstream csv;
-  result.trajectory->WriteCsv(csv);
-  analysis::AtomicFile::Write(path, csv.str(), "trajectory");
+  // Streamed straight to "<path>.tmp" and renamed (Logger::WriteCsv): the CSV of a long run is
+  // tens of MB, and building it in memory first costs more than the simulation.
+  try {
+    result.trajectory->WriteCsv(path.string());
+  } catch (const std::exception& e) {
+    throw std::runtime_error(std::string("trajectory: ") + e.what());
+  }
 }
 
 std::vector<std::string> WriteRunPlots(const diagrams::PaperCaseResult& r, const fs::path& dir) {
