@@ -81,6 +81,8 @@ TEST(PaperCaseTest, SimbodyAndClosedFormArmAgree) {
     double worst = 0;
     for (size_t i = 0; i < xs.size(); ++i) worst = std::max(worst, std::abs(xs[i] - xc[i]));
     EXPECT_LE(worst, 1e-6) << ToString(controller);
+    std::printf("%s: max |x_simbody - x_closed_form| = %.2e m\n",
+                std::string(ToString(controller)).c_str(), worst);
   }
 }
 
