@@ -276,6 +276,7 @@ std::string GnuplotPlot::ScriptText(const std::string& data_file,
     g << "set ylabel " << Quote(panel.y_label_) << "\n";
     g << (panel.key_ == "off" ? std::string("unset key") : "set key opaque " + panel.key_) << "\n";
     g << (panel.log_y_ ? "set logscale y" : "unset logscale y") << "\n";
+    g << "set format y \"%g\"\n";  // 0.001, not 0.0010000
     if (panel.x_range_)
       g << "set xrange [" << Num(panel.x_range_->first) << ":" << Num(panel.x_range_->second)
         << "]\n";
