@@ -250,13 +250,14 @@ Controller ParseController(std::string_view name) {
 }
 
 systems::IntegratorSettings PaperLoopConfig::DefaultIntegratorSettings() {
-  // rtol 1e-6 reproduces every figure of the recipe to 4 digits (RK4 at 1e-4 s is the reference);
-  // a first step of a tenth of the controller period after each event saves CVODE's step-size
-  // estimation (~20 % of the right-hand-side evaluations at 1 kHz).
+  // Between two controller ticks the arm is driven by a held torque and the limb's smooth force:
+  // after each event CVODE can take the whole 1 ms tick in one or two steps. rtol 1e-4 with a first
+  // step of one tick reproduces every figure of the RK4 reference (docs/controller_recipe.md §8) to
+  // 1e-4 relative at ≈ 2.5 right-hand sides per tick; rtol 1e-6 needs ≈ 7.
   systems::IntegratorSettings s;
-  s.rtol = 1e-6;
-  s.atol = 1e-8;
-  s.initial_step = 1e-4;
+  s.rtol = 1e-4;
+  s.atol = 1e-6;
+  s.initial_step = 1e-3;
   s.fixed_step = 1e-4;
   return s;
 }

@@ -109,7 +109,9 @@ struct PaperLoopConfig {
   systems::IntegratorKind integrator = systems::IntegratorKind::kCvodeAdams;
   systems::IntegratorSettings settings = DefaultIntegratorSettings();
 
-  /// rtol 1e-6, atol 1e-8, first step after each event 1e-4 s, rk4 step 1e-4 s.
+  /// rtol 1e-4, atol 1e-6, first step after each event 1e-3 s (one controller tick; smaller
+  /// controller periods shorten it automatically: CVODE never steps past the next event), rk4
+  /// step 1e-4 s.
   static systems::IntegratorSettings DefaultIntegratorSettings();
 
   /// The duration in effect (the scenario's default when `duration` is 0).

@@ -13,6 +13,15 @@ using test::Pass;
 using test::Source2;
 using ::testing::HasSubstr;
 
+// Connecting ports of different value types does not compile (checked here at compile time).
+template <class O, class I>
+concept Connectable = requires(DiagramBuilder& b, const O& out, const I& in) { b.Connect(out, in); };
+static_assert(Connectable<OutputPort<double>, InputPort<double>>);
+static_assert(Connectable<OutputPort<Eigen::Vector2d>, InputPort<Eigen::Vector2d>>);
+static_assert(!Connectable<OutputPort<double>, InputPort<Eigen::Vector2d>>);
+static_assert(!Connectable<OutputPort<Eigen::Vector2d>, InputPort<Eigen::Vector3d>>);
+static_assert(!Connectable<InputPort<double>, OutputPort<double>>);  // direction matters too
+
 template <class F>
 std::string ErrorOf(F f) {
   try {
