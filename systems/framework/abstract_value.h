@@ -30,7 +30,9 @@ template <typename T>
 class Value final : public AbstractValue {
  public:
   explicit Value(const T& v) : value(v) {}
-  std::unique_ptr<AbstractValue> Clone() const override { return std::make_unique<Value<T>>(value); }
+  std::unique_ptr<AbstractValue> Clone() const override {
+    return std::make_unique<Value<T>>(value);
+  }
   std::type_index type() const override { return typeid(T); }
   int size() const override { return PortTraits<T>::Size(value); }
   void Flatten(double* out) const override { PortTraits<T>::Flatten(value, out); }

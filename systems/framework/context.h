@@ -45,7 +45,8 @@ class Context {
   Eigen::VectorXd& mutable_discrete_state() { return xd_; }
   const Eigen::VectorXd& parameters() const { return p_; }
 
-  /// The slice of `block` (a leaf of this context's root). Setters check the size and name the block.
+  /// The slice of `block` (a leaf of this context's root). Setters check the size and name the
+  /// block.
   Eigen::VectorXd GetContinuousState(const System& block) const;
   void SetContinuousState(const System& block, const Eigen::VectorXd& value);
   Eigen::VectorXd GetDiscreteState(const System& block) const;

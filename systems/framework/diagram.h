@@ -30,7 +30,9 @@ class Diagram final : public System {
   /// The diagram input port an inner input is exported through, or −1.
   int ExportedInputOf(const InputPortBase& inner_input) const;
   /// The inner output port behind the diagram's output port `index`.
-  const OutputPortBase& ExportedOutputSource(int index) const { return *exported_outputs_.at(index); }
+  const OutputPortBase& ExportedOutputSource(int index) const {
+    return *exported_outputs_.at(index);
+  }
 
  private:
   friend class DiagramBuilder;

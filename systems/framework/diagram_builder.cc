@@ -63,7 +63,8 @@ const InputPortBase& DiagramBuilder::ExportInputBase(const InputPortBase& inner,
   return port;
 }
 
-void DiagramBuilder::ConnectInputBase(const InputPortBase& diagram_input, const InputPortBase& inner) {
+void DiagramBuilder::ConnectInputBase(const InputPortBase& diagram_input,
+                                      const InputPortBase& inner) {
   if (!diagram_ || &diagram_input.system() != diagram_.get())
     throw DiagramError("ConnectInput: " + diagram_input.FullName() +
                        " is not an exported input of this builder's diagram");

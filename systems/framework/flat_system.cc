@@ -21,11 +21,11 @@ FlatSystem::FlatSystem(const System& root, bool assign_indices) : root_(&root) {
       const int want = in.size();
       const int have = src >= 0 ? outputs_[src]->size() : root.input_port(-1 - src).size();
       if (want != have)
-        throw DiagramError("size mismatch: input port " + in.FullName() + " has size " +
-                           std::to_string(want) + " but its source " +
-                           (src >= 0 ? outputs_[src]->FullName()
-                                     : root.input_port(-1 - src).FullName()) +
-                           " has size " + std::to_string(have));
+        throw DiagramError(
+            "size mismatch: input port " + in.FullName() + " has size " + std::to_string(want) +
+            " but its source " +
+            (src >= 0 ? outputs_[src]->FullName() : root.input_port(-1 - src).FullName()) +
+            " has size " + std::to_string(have));
       leaf.input_sources.push_back(src);
     }
   }
@@ -97,14 +97,12 @@ FlatSystem::Source FlatSystem::ResolveInput(const InputPortBase& port) const {
     if (const OutputPortBase* src = d->SourceOf(*p)) {
       const int index = FlatOutputIndex(*src);
       if (index < 0)
-        throw DiagramError("input port " + p->FullName() + " is connected to " +
-                           src->FullName() + ", which is outside the diagram '" + root_->name() +
-                           "'");
+        throw DiagramError("input port " + p->FullName() + " is connected to " + src->FullName() +
+                           ", which is outside the diagram '" + root_->name() + "'");
       return index;
     }
     const int exported = d->ExportedInputOf(*p);
-    if (exported < 0)
-      throw DiagramError("input port " + p->FullName() + " is not connected");
+    if (exported < 0) throw DiagramError("input port " + p->FullName() + " is not connected");
     p = &d->input_port(exported);
   }
 }

@@ -13,8 +13,8 @@ class OutputPortBase;
 class InputPortBase;
 
 /// The tree of a root system flattened to its leaves, computed once: where each leaf's state and
-/// parameters sit in the flat vectors, which output each input reads, the static evaluation order of
-/// all outputs, and the schedule of periodic updates. Building it is where algebraic loops and
+/// parameters sit in the flat vectors, which output each input reads, the static evaluation order
+/// of all outputs, and the schedule of periodic updates. Building it is where algebraic loops and
 /// unconnected inputs are found. Internal to the framework and simulator.
 class FlatSystem {
  public:
@@ -24,7 +24,7 @@ class FlatSystem {
   struct Leaf {
     const LeafSystem* system;
     int xc_begin, xc_size, xd_begin, xd_size, p_begin, p_size;
-    int output_begin;                ///< flat index of its output 0
+    int output_begin;  ///< flat index of its output 0
     std::vector<Source> input_sources;
   };
 

@@ -15,8 +15,8 @@ std::string Format(double v) {
 
 void CheckParameterRange(const std::string& what, double value, double lower, double upper) {
   if (std::isfinite(value) && value >= lower && value <= upper) return;
-  throw ParameterError(what + " = " + Format(value) + " is out of range; allowed [" + Format(lower) +
-                       ", " + Format(upper) + "]");
+  throw ParameterError(what + " = " + Format(value) + " is out of range; allowed [" +
+                       Format(lower) + ", " + Format(upper) + "]");
 }
 
 void CheckPositive(const std::string& what, double value) {

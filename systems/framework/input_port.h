@@ -14,7 +14,8 @@ class System;
 /// of doubles). Owned by its System; user code holds the typed handle InputPort<T>.
 class InputPortBase {
  public:
-  InputPortBase(const System* system, int index, std::string name, std::unique_ptr<AbstractValue> model)
+  InputPortBase(const System* system, int index, std::string name,
+                std::unique_ptr<AbstractValue> model)
       : system_(system), index_(index), name_(std::move(name)), model_(std::move(model)) {}
   const System& system() const { return *system_; }
   int index() const { return index_; }

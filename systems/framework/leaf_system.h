@@ -13,11 +13,13 @@ namespace forcesync::systems {
 
 /// A block: the unit that computes. A subclass declares, in its constructor,
 /// - input ports:   `u_ = DeclareInputPort<Eigen::Vector2d>("u");`
-/// - output ports:  `DeclareOutputPort<Eigen::Vector2d>("y", [this](const Context& c, Eigen::Vector2d* y) {...},
+/// - output ports:  `DeclareOutputPort<Eigen::Vector2d>("y", [this](const Context& c,
+/// Eigen::Vector2d* y) {...},
 ///                   Feedthrough::On({u_.index()}));`
 /// - continuous state (one slice of the diagram's flat state vector) and overrides
 ///   DoCalcTimeDerivatives,
-/// - discrete state (one vector) and any number of periodic updates (period, offset) that change it in
+/// - discrete state (one vector) and any number of periodic updates (period, offset) that change it
+/// in
 ///   place,
 /// - numeric parameters with an allowed range, held in the Context so sweeps can vary them.
 /// Reading inputs, state and parameters goes through the accessors below; none allocates.
@@ -27,7 +29,8 @@ class LeafSystem : public System {
   struct PeriodicUpdate {
     double period;
     double offset;
-    std::function<void(const Context&, std::span<double>)> update;  ///< writes the new state in place
+    std::function<void(const Context&, std::span<double>)>
+        update;  ///< writes the new state in place
   };
   struct NumericParameter {
     std::string name;
@@ -94,8 +97,8 @@ class LeafSystem : public System {
   }
   template <int N>
   Eigen::Map<const Eigen::Matrix<double, N, 1>> continuous_state(const Context& context) const {
-    return Eigen::Map<const Eigen::Matrix<double, N, 1>>(
-        context.continuous_state().data() + context.leaf_data(leaf_index_).xc_begin);
+    return Eigen::Map<const Eigen::Matrix<double, N, 1>>(context.continuous_state().data() +
+                                                         context.leaf_data(leaf_index_).xc_begin);
   }
   std::span<const double> discrete_state(const Context& context) const {
     const auto& d = context.leaf_data(leaf_index_);

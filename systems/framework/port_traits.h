@@ -45,8 +45,10 @@ T DefaultPortValue() {
   if constexpr (std::is_arithmetic_v<T>) {
     return T(0);
   } else if constexpr (std::is_base_of_v<Eigen::DenseBase<T>, T>) {
-    if constexpr (T::SizeAtCompileTime != Eigen::Dynamic) return T::Zero();
-    else return T();
+    if constexpr (T::SizeAtCompileTime != Eigen::Dynamic)
+      return T::Zero();
+    else
+      return T();
   } else {
     return T{};
   }

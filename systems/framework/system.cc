@@ -70,8 +70,8 @@ void System::CheckNewPortName(const std::string& name) const {
 
 InputPortBase& System::AddInputPort(std::string name, std::unique_ptr<AbstractValue> model) {
   CheckNewPortName(name);
-  inputs_.push_back(std::make_unique<InputPortBase>(this, num_input_ports(), std::move(name),
-                                                    std::move(model)));
+  inputs_.push_back(
+      std::make_unique<InputPortBase>(this, num_input_ports(), std::move(name), std::move(model)));
   return *inputs_.back();
 }
 

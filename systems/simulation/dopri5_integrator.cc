@@ -1,5 +1,4 @@
 #include "systems/simulation/dopri5_integrator.h"
-#include "systems/simulation/odeint_system.h"
 
 #include <algorithm>
 #include <boost/numeric/odeint/stepper/controlled_runge_kutta.hpp>
@@ -10,6 +9,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "systems/simulation/odeint_system.h"
 
 namespace forcesync::systems {
 namespace {

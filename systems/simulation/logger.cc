@@ -1,7 +1,7 @@
 #include "systems/simulation/logger.h"
 
-#include <charconv>
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -34,7 +34,8 @@ void Logger::AddPortBase(const OutputPortBase& port, std::string name,
       column = columns[i];
     } else {
       const std::string component = port.model_value().ComponentName(i);
-      if (size == 1 && component.empty()) column = name;
+      if (size == 1 && component.empty())
+        column = name;
       else if (!component.empty() && std::isdigit(static_cast<unsigned char>(component[0])))
         column = name + "[" + component + "]";
       else

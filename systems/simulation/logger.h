@@ -23,7 +23,8 @@ class Logger {
   /// with "[i]" or ".component" appended for multi-component values, or exactly `columns` if given
   /// (one per component).
   template <typename T>
-  void AddPort(const OutputPort<T>& port, std::string name = "", std::vector<std::string> columns = {}) {
+  void AddPort(const OutputPort<T>& port, std::string name = "",
+               std::vector<std::string> columns = {}) {
     AddPortBase(port.base(), std::move(name), std::move(columns));
   }
   void AddPortBase(const OutputPortBase& port, std::string name = "",
@@ -33,7 +34,9 @@ class Logger {
   /// "t" then one name per logged double.
   const std::vector<std::string>& column_names() const { return names_; }
   int num_columns() const { return static_cast<int>(names_.size()); }
-  int num_rows() const { return num_columns() == 0 ? 0 : static_cast<int>(data_.size()) / num_columns(); }
+  int num_rows() const {
+    return num_columns() == 0 ? 0 : static_cast<int>(data_.size()) / num_columns();
+  }
   /// Value at row r, column c (column 0 is time).
   double at(int r, int c) const { return data_[static_cast<size_t>(r) * num_columns() + c]; }
   /// The whole column of that name; throws std::invalid_argument naming the known columns.
@@ -41,8 +44,9 @@ class Logger {
   int ColumnIndex(const std::string& name) const;
 
   /// Writes CSV: the header row, then one row per record, every value in the shortest form that
-  /// reads back to the same double ("nan"/"inf" for non-finite values). The path form writes to "<path>.tmp" and renames, so a failed write leaves no
-  /// half file; it throws std::runtime_error naming the path.
+  /// reads back to the same double ("nan"/"inf" for non-finite values). The path form writes to
+  /// "<path>.tmp" and renames, so a failed write leaves no half file; it throws std::runtime_error
+  /// naming the path.
   void WriteCsv(std::ostream& out) const;
   void WriteCsv(const std::string& path) const;
 

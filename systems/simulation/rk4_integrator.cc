@@ -1,5 +1,4 @@
 #include "systems/simulation/rk4_integrator.h"
-#include "systems/simulation/odeint_system.h"
 
 #include <algorithm>
 #include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
@@ -8,6 +7,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "systems/simulation/odeint_system.h"
 
 namespace forcesync::systems {
 namespace {

@@ -75,8 +75,8 @@ int FirstNonFiniteOutput(const Context& context) {
 
 }  // namespace
 
-/// The diagram as an ODE: copies x into the context, evaluates what derivatives read, asks every block with
-/// continuous state for its derivatives.
+/// The diagram as an ODE: copies x into the context, evaluates what derivatives read, asks every
+/// block with continuous state for its derivatives.
 class Simulator::Rhs final : public OdeRhs {
  public:
   Rhs(Context* context, bool check) : context_(context), check_(check) {}
@@ -121,8 +121,7 @@ class Simulator::Rhs final : public OdeRhs {
 Simulator::Simulator(const System& system, SimulatorConfig config)
     : Simulator(system, system.CreateDefaultContext(), std::move(config)) {}
 
-Simulator::Simulator(const System& system, std::unique_ptr<Context> context,
-                     SimulatorConfig config)
+Simulator::Simulator(const System& system, std::unique_ptr<Context> context, SimulatorConfig config)
     : system_(system), context_(std::move(context)), config_(std::move(config)) {
   if (!context_) throw DiagramError("Simulator: null context");
   if (&context_->flat().root() != &system_)
@@ -208,7 +207,8 @@ bool Simulator::ProcessEvents(double t, SimulationStatus* status) {
   const auto& groups = flat.event_groups();
   due_.clear();
   for (size_t g = 0; g < groups.size(); ++g) {
-    if (!SameInstant(groups[g].offset + static_cast<double>(next_group_k_[g]) * groups[g].period, t))
+    if (!SameInstant(groups[g].offset + static_cast<double>(next_group_k_[g]) * groups[g].period,
+                     t))
       continue;
     for (int u : groups[g].updates) due_.push_back(u);
     ++next_group_k_[g];
@@ -252,8 +252,8 @@ bool Simulator::RunMonitors(SimulationStatus* status) {
     if (d.stop) {
       status->outcome = SimulationStatus::Outcome::kStoppedByMonitor;
       status->time = context_->time();
-      status->message = "stopped by a monitor at t = " + FormatTime(context_->time()) +
-                        " s: " + d.reason;
+      status->message =
+          "stopped by a monitor at t = " + FormatTime(context_->time()) + " s: " + d.reason;
       return false;
     }
   }
@@ -265,8 +265,8 @@ bool Simulator::CheckRecorded(int logger, int column, double t, SimulationStatus
   loggers_[logger]->DropLastRow();
   // Name where the value originates, not the logged port it reached.
   const int origin = FirstNonFiniteOutput(*context_);
-  const OutputPortBase& port = origin >= 0 ? *context_->flat().outputs()[origin]
-                                           : loggers_[logger]->PortOfColumn(column);
+  const OutputPortBase& port =
+      origin >= 0 ? *context_->flat().outputs()[origin] : loggers_[logger]->PortOfColumn(column);
   *status = NonFiniteStatus(t, port.system().path(), port.name());
   return false;
 }
@@ -315,7 +315,9 @@ SimulationStatus Simulator::AdvanceTo(double t_final) {
   if (!(t_final >= context_->time()) || !std::isfinite(t_final))
     throw std::invalid_argument("Simulator::AdvanceTo: final time " + FormatTime(t_final) +
                                 " s is not allowed; it must be finite and not before the current "
-                                "time " + FormatTime(context_->time()) + " s (to run until a "
+                                "time " +
+                                FormatTime(context_->time()) +
+                                " s (to run until a "
                                 "monitor stops the run, give a large finite time)");
   auto finish = [&](SimulationStatus s) {
     // Between events only what the derivatives read is evaluated; leave every output current.

@@ -18,24 +18,28 @@ namespace forcesync::systems {
 struct SimulatorConfig {
   IntegratorKind integrator = IntegratorKind::kCvodeBdf;
   IntegratorSettings settings;
-  /// Check derivatives, updated discrete states and their outputs for NaN/Inf (cheap; on by default).
+  /// Check derivatives, updated discrete states and their outputs for NaN/Inf (cheap; on by
+  /// default).
   bool check_finite = true;
 };
 
 /// Runs a system with hybrid semantics. At each scheduled time t = offset + k·period:
 ///   1. all outputs are evaluated at (t, x);
-///   2. the due periodic updates run one after another in the root's update order (a block runs after
-///      the blocks whose updates change its inputs; ties and loops by the order blocks were added), and
-///      after each, the outputs it affects are re-evaluated, so a later update sees the values of an
-///      earlier one of the same instant — as a real controller loop computes one tick;
-///   3. the integrator is re-initialised (the right-hand side may jump), monitors run, loggers record.
-/// Between events the continuous state is integrated with the discrete state held (zero-order hold),
-/// the monitors running after every accepted step. Stepping allocates nothing.
+///   2. the due periodic updates run one after another in the root's update order (a block runs
+///   after
+///      the blocks whose updates change its inputs; ties and loops by the order blocks were added),
+///      and after each, the outputs it affects are re-evaluated, so a later update sees the values
+///      of an earlier one of the same instant — as a real controller loop computes one tick;
+///   3. the integrator is re-initialised (the right-hand side may jump), monitors run, loggers
+///   record.
+/// Between events the continuous state is integrated with the discrete state held (zero-order
+/// hold), the monitors running after every accepted step. Stepping allocates nothing.
 class Simulator {
  public:
-  /// Simulates `system` (a root) in a context of its own, or in `context` (made by the same system).
-  /// The simulator keeps a reference to `system`: it must outlive the simulator (as must loggers;
-  /// a Logger's rows stay readable after the diagram is gone, but it must not be bound again).
+  /// Simulates `system` (a root) in a context of its own, or in `context` (made by the same
+  /// system). The simulator keeps a reference to `system`: it must outlive the simulator (as must
+  /// loggers; a Logger's rows stay readable after the diagram is gone, but it must not be bound
+  /// again).
   explicit Simulator(const System& system, SimulatorConfig config = {});
   Simulator(const System& system, std::unique_ptr<Context> context, SimulatorConfig config = {});
   ~Simulator();

@@ -6,14 +6,14 @@
 
 #include "diagrams/paper_loop.h"
 
-// The acceptance figures of the paper's simulation study (EQUATIONS §6/§8, docs/controller_recipe.md
-// §8), on the default path: Simbody arm, CVODE, controller at 1 kHz.
+// The acceptance figures of the paper's simulation study (EQUATIONS §6/§8,
+// docs/controller_recipe.md §8), on the default path: Simbody arm, CVODE, controller at 1 kHz.
 
 namespace forcesync::diagrams {
 namespace {
 
 PaperCaseResult RunCase(Scenario scenario, Controller controller,
-                    plants::ArmBackend backend = plants::ArmBackend::kSimbody) {
+                        plants::ArmBackend backend = plants::ArmBackend::kSimbody) {
   PaperLoopConfig config;
   config.scenario = scenario;
   config.controller = controller;
@@ -37,10 +37,11 @@ TEST(PaperCaseTest, PointToPoint) {
   EXPECT_LT(adaptive.max_joint_error, 5e-3);
   EXPECT_LT(impedance.max_joint_error, 5e-3);
   EXPECT_LT(adaptive.max_abs_estimate, 1.0);
-  std::printf("impedance: |f(15)| = %.5f N, settles at %.3f s; adaptive: |f(15)| = %.6f N, "
-              "settles at %.3f s, max joint error %.2e rad\n",
-              impedance.force.final_abs, impedance.force.time_below, adaptive.force.final_abs,
-              adaptive.force.time_below, adaptive.max_joint_error);
+  std::printf(
+      "impedance: |f(15)| = %.5f N, settles at %.3f s; adaptive: |f(15)| = %.6f N, "
+      "settles at %.3f s, max joint error %.2e rad\n",
+      impedance.force.final_abs, impedance.force.time_below, adaptive.force.final_abs,
+      adaptive.force.time_below, adaptive.max_joint_error);
 }
 
 TEST(PaperCaseTest, Periodic) {

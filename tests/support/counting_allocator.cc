@@ -87,4 +87,3 @@ void operator delete(void* pointer, std::size_t, std::align_val_t) noexcept {
 void operator delete[](void* pointer, std::size_t, std::align_val_t) noexcept {
   __libc_free(pointer);
 }
-

@@ -15,7 +15,9 @@ using ::testing::HasSubstr;
 
 // Connecting ports of different value types does not compile (checked here at compile time).
 template <class O, class I>
-concept Connectable = requires(DiagramBuilder& b, const O& out, const I& in) { b.Connect(out, in); };
+concept Connectable = requires(DiagramBuilder& b, const O& out, const I& in) {
+  b.Connect(out, in);
+};
 static_assert(Connectable<OutputPort<double>, InputPort<double>>);
 static_assert(Connectable<OutputPort<Eigen::Vector2d>, InputPort<Eigen::Vector2d>>);
 static_assert(!Connectable<OutputPort<double>, InputPort<Eigen::Vector2d>>);

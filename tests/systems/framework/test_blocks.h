@@ -17,8 +17,10 @@ class Pass final : public LeafSystem {
     y_ = DeclareOutputPort<Eigen::VectorXd>(
         "y",
         [this, feedthrough](const Context& c, Eigen::VectorXd* y) {
-          if (feedthrough) *y = 2.0 * EvalInput(c, u_);
-          else y->setConstant(1.0);
+          if (feedthrough)
+            *y = 2.0 * EvalInput(c, u_);
+          else
+            y->setConstant(1.0);
         },
         feedthrough ? Feedthrough::All() : Feedthrough::None(), Eigen::VectorXd::Zero(width));
   }

@@ -22,7 +22,10 @@ class TwoSignals final : public LeafSystem {
  public:
   TwoSignals() : LeafSystem("signals") {
     v_ = DeclareOutputPort<Eigen::Vector2d>(
-        "v", [](const Context& c, Eigen::Vector2d* y) { *y = {c.time(), c.time() * c.time()}; },
+        "v",
+        [](const Context& c, Eigen::Vector2d* y) {
+          *y = {c.time(), c.time() * c.time()};
+        },
         Feedthrough::None());
     s_ = DeclareOutputPort<double>(
         "s", [](const Context& c, double* y) { *y = 1.0 / 3.0 + c.time(); }, Feedthrough::None());

@@ -15,13 +15,13 @@
 namespace forcesync::systems {
 namespace {
 
-using ::testing::HasSubstr;
 using test::Clock;
 using test::LinearOde;
 using test::PoisonAfter;
 using test::Recorder;
 using test::SampledGain;
 using test::ScalarIntegrator;
+using ::testing::HasSubstr;
 
 const IntegratorKind kAllKinds[] = {IntegratorKind::kCvodeAdams, IntegratorKind::kCvodeBdf,
                                     IntegratorKind::kDopri5, IntegratorKind::kRk4};
@@ -182,8 +182,8 @@ TEST_P(SimulatorAllIntegratorsTest, NanInContinuousPathNamesTheBlock) {
   EXPECT_LT(sim.context().time(), 0.25 + 1e-12);  // context holds the last good instant
 }
 
-INSTANTIATE_TEST_SUITE_P(AllIntegrators, SimulatorAllIntegratorsTest, ::testing::ValuesIn(kAllKinds),
-                         [](const auto& info) {
+INSTANTIATE_TEST_SUITE_P(AllIntegrators, SimulatorAllIntegratorsTest,
+                         ::testing::ValuesIn(kAllKinds), [](const auto& info) {
                            std::string n(IntegratorKindName(info.param));
                            for (char& c : n)
                              if (c == '-') c = '_';
@@ -226,11 +226,11 @@ TEST(SimulatorTest, MultiRateUpdatesRunInDataFlowOrderWhateverTheInsertionOrder)
     auto d = b.Build();
     Simulator sim(*d);
     ASSERT_TRUE(sim.AdvanceTo(0.4).ok());
-    // Expected journal: t=0: slow, fast(sees 1); t=0.1: fast(1); t=0.2: slow, fast(2); 0.3: fast(2);
-    // t=0.4: slow, fast(3).
+    // Expected journal: t=0: slow, fast(sees 1); t=0.1: fast(1); t=0.2: slow, fast(2); 0.3:
+    // fast(2); t=0.4: slow, fast(3).
     std::vector<std::pair<int, double>> got;
     for (const auto& e : journal) got.push_back({e.id, e.id == 1 ? e.input : -1.0});
-    const std::vector<std::pair<int, double>> want = {{0, -1}, {1, 1}, {1, 1}, {0, -1},
+    const std::vector<std::pair<int, double>> want = {{0, -1}, {1, 1}, {1, 1},  {0, -1},
                                                       {1, 2},  {1, 2}, {0, -1}, {1, 3}};
     EXPECT_EQ(got, want) << (slow_first ? "slow added first" : "fast added first");
   }
@@ -276,7 +276,8 @@ TEST(SimulatorTest, MonitorStopsTheRunWithItsReason) {
   LinearOde growth("growth", a, Eigen::VectorXd::Ones(1));
   Simulator sim(growth, ConfigFor(IntegratorKind::kCvodeAdams));
   sim.AddMonitor([](const Context& c) {
-    return c.continuous_state()[0] > 2.0 ? MonitorDecision::Stop("x above 2") : MonitorDecision::Continue();
+    return c.continuous_state()[0] > 2.0 ? MonitorDecision::Stop("x above 2")
+                                         : MonitorDecision::Continue();
   });
   const SimulationStatus status = sim.AdvanceTo(5.0);
   EXPECT_EQ(status.outcome, SimulationStatus::Outcome::kStoppedByMonitor);
@@ -317,12 +318,12 @@ TEST(SimulatorTest, BadSettingsAndTimesAreRefused) {
 namespace forcesync::systems {
 namespace {
 
-using ::testing::HasSubstr;
 using test::Clock;
 using test::PoisonAfter;
 using test::Recorder;
 using test::SampledGain;
 using test::ScalarIntegrator;
+using ::testing::HasSubstr;
 
 TEST(SimulatorRegressionTest, InitializeAgainMidRunDoesNotRepeatTheCurrentInstant) {
   std::vector<Recorder::Entry> journal;
