@@ -24,12 +24,11 @@ namespace forcesync::diagrams {
 
 /// The paper's closed loop (Section 5.1) as one diagram, built from a PaperLoopConfig:
 ///
-///  intention x_h(t) ─▶ HumanLimb ─f─▶ MeasurementSampler ─f─┬─▶ ImpedanceFilter ─f'─┐
-///                        ▲  ▲ −f (tip force)                 └─▶ estimator ─▶ RestPosition ─X_d─▶
-///                        │  └──────────────┐                                   ReferenceShaper
-///                 X, Ẋ   │                 ▼                                        │ X_r, Ẋ_r,
-///                 Ẍ_r
-///                   TwoLinkArmPlant ◀── u ── AdaptiveInnerLoop ◀── q_d … ── InverseKinematics
+///   intention -x_h-> HumanLimb -f-> MeasurementSampler -f-+-> ImpedanceFilter -f'-+
+///                     ^     |                              +-> estimator -> RestPosition
+///              X, Xdot|     | -f on the tip                                    | X_d
+///                     |     v                                           ReferenceShaper
+///                 TwoLinkArmPlant <-u- AdaptiveInnerLoop <-q_d- InverseKinematics <-X_r-+
 ///
 /// The arm and the limb are continuous; every controller block is discrete at
 /// `controller_period`. Baseline ("impedance"): FixedRestPosition (x0 = start) instead of the
