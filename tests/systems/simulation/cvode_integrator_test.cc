@@ -14,17 +14,12 @@
 #include <string>
 #include <vector>
 
+#include "tests/systems/simulation/ode_test_problems.h"
+
 namespace forcesync::systems {
 namespace {
 
-class Decay final : public OdeRhs {
- public:
-  explicit Decay(double rate) : rate_(rate) {}
-  void operator()(double /*t*/, const double* x, double* xdot) override { xdot[0] = -rate_ * x[0]; }
-
- private:
-  double rate_;
-};
+using namespace forcesync::systems::test;  // NOLINT: the shared test problems
 
 class Oscillator final : public OdeRhs {
  public:
@@ -49,28 +44,8 @@ class Robertson final : public OdeRhs {
 };
 
 // x' = 1 until t_bad, then NaN.
-class NanAfter final : public OdeRhs {
- public:
-  explicit NanAfter(double t_bad) : t_bad_(t_bad) {}
-  void operator()(double t, const double* /*x*/, double* xdot) override {
-    xdot[0] = t < t_bad_ ? 1.0 : std::numeric_limits<double>::quiet_NaN();
-  }
-
- private:
-  double t_bad_;
-};
-
-void IntegrateTo(Integrator& integrator, double t_end) {
-  while (integrator.time() < t_end) integrator.Step(t_end);
-}
 
 // The time in "... at t = <number> ..." of an IntegratorError message.
-double TimeInMessage(const std::string& message) {
-  const std::string key = "at t = ";
-  const std::size_t at = message.find(key);
-  if (at == std::string::npos) return std::numeric_limits<double>::quiet_NaN();
-  return std::strtod(message.c_str() + at + key.size(), nullptr);
-}
 
 class CvodeKindTest : public ::testing::TestWithParam<IntegratorKind> {};
 

@@ -10,35 +10,12 @@
 #include <numbers>
 #include <vector>
 
+#include "tests/systems/simulation/ode_test_problems.h"
+
 namespace forcesync::systems {
 namespace {
 
-class Decay final : public OdeRhs {
- public:
-  explicit Decay(double rate) : rate_(rate) {}
-  void operator()(double /*t*/, const double* x, double* xdot) override { xdot[0] = -rate_ * x[0]; }
-
- private:
-  double rate_;
-};
-
-class Oscillator final : public OdeRhs {
- public:
-  explicit Oscillator(double omega) : omega_(omega) {}
-  void operator()(double /*t*/, const double* x, double* xdot) override {
-    xdot[0] = x[1];
-    xdot[1] = -omega_ * omega_ * x[0];
-  }
-  double q(double t) const { return std::cos(omega_ * t); }
-  double v(double t) const { return -omega_ * std::sin(omega_ * t); }
-
- private:
-  double omega_;
-};
-
-void IntegrateTo(Integrator& integrator, double t_end) {
-  while (integrator.time() < t_end) integrator.Step(t_end);
-}
+using namespace forcesync::systems::test;  // NOLINT: the shared test problems
 
 IntegratorSettings WithStep(double h) {
   IntegratorSettings settings;
