@@ -46,8 +46,9 @@ void DiagramBuilder::ConnectBase(const OutputPortBase& source, const InputPortBa
   CheckOwned(destination.system(), "input port " + destination.name());
   CheckUnconnected(destination);
   if (source.type() != destination.type())
-    throw DiagramError("cannot connect " + source.FullName() + " (" + source.type().name() +
-                       ") to " + destination.FullName() + " (" + destination.type().name() + ")");
+    throw DiagramError("cannot connect " + source.FullName() + " (" + TypeName(source.type()) +
+                       ") to " + destination.FullName() + " (" + TypeName(destination.type()) +
+                       "): the value types differ");
   if (source.size() != destination.size())
     throw DiagramError("size mismatch: cannot connect " + source.FullName() + " (size " +
                        std::to_string(source.size()) + ") to " + destination.FullName() +

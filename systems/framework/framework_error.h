@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 #include <string>
+#include <typeindex>
+#include <typeinfo>
 
 namespace forcesync::systems {
 
@@ -18,6 +20,11 @@ class ParameterError : public std::invalid_argument {
  public:
   using std::invalid_argument::invalid_argument;
 };
+
+/// A readable C++ type name ("Eigen::Matrix<double, 2, 1, 0, 2, 1>", not its mangled form), for
+/// messages about port types.
+std::string TypeName(const std::type_info& type);
+std::string TypeName(std::type_index type);
 
 /// Throws ParameterError unless lower ≤ value ≤ upper (and value is finite). `what` names the block
 /// and parameter, e.g. "ImpedanceFilter 'filter': damping c_d".

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 namespace forcesync::systems {
 
@@ -63,8 +64,14 @@ bool PortValueIsFinite(const T& value) {
     return value.allFinite();
   } else {
     const int n = PortTraits<T>::Size(value);
-    double buffer[64];
-    if (n > 64) return true;  // large custom structs: checked through their logged columns
+    double small[64];
+    // A large custom struct is flattened into a buffer that grows once (per thread) to its size.
+    thread_local std::vector<double> large;
+    double* buffer = small;
+    if (n > 64) {
+      if (static_cast<int>(large.size()) < n) large.resize(n);
+      buffer = large.data();
+    }
     PortTraits<T>::Flatten(value, buffer);
     for (int i = 0; i < n; ++i)
       if (!std::isfinite(buffer[i])) return false;

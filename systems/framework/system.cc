@@ -56,8 +56,8 @@ const OutputPortBase& System::GetOutputPortBase(std::string_view name) const {
 
 void System::CheckType(const std::string& port, std::type_index have, std::type_index want) {
   if (have != want)
-    throw DiagramError("port " + port + " carries " + have.name() + ", not the requested " +
-                       want.name());
+    throw DiagramError("port " + port + " carries " + TypeName(have) + ", not the requested " +
+                       TypeName(want));
 }
 
 void System::CheckNewPortName(const std::string& name) const {

@@ -94,7 +94,7 @@ TEST(LeafSystemTest, TypedPortLookUpChecksNameAndType) {
         }
         return std::string();
       }(),
-      HasSubstr("blk.u"));
+      AllOf(HasSubstr("blk.u"), HasSubstr("carries double"), HasSubstr("Eigen::Matrix<double, 2, 1")));
   EXPECT_THAT(
       [&] {
         try {
