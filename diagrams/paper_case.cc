@@ -3,8 +3,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "analysis/lyapunov_functions.h"
+#include "analysis/lyapunov_monitor.h"
 #include "diagrams/paper_loop.h"
+#include "plants/human_limb.h"
+#include "systems/control/intention_estimate.h"
 #include "systems/framework/context.h"
+#include "systems/framework/flat_system.h"
 #include "systems/simulation/simulator.h"
 
 namespace forcesync::diagrams {
@@ -47,8 +52,50 @@ PaperCaseResult RunPaperCase(const PaperLoopConfig& config, const ProgressCallba
       return systems::MonitorDecision::Continue();
     });
   }
+  std::unique_ptr<analysis::LyapunovMonitor> lyapunov;
+  const bool theorem1 = config.scenario == Scenario::kPointToPoint &&
+                        config.controller == Controller::kAdaptive && !config.estimator_factory &&
+                        loop.estimate != nullptr;
+  if (theorem1) {
+    const Eigen::Vector4d truth = analysis::Theorem1TrueParameters(config.target, config.c_h,
+                                                                   config.k_h, config.k1, config.k2);
+    // Flat indices resolved once: the monitor runs after every step.
+    const systems::FlatSystem& flat = simulator.context().flat();
+    const int estimate = flat.FlatOutputIndex(*loop.estimate);
+    const int force = flat.FlatOutputIndex(loop.human->get_force_output().base());
+    const double gamma = config.gamma, k_h = config.k_h;
+    analysis::LyapunovMonitor::Options options;
+    options.name = "Theorem 1";
+    options.absolute_tolerance = 1e-9;
+    options.decimation = 10;
+    lyapunov = std::make_unique<analysis::LyapunovMonitor>(
+        [estimate, truth, gamma](const systems::Context& c) {
+          const auto& e =
+              static_cast<const systems::Value<control::IntentionEstimate>&>(c.output_value(estimate))
+                  .value;
+          return analysis::Theorem1Lyapunov(
+              Eigen::Vector4d(e.x_h_hat, e.c_h_hat, e.k1_hat, e.k2_hat), truth, gamma);
+        },
+        [force, k_h](const systems::Context& c) {
+          const double f = static_cast<const systems::Value<double>&>(c.output_value(force)).value;
+          return analysis::Theorem1SupplyRate(f, k_h);
+        },
+        options);
+    lyapunov->AttachTo(simulator);
+  }
   result.status = simulator.AdvanceTo(t_final);
   result.stats = simulator.stats();
+  if (lyapunov) {
+    Theorem1Check& check = result.theorem1;
+    check.checked = true;
+    check.v_initial = lyapunov->initial_value();
+    check.v_final = lyapunov->last_value();
+    check.violations = lyapunov->violations();
+    check.worst_margin = lyapunov->worst_margin();
+    check.force_l2_squared = -lyapunov->supply_integral() * config.k_h;  // ∫ f² over the steps
+    check.l2_bound = config.k_h * check.v_initial;
+    check.l2_bound_holds = check.force_l2_squared <= check.l2_bound;
+  }
 
   const systems::Logger& log = *result.trajectory;
   if (log.num_rows() > 0) {

@@ -13,6 +13,24 @@
 
 namespace forcesync::diagrams {
 
+/// Theorem 1 watched along a point-to-point run with the adaptive law (18): V1 = θ̃ᵀθ̃/(2γ) with
+/// θ = [x_h, c_h/k_h, k1/k_h, k2/k_h] (known in simulation) must satisfy dV1/dt ≤ −f²/k_h (28),
+/// hence ∫ f² dt ≤ k_h V1(0) (f ∈ L2). The theorem assumes continuous time and perfect tracking;
+/// with the 1 kHz sampled controller, the reference shaper's lag and the inner loop's error
+/// (Lemma 2) the pointwise inequality does not hold exactly: measured at the paper's values, V1
+/// falls from 0.148 to 0.037 but by up to 0.020 less than ∫ f²/k_h requires (recorded as
+/// violations, not fatal), while the integral bound ∫ f² dt = 6.6 ≤ k_h V1(0) = 7.4 holds.
+struct Theorem1Check {
+  bool checked = false;          ///< false for the other scenarios/controllers
+  double v_initial = 0.0;        ///< V1(0)
+  double v_final = 0.0;          ///< V1 at the end
+  long violations = 0;           ///< monitor calls where V1(t) − V1(0) > ∫ −f²/k_h dt + tolerance
+  double worst_margin = 0.0;     ///< min of (∫ −f²/k_h dt − (V1(t) − V1(0))) over the run
+  double force_l2_squared = 0.0; ///< ∫ f² dt [N² s] over the run
+  double l2_bound = 0.0;         ///< k_h V1(0) [N² s]
+  bool l2_bound_holds = false;   ///< ∫ f² dt ≤ k_h V1(0)
+};
+
 /// The outcome of one run of the paper's loop: the logged trajectory (PaperLoop's columns), how the
 /// run ended, the simulator's statistics and the metrics of EQUATIONS §8.
 struct PaperCaseResult {
@@ -26,6 +44,7 @@ struct PaperCaseResult {
   double max_joint_error = 0.0;   ///< max |e1|, |e2| [rad] over the run
   double max_abs_estimate = 0.0;  ///< max |x̂_h|, |ĉ_h|, |k̂1|, |k̂2|, |Υ̂_i| over the run
   double final_x = 0.0;           ///< tip x at the end [m]
+  Theorem1Check theorem1;
 };
 
 /// Called with (t, t_final) about every simulated second, for progress output.

@@ -190,6 +190,19 @@ nlohmann::json RunSummaryJson(const diagrams::PaperCaseResult& r, double total_w
   j["parameters"] = ParametersJson(r.config);
   j["changed_parameters"] = ChangedKeys(r.config);
   j["statistics"] = StatisticsJson(r, total_wall_time);
+  if (r.theorem1.checked) {
+    const diagrams::Theorem1Check& t = r.theorem1;
+    j["stability"]["theorem1"] = {
+        {"statement", "V1 = |theta_hat - theta|^2 / (2 gamma), dV1/dt <= -f^2/k_h, "
+                      "so int f^2 dt <= k_h V1(0)"},
+        {"V1_initial", t.v_initial},
+        {"V1_final", t.v_final},
+        {"int_f_squared", t.force_l2_squared},
+        {"l2_bound_k_h_V1_0", t.l2_bound},
+        {"l2_bound_holds", t.l2_bound_holds},
+        {"pointwise_violations", t.violations},
+        {"worst_pointwise_margin", t.worst_margin}};
+  }
   return j;
 }
 

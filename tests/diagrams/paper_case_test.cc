@@ -37,6 +37,18 @@ TEST(PaperCaseTest, PointToPoint) {
   EXPECT_LT(adaptive.max_joint_error, 5e-3);
   EXPECT_LT(impedance.max_joint_error, 5e-3);
   EXPECT_LT(adaptive.max_abs_estimate, 1.0);
+  // Theorem 1 along the adaptive run: V1 decreases (by at least ∫ f²/k_h, up to what sampling
+  // and the inner loop's error allow), and f ∈ L2 with ∫ f² dt ≤ k_h V1(0).
+  const Theorem1Check& th = adaptive.theorem1;
+  ASSERT_TRUE(th.checked);
+  EXPECT_FALSE(impedance.theorem1.checked);
+  EXPECT_LT(th.v_final, th.v_initial);
+  EXPECT_TRUE(th.l2_bound_holds) << th.force_l2_squared << " > " << th.l2_bound;
+  EXPECT_GT(th.force_l2_squared, 0.5 * th.l2_bound);  // the bound is not vacuous
+  std::printf("Theorem 1: V1 %.4f -> %.4f, int f^2 dt = %.4f <= k_h V1(0) = %.4f, %ld violations "
+              "(worst margin %.2e)\n",
+              th.v_initial, th.v_final, th.force_l2_squared, th.l2_bound, th.violations,
+              th.worst_margin);
   std::printf(
       "impedance: |f(15)| = %.5f N, settles at %.3f s; adaptive: |f(15)| = %.6f N, "
       "settles at %.3f s, max joint error %.2e rad\n",
