@@ -192,12 +192,8 @@ INSTANTIATE_TEST_SUITE_P(AllIntegrators, SimulatorAllIntegratorsTest,
 
 TEST(SimulatorTest, UpdatesHappenAtExactlyKPeriodPlusOffset) {
   std::vector<Recorder::Entry> journal;
-  DiagramBuilder b("d");
-  auto* clock = b.AddSystem<Clock>("clock");
-  auto* rec = b.AddSystem<Recorder>("rec", 1, 0.003, 0.0015, &journal);
-  b.Connect(clock->y_, rec->u_);
-  auto d = b.Build();
-  Simulator sim(*d);
+  const test::ClockedRecorder loop(0.003, 0.0015, &journal);
+  Simulator sim(*loop.diagram);
   ASSERT_TRUE(sim.AdvanceTo(1.0).ok());
   ASSERT_EQ(journal.size(), 333u);  // 0.0015 + k·0.003 ≤ 1 for k = 0..332
   for (size_t k = 0; k < journal.size(); ++k) {
@@ -254,11 +250,9 @@ TEST(SimulatorTest, IndependentUpdatesAtTheSameInstantRunInInsertionOrder) {
 
 TEST(SimulatorTest, PureDiscreteDiagramRunsWithoutIntegrator) {
   std::vector<Recorder::Entry> journal;
-  DiagramBuilder b("d");
-  auto* clock = b.AddSystem<Clock>("clock");
-  auto* rec = b.AddSystem<Recorder>("rec", 1, 0.1, 0.0, &journal);
-  b.Connect(clock->y_, rec->u_);
-  auto d = b.Build();
+  const test::ClockedRecorder loop(0.1, 0.0, &journal);
+  const auto& d = loop.diagram;
+  auto* clock = loop.clock;
   Simulator sim(*d);
   Logger log(0.05);
   log.AddPort(clock->y_, "clock");
@@ -327,11 +321,9 @@ using ::testing::HasSubstr;
 
 TEST(SimulatorRegressionTest, InitializeAgainMidRunDoesNotRepeatTheCurrentInstant) {
   std::vector<Recorder::Entry> journal;
-  DiagramBuilder b("d");
-  auto* clock = b.AddSystem<Clock>("clock");
-  auto* rec = b.AddSystem<Recorder>("rec", 1, 0.1, 0.0, &journal);
-  b.Connect(clock->y_, rec->u_);
-  auto d = b.Build();
+  const test::ClockedRecorder loop(0.1, 0.0, &journal);
+  const auto& d = loop.diagram;
+  auto* clock = loop.clock;
   Simulator sim(*d);
   Logger log(0.5);
   log.AddPort(clock->y_, "clock");

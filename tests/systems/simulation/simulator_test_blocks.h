@@ -7,6 +7,7 @@
 #include <limits>
 #include <vector>
 
+#include "systems/framework/diagram_builder.h"
 #include "systems/framework/leaf_system.h"
 
 namespace forcesync::systems::test {
@@ -120,6 +121,21 @@ class PoisonAfter final : public LeafSystem {
   }
   InputPort<double> u_;
   OutputPort<double> y_;
+};
+
+/// clock → Recorder "rec" (id 1) updating at offset + k·period: the smallest diagram with one
+/// periodic update.
+struct ClockedRecorder {
+  ClockedRecorder(double period, double offset, std::vector<Recorder::Entry>* journal) {
+    DiagramBuilder b("d");
+    clock = b.AddSystem<Clock>("clock");
+    recorder = b.AddSystem<Recorder>("rec", 1, period, offset, journal);
+    b.Connect(clock->y_, recorder->u_);
+    diagram = b.Build();
+  }
+  std::unique_ptr<Diagram> diagram;
+  Clock* clock = nullptr;
+  Recorder* recorder = nullptr;
 };
 
 }  // namespace forcesync::systems::test
