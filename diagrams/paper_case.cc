@@ -23,7 +23,10 @@ double MaxAbsOfColumns(const systems::Logger& log, const std::vector<std::string
       return name.rfind(prefix, 0) == 0;
     });
     if (!wanted) continue;
-    for (int r = 0; r < log.num_rows(); ++r) worst = std::max(worst, std::abs(log.at(r, c)));
+    for (int r = 0; r < log.num_rows(); ++r) {
+      const double v = std::abs(log.at(r, c));
+      if (!(v <= worst)) worst = v;  // a NaN wins, so it shows in the summary
+    }
   }
   return worst;
 }

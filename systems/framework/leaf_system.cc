@@ -38,7 +38,7 @@ int LeafSystem::DeclareNumericParameter(std::string name, double default_value, 
                                         double upper) {
   for (const auto& p : parameters_)
     if (p.name == name)
-      throw DiagramError("block '" + this->name() + "' already has a parameter '" + name + "'");
+      throw ParameterError("block '" + this->name() + "' already has a parameter '" + name + "'");
   CheckParameterRange("block '" + this->name() + "': parameter " + name, default_value, lower,
                       upper);
   parameters_.push_back({std::move(name), default_value, lower, upper});
