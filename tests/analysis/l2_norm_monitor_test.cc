@@ -9,13 +9,7 @@
 #include "systems/framework/diagram_builder.h"
 #include "systems/framework/leaf_system.h"
 #include "systems/simulation/simulator.h"
-
-// The counting allocator of tests/support, if it is linked into this executable (weak: null if
-// not).
-namespace forcesync::test {
-extern std::atomic<bool> g_counting __attribute__((weak));
-extern std::atomic<long> g_allocations __attribute__((weak));
-}  // namespace forcesync::test
+#include "tests/support/counting_allocator.h"
 
 namespace forcesync::analysis {
 namespace {
@@ -146,22 +140,22 @@ TEST(L2NormMonitorTest, RefusesABadBound) {
 }
 
 TEST(L2NormMonitorTest, CallsDoNotAllocate) {
-  if (&test::g_counting == nullptr)
-    GTEST_SKIP() << "tests/support's counting allocator is not linked into analysis_tests";
   Decay plant("plant", 1.0, 1.0);
   auto context = plant.CreateDefaultContext();
   L2NormMonitor monitor(plant.y_);
   monitor.Prime(*context);
   systems::Monitor hook = monitor.AsMonitor();
   (void)hook(*context);
-  test::g_allocations.store(0);
-  test::g_counting.store(true);
-  for (int i = 1; i <= 1000; ++i) {
-    context->SetTime(i * 1e-3);
-    (void)hook(*context);
+  long allocations = 0;
+  {
+    test::AllocationCounter counter;
+    for (int i = 1; i <= 1000; ++i) {
+      context->SetTime(i * 1e-3);
+      (void)hook(*context);
+    }
+    allocations = counter.count();
   }
-  test::g_counting.store(false);
-  EXPECT_EQ(test::g_allocations.load(), 0);
+  EXPECT_EQ(allocations, 0);
   EXPECT_NEAR(monitor.integral(), 1.0, 1e-12);
 }
 

@@ -10,13 +10,7 @@
 #include "systems/framework/diagram_builder.h"
 #include "systems/framework/leaf_system.h"
 #include "systems/simulation/simulator.h"
-
-// The counting allocator of tests/support, if it is linked into this executable (weak: null if
-// not).
-namespace forcesync::test {
-extern std::atomic<bool> g_counting __attribute__((weak));
-extern std::atomic<long> g_allocations __attribute__((weak));
-}  // namespace forcesync::test
+#include "tests/support/counting_allocator.h"
 
 namespace forcesync::analysis {
 namespace {
@@ -249,8 +243,6 @@ TEST(LyapunovFunctionsTest, Theorem1MonitorOnTheAdaptiveLaw) {
 }
 
 TEST(LyapunovMonitorTest, CallsDoNotAllocate) {
-  if (&test::g_counting == nullptr)
-    GTEST_SKIP() << "tests/support's counting allocator is not linked into analysis_tests";
   const double k_h = 50.0, gamma = 0.5;
   const Eigen::Vector4d truth(0.25, 0.02, 0.008, 0.002);
   RegressionEstimator estimator("estimator", truth, k_h, gamma);
@@ -262,15 +254,17 @@ TEST(LyapunovMonitorTest, CallsDoNotAllocate) {
   v1.Prime(*context);
   systems::Monitor hook = v1.AsMonitor();
   (void)hook(*context);
-  test::g_allocations.store(0);
-  test::g_counting.store(true);
-  for (int i = 1; i <= 1000; ++i) {
-    context->SetTime(i * 1e-3);
-    context->EvalOutputs();
-    (void)hook(*context);
+  long allocations = 0;
+  {
+    test::AllocationCounter counter;
+    for (int i = 1; i <= 1000; ++i) {
+      context->SetTime(i * 1e-3);
+      context->EvalOutputs();
+      (void)hook(*context);
+    }
+    allocations = counter.count();
   }
-  test::g_counting.store(false);
-  EXPECT_EQ(test::g_allocations.load(), 0);
+  EXPECT_EQ(allocations, 0);
 }
 
 }  // namespace

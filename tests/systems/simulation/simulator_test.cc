@@ -61,12 +61,9 @@ TEST_P(SimulatorAllIntegratorsTest, HarmonicOscillatorMatchesClosedForm) {
 
 // x' = u, u_k = −K x(t_k) held: x_{k+1} = (1 − K dt) x_k exactly (for exact integration of u).
 TEST_P(SimulatorAllIntegratorsTest, SampledDataLoopMatchesDiscreteSolution) {
-  DiagramBuilder b("loop");
-  auto* plant = b.AddSystem<ScalarIntegrator>("plant", 1.0);
-  auto* ctrl = b.AddSystem<SampledGain>("ctrl", 2.0, 0.1);
-  b.Connect(plant->y_, ctrl->y_in_);
-  b.Connect(ctrl->u_, plant->u_);
-  auto d = b.Build();
+  const test::SampledLoop loop(2.0, 0.1);
+  const auto& d = loop.diagram;
+  auto* plant = loop.plant;
   Simulator sim(*d, ConfigFor(GetParam()));
   Logger log(0.1);
   log.AddPort(plant->y_, "x");
@@ -114,12 +111,10 @@ TEST_P(SimulatorAllIntegratorsTest, NoHeapAllocationPerStep) {
 
 TEST_P(SimulatorAllIntegratorsTest, TwoRunsGiveBitIdenticalLogs) {
   auto run = [&] {
-    DiagramBuilder b("loop");
-    auto* plant = b.AddSystem<ScalarIntegrator>("plant", 1.0);
-    auto* ctrl = b.AddSystem<SampledGain>("ctrl", 3.0, 0.01);
-    b.Connect(plant->y_, ctrl->y_in_);
-    b.Connect(ctrl->u_, plant->u_);
-    auto d = b.Build();
+    const test::SampledLoop loop(3.0, 0.01);
+    const auto& d = loop.diagram;
+    auto* plant = loop.plant;
+    auto* ctrl = loop.controller;
     Simulator sim(*d, ConfigFor(GetParam()));
     Logger log(0.005);
     log.AddPort(plant->y_, "x");
@@ -281,13 +276,8 @@ TEST(SimulatorTest, MonitorStopsTheRunWithItsReason) {
 }
 
 TEST(SimulatorTest, AdvanceToContinuesWhereItStopped) {
-  DiagramBuilder b("loop");
-  auto* plant = b.AddSystem<ScalarIntegrator>("plant", 1.0);
-  auto* ctrl = b.AddSystem<SampledGain>("ctrl", 2.0, 0.1);
-  b.Connect(plant->y_, ctrl->y_in_);
-  b.Connect(ctrl->u_, plant->u_);
-  auto d = b.Build();
-  Simulator sim(*d, ConfigFor(IntegratorKind::kRk4));
+  const test::SampledLoop loop(2.0, 0.1);
+  Simulator sim(*loop.diagram, ConfigFor(IntegratorKind::kRk4));
   ASSERT_TRUE(sim.AdvanceTo(0.35).ok());
   ASSERT_TRUE(sim.AdvanceTo(1.0).ok());
   EXPECT_EQ(sim.stats().events, 11);

@@ -123,6 +123,22 @@ class PoisonAfter final : public LeafSystem {
   OutputPort<double> y_;
 };
 
+/// x' = u (x(0) = 1) under u_k = −K x(t_k) held, sampled every `period`: the smallest
+/// sampled-data loop, x_{k+1} = (1 − K·period) x_k.
+struct SampledLoop {
+  SampledLoop(double gain, double period) {
+    DiagramBuilder b("loop");
+    plant = b.AddSystem<ScalarIntegrator>("plant", 1.0);
+    controller = b.AddSystem<SampledGain>("ctrl", gain, period);
+    b.Connect(plant->y_, controller->y_in_);
+    b.Connect(controller->u_, plant->u_);
+    diagram = b.Build();
+  }
+  std::unique_ptr<Diagram> diagram;
+  ScalarIntegrator* plant = nullptr;
+  SampledGain* controller = nullptr;
+};
+
 /// clock → Recorder "rec" (id 1) updating at offset + k·period: the smallest diagram with one
 /// periodic update.
 struct ClockedRecorder {
