@@ -3,3 +3,9 @@
 add_library(forcesync_test_support OBJECT counting_allocator.cc)
 target_include_directories(forcesync_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(forcesync_test_support PRIVATE ${FORCESYNC_WARNINGS})
+
+# `forcesync emulate` as a process, for the CLI tests that run against it.
+add_library(forcesync_test_emulate_process STATIC emulate_process.cc)
+target_include_directories(forcesync_test_emulate_process PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_options(forcesync_test_emulate_process PRIVATE ${FORCESYNC_WARNINGS})
+target_link_libraries(forcesync_test_emulate_process PUBLIC nlohmann_json::nlohmann_json GTest::gtest)

@@ -9,9 +9,7 @@
 #include <netinet/in.h>
 #include <poll.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/socket.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -32,8 +30,7 @@
 #include "hardware/epos2/epos2_drive.h"
 #include "hardware/epos2/epos2_error_codes.h"
 #include "hardware/netft/netft_client.h"
-
-extern char** environ;
+#include "tests/support/emulate_process.h"
 
 #ifndef FORCESYNC_BINARY
 #error "FORCESYNC_BINARY must name the forcesync executable"
@@ -56,132 +53,12 @@ using std::chrono::milliseconds;
 constexpr double kGearRatio = 50.0, kTorqueConstant = 0.0259, kEfficiency = 0.8;
 constexpr double kHandStiffness = 2.0, kTarget = 25.0 * M_PI / 180.0;
 
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// One `forcesync emulate …` process.
-class Emulator {
+// One `forcesync emulate …` process (tests/support/emulate_process.h), stopped by SIGTERM.
+class Emulator : public forcesync::test::EmulateProcess {
  public:
-  Emulator(const fs::path& dir, std::vector<std::string> args) : dir_(dir) {
-    log_ = dir / "emulate.jsonl";
-    err_ = dir / "stderr";
-    std::vector<std::string> argv_s{FORCESYNC_BINARY, "emulate"};
-    argv_s.insert(argv_s.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& a : argv_s) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    int out[2];
-    EXPECT_EQ(::pipe2(out, O_CLOEXEC), 0);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_adddup2(&actions, out[1], STDOUT_FILENO);
-    const std::string err = err_.string();
-    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err.c_str(),
-                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    EXPECT_EQ(posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), environ), 0);
-    posix_spawn_file_actions_destroy(&actions);
-    ::close(out[1]);
-    stdout_ = out[0];
-  }
-  ~Emulator() {
-    if (pid_ > 0 && status_ < 0) {
-      ::kill(pid_, SIGKILL);
-      int s = 0;
-      ::waitpid(pid_, &s, 0);
-    }
-    if (stdout_ >= 0) ::close(stdout_);
-  }
-
-  /// Reads stdout until "ready" (or EOF, or 20 s): the endpoints. False if it never got ready.
-  bool WaitReady() {
-    const Clock::time_point until = Clock::now() + std::chrono::seconds(20);
-    std::string text;
-    while (Clock::now() < until) {
-      pollfd p{stdout_, POLLIN, 0};
-      if (::poll(&p, 1, 100) <= 0) continue;
-      char buffer[512];
-      const ssize_t n = ::read(stdout_, buffer, sizeof buffer);
-      if (n <= 0) break;
-      text.append(buffer, static_cast<std::size_t>(n));
-      if (text.find("ready\n") != std::string::npos) break;
-    }
-    stdout_text_ = text;
-    std::istringstream lines(text);
-    for (std::string line; std::getline(lines, line);) {
-      auto value = [&](const char* key) -> std::optional<std::string> {
-        const std::string k = std::string(key) + ": ";
-        if (line.rfind(k, 0) == 0) return line.substr(k.size());
-        return std::nullopt;
-      };
-      if (auto v = value("slcan")) slcan_ = *v;
-      if (auto v = value("cannelloni")) cannelloni_ = *v;
-      if (auto v = value("netft")) netft_ = *v;
-      if (line == "ready") return true;
-    }
-    return false;
-  }
-
-  /// Sends `signal` and waits (bounded: 15 s, then SIGKILL) for the exit status.
-  int Stop(int signal = SIGTERM) {
-    if (status_ < 0) ::kill(pid_, signal);
-    return Wait(std::chrono::seconds(15));
-  }
-  /// Waits for the process to end by itself (bounded); its exit status, or -1 if killed.
-  int Wait(std::chrono::seconds timeout) {
-    if (status_ >= 0) return status_;
-    const Clock::time_point until = Clock::now() + timeout;
-    int s = 0;
-    while (::waitpid(pid_, &s, WNOHANG) == 0) {
-      if (Clock::now() > until) {
-        ::kill(pid_, SIGKILL);
-        ::waitpid(pid_, &s, 0);
-        ADD_FAILURE() << "forcesync emulate did not end in time";
-        status_ = 1000;
-        return -1;
-      }
-      std::this_thread::sleep_for(milliseconds(10));
-    }
-    status_ = WIFEXITED(s) ? WEXITSTATUS(s) : 1000 + WTERMSIG(s);
-    return status_;
-  }
-
-  std::vector<json> Log() const {
-    std::vector<json> lines;
-    std::istringstream in(ReadFile(log_));
-    for (std::string line; std::getline(in, line);) {
-      try {
-        lines.push_back(json::parse(line));
-      } catch (const json::exception& e) {
-        ADD_FAILURE() << "not a JSON line: " << line;
-      }
-    }
-    return lines;
-  }
-  std::vector<json> Log(const std::string& src, const std::string& kind) const {
-    std::vector<json> out;
-    for (const json& l : Log())
-      if (l.value("src", "") == src && l.value("kind", "") == kind) out.push_back(l);
-    return out;
-  }
-  std::string Stderr() const { return ReadFile(err_); }
-  const fs::path& log_path() const { return log_; }
-  const std::string& stdout_text() const { return stdout_text_; }
-  const std::string& slcan() const { return slcan_; }
-  const std::string& cannelloni() const { return cannelloni_; }
-  std::uint16_t netft_port() const {
-    return static_cast<std::uint16_t>(std::stoi(netft_.substr(netft_.rfind(':') + 1)));
-  }
-
- private:
-  fs::path dir_, log_, err_;
-  pid_t pid_ = -1;
-  int status_ = -1;
-  int stdout_ = -1;
-  std::string stdout_text_, slcan_, cannelloni_, netft_;
+  Emulator(const fs::path& dir, std::vector<std::string> args)
+      : EmulateProcess(FORCESYNC_BINARY, dir, std::move(args)) {}
+  int Stop(int signal = SIGTERM) { return EmulateProcess::Stop(signal); }
 };
 
 // The test master: an EPOS2 drive on a CANopen master over `uri`, and a Net F/T client.
