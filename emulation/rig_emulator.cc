@@ -445,6 +445,8 @@ RigEmulatorOutcome RigEmulator::Run() {
         StartWorld(at, "world.start_delay after world.start");
       }
       timeline_.RunDue(now, [&](const EmulatorFaultTimeline::Action& a) { ApplyFault(a, now); });
+      if (physics_->started() && stats_.loop_passes > 0)
+        stats_.longest_pass_gap_s = std::max(stats_.longest_pass_gap_s, Seconds(now - last_poll));
       drive_->Poll(now);
       last_poll = now;
       if (!physics_->status().ok()) {
@@ -511,7 +513,8 @@ RigEmulatorOutcome RigEmulator::Run() {
         .Unsigned("faults_applied", stats_.faults_applied)
         .Number("world_t", stats_.world_time_s)
         .Number("drift_us", 1e6 * stats_.world_drift_s)
-        .Unsigned("loop_passes", stats_.loop_passes);
+        .Unsigned("loop_passes", stats_.loop_passes)
+        .Number("longest_pass_gap_us", 1e6 * stats_.longest_pass_gap_s);
   }
   log_.Flush();
   stats_.log_lines = log_.lines();

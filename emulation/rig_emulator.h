@@ -61,6 +61,11 @@ struct RigEmulatorStats {
   /// the physics fell behind (−) or ran ahead (+) of the clock.
   double world_drift_s = 0.0;
   std::uint64_t loop_passes = 0;  ///< wake-ups of the poll loop
+  /// The longest time between two passes of the loop while the world ran [s]: how long this
+  /// process was held back (the loop wakes at least every 1 ms then), i.e. how late a setpoint
+  /// or a SYNC could be taken up and the world stepped. What a comparison with `simulate` must
+  /// allow for on the emulator's side.
+  double longest_pass_gap_s = 0.0;
   std::uint64_t faults_applied = 0;
   std::uint64_t sdo_aborts_injected = 0;
   std::uint64_t log_lines = 0;

@@ -349,6 +349,7 @@ nlohmann::json HardwareReportJson(const RigRunReport& r) {
   nlohmann::json j;
   j["outcome"] = hardware::rig::RigRunOutcomeName(r.outcome);
   j["message"] = r.message;
+  j["control_start_mono"] = r.control_start_monotonic_s;
   if (r.fault.cause != SafetyFaultCause::kNone)
     j["fault"] = {{"cause", hardware::safety::SafetyFaultCauseName(r.fault.cause)},
                   {"meaning", hardware::safety::SafetyFaultCauseMeaning(r.fault.cause)},

@@ -750,6 +750,8 @@ RigRunReport JointRig::Run(const systems::Diagram& loop, double start_angle_rad,
                     std::string(RigPacingName(config_.pacing)).c_str()));
     if (observer_ != nullptr) observer_->ControlLoopStarts();
     RunPhase(Phase::kControl, control_ticks, &record);
+    report.control_start_monotonic_s =
+        std::chrono::duration<double>(control_start_.time_since_epoch()).count();
     report.control_ticks = record.Summarize().ticks;
     report.controller_time_s = context_->time();
   }

@@ -61,6 +61,9 @@ struct RigRunReport {
   std::vector<std::int32_t> wake_up_ns, compute_ns, command_ns;
   long control_ticks = 0;
   double controller_time_s = 0.0;  ///< the controller's time at its last tick
+  /// CLOCK_MONOTONIC [s] of the control loop's t = 0 (its first deadline), to line the run up
+  /// with other logs on this machine (the rig emulator's `mono`); 0 if the loop did not start.
+  double control_start_monotonic_s = 0.0;
 
   // Tare.
   netft::NetFtWrench tare_bias;
