@@ -1,0 +1,216 @@
+// study::CompareWithSimulation on trajectories written here: a hardware run that is the
+// simulation shifted in time within the measured timing differences agrees, one shifted beyond
+// them or offset does not, a run cut short does not, and bad files are named.
+
+#include "study/simulation_comparison.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+
+namespace forcesync::study {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr double kPeriod = 1e-3;
+constexpr double kAngleCount = 2 * M_PI / (4 * 500 * 50);  // one encoder count [rad]
+constexpr double kTorqueCount = 1e-6;                      // one Net F/T count [N m]
+
+// θ(t) = 0.2 sin(t) rad, τ(t) = 0.5 cos(2t) N m: max rates 0.2 rad/s and 1 N m/s.
+double Angle(double t) { return 0.2 * std::sin(t); }
+double Torque(double t) { return 0.5 * std::cos(2 * t); }
+
+class SimulationComparisonTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string pattern = (fs::temp_directory_path() / "simulation_comparison.XXXXXX").string();
+    ASSERT_NE(mkdtemp(pattern.data()), nullptr);
+    dir_ = pattern;
+    fs::create_directories(dir_ / "hw");
+    fs::create_directories(dir_ / "sim");
+    WriteTrajectory(
+        dir_ / "sim", 2001, kPeriod, [](double t) { return Angle(t); },
+        [](double t) { return Torque(t); });
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  static void WriteTrajectory(const fs::path& d, int rows, double period,
+                              const std::function<double(double)>& theta,
+                              const std::function<double(double)>& tau) {
+    std::ofstream out(d / "trajectory.csv");
+    out << "t,theta,thetadot,tau\n";
+    char line[128];
+    for (int i = 0; i < rows; ++i) {
+      const double t = i * period;
+      std::snprintf(line, sizeof line, "%.17g,%.17g,0,%.17g\n", t, theta(t), tau(t));
+      out << line;
+    }
+  }
+  // A hardware summary whose timing adds up to δ = 1 + 3 + 1 = 5 ms (+ the emulator's stall).
+  void WriteSummary(double feedback_age = 0.003, double sensor_age = 0.002,
+                    double command_max_us = 1000.0) {
+    std::ofstream(dir_ / "hw/summary.json")
+        << "{\"hardware\": {\"counters\": {\"max_drive_feedback_age\": " << feedback_age
+        << ", \"max_sensor_age\": " << sensor_age
+        << "}, \"latency\": {\"command\": {\"max\": " << command_max_us
+        << "}}, \"control_start_mono\": 100.004}}\n";
+  }
+  SimulationComparison Compare(const fs::path& emulator_log = {}, double window = 0.0,
+                               double gain = 2.0) {
+    return CompareWithSimulation(dir_ / "hw", dir_ / "sim", emulator_log, kAngleCount, kTorqueCount,
+                                 window, gain);
+  }
+  fs::path dir_;
+};
+
+TEST_F(SimulationComparisonTest, TheTimingDifferencesAddUpFromTheSummary) {
+  WriteSummary();
+  WriteTrajectory(dir_ / "hw", 2001, kPeriod, Angle, Torque);
+  const SimulationComparison c = Compare();
+  EXPECT_DOUBLE_EQ(c.timing.period_s, kPeriod);
+  EXPECT_DOUBLE_EQ(c.timing.max_sample_age_s, 0.003);  // the larger of the two ages
+  EXPECT_DOUBLE_EQ(c.timing.max_command_latency_s, 0.001);
+  EXPECT_DOUBLE_EQ(c.timing.emulator_stall_s, 0.0);
+  EXPECT_NEAR(c.timing.Total(), 0.005, 1e-15);
+  // max|θ̇| = 0.2 rad/s and max|τ̇| = 1 N m/s (differenced at 1 ms: within 1e-6 of them).
+  EXPECT_NEAR(c.angle.max_rate, 0.2, 1e-6);
+  EXPECT_NEAR(c.torque.max_rate, 1.0, 1e-6);
+  EXPECT_NEAR(c.angle.tolerance, 2 * (c.angle.max_rate * 0.005 + kAngleCount), 1e-15);
+  EXPECT_NEAR(c.torque.tolerance, 2 * (c.torque.max_rate * 0.005 + kTorqueCount), 1e-15);
+  EXPECT_EQ(c.angle.max_error, 0.0);
+  EXPECT_EQ(c.ticks_compared, 2001);
+  EXPECT_TRUE(c.pass()) << c.Describe();
+}
+
+TEST_F(SimulationComparisonTest, AHardwareRunLateByLessThanDeltaAgrees) {
+  WriteSummary();
+  const double late = 0.004;  // < δ = 5 ms
+  WriteTrajectory(
+      dir_ / "hw", 2001, kPeriod, [&](double t) { return Angle(t - late); },
+      [&](double t) { return Torque(t - late); });
+  const SimulationComparison c = Compare();
+  EXPECT_TRUE(c.pass()) << c.Describe();
+  EXPECT_GT(c.angle.max_error, 0.9 * 0.2 * late);  // the shift is seen, not lost
+  EXPECT_LE(c.torque.max_error, 1.0 * late + 1e-12);
+}
+
+TEST_F(SimulationComparisonTest, LateByMoreThanTwiceDeltaOrOffsetDisagrees) {
+  WriteSummary();
+  const double late = 0.012;  // > 2 δ
+  WriteTrajectory(
+      dir_ / "hw", 2001, kPeriod, [&](double t) { return Angle(t - late); }, Torque);
+  SimulationComparison c = Compare();
+  EXPECT_FALSE(c.angle.pass()) << c.Describe();
+  EXPECT_TRUE(c.torque.pass());
+  EXPECT_FALSE(c.pass());
+  EXPECT_NE(c.Describe().find("DISAGREE"), std::string::npos);
+  // The learning law's gain 2(1 + γ k_h)/(γ k_h) = 4.78 (γ = 0.36, k_h = 2) holds 12 ms.
+  c = Compare({}, 0.0, 2 * (1 + 0.36 * 2) / (0.36 * 2));
+  EXPECT_TRUE(c.angle.pass()) << c.Describe();
+  EXPECT_NEAR(c.angle.tolerance, 4.7778 * (0.2 * 0.005 + kAngleCount), 1e-4);
+  EXPECT_THROW(Compare({}, 0.0, 0.5), std::invalid_argument);
+
+  WriteTrajectory(dir_ / "hw", 2001, kPeriod, Angle, [](double t) { return Torque(t) + 0.02; });
+  c = Compare();
+  EXPECT_FALSE(c.torque.pass());
+  EXPECT_NEAR(c.torque.max_error, 0.02, 1e-12);
+}
+
+TEST_F(SimulationComparisonTest, TheEmulatorsStallAndStartOffsetWidenDelta) {
+  WriteSummary();
+  WriteTrajectory(
+      dir_ / "hw", 2001, kPeriod, [](double t) { return Angle(t - 0.012); }, Torque);
+  std::ofstream(dir_ / "emulate.jsonl")
+      << "{\"src\":\"emulator\",\"kind\":\"ready\"}\n"
+      << "{\"src\":\"world\",\"kind\":\"start\",\"mono\":100.003}\n"
+      << "{\"src\":\"emulator\",\"kind\":\"stop\",\"longest_pass_gap_us\":2000}\n";
+  const SimulationComparison c = Compare(dir_ / "emulate.jsonl");
+  EXPECT_DOUBLE_EQ(c.timing.emulator_stall_s, 0.002);
+  // The world started 1 ms before the controller's t = 0.
+  EXPECT_NEAR(c.timing.start_offset_s, 0.001, 1e-9);
+  EXPECT_NEAR(c.timing.Total(), 0.008, 1e-9);
+  EXPECT_TRUE(c.pass()) << c.Describe();  // 12 ms ≤ 2 × 8 ms
+  EXPECT_EQ(c.ToJson()["timing"]["emulator_stall"], 0.002);
+}
+
+// A dither of ±3 counts at the drive's rate (alternating tick by tick) fails sample by sample
+// and vanishes in the means over an even number of ticks; an offset stays in the means.
+TEST_F(SimulationComparisonTest, TheMeansRemoveTheDitherNotAnOffset) {
+  WriteSummary();
+  auto dither = [](double t) { return (std::lround(t / kPeriod) % 2 == 0 ? 1 : -1) * 0.03; };
+  WriteTrajectory(dir_ / "hw", 2001, kPeriod, Angle,
+                  [&](double t) { return Torque(t) + dither(t); });
+  SimulationComparison c = Compare({}, 0.0);
+  EXPECT_EQ(c.window_ticks, 1);
+  EXPECT_FALSE(c.torque.pass()) << c.Describe();    // 0.03 > 2 × 1 N m/s × 5 ms
+  EXPECT_EQ(Compare({}, 0.0126).window_ticks, 13);  // 12.6 ms at 1 ms, rounded
+  c = Compare({}, 0.012);
+  EXPECT_EQ(c.window_ticks, 12);
+  EXPECT_TRUE(c.torque.pass()) << c.Describe();
+  EXPECT_NE(c.Describe().find("means over 12 ticks"), std::string::npos);
+
+  WriteTrajectory(dir_ / "hw", 2001, kPeriod, Angle, [](double t) { return Torque(t) + 0.02; });
+  EXPECT_FALSE(Compare({}, 0.012).torque.pass());
+  EXPECT_THROW(Compare({}, -1.0), std::invalid_argument);
+}
+
+TEST_F(SimulationComparisonTest, ARunCutShortDoesNotAgree) {
+  WriteSummary();
+  WriteTrajectory(dir_ / "hw", 1500, kPeriod, Angle, Torque);
+  const SimulationComparison c = Compare();
+  EXPECT_TRUE(c.angle.pass());
+  EXPECT_TRUE(c.torque.pass());
+  EXPECT_EQ(c.ticks_compared, 1500);
+  EXPECT_FALSE(c.pass()) << c.Describe();
+  EXPECT_NE(c.Describe().find("hardware 1.499 s of 2.000 s"), std::string::npos) << c.Describe();
+}
+
+TEST_F(SimulationComparisonTest, ANanInTheHardwareRunIsTheLargestError) {
+  WriteSummary();
+  WriteTrajectory(
+      dir_ / "hw", 2001, kPeriod, [](double t) { return t > 1.0 ? NAN : Angle(t); }, Torque);
+  const SimulationComparison c = Compare();
+  EXPECT_TRUE(std::isinf(c.angle.max_error));
+  EXPECT_FALSE(c.pass());
+}
+
+void ExpectThrowWith(const std::function<void()>& f, const std::string& text) {
+  try {
+    f();
+    ADD_FAILURE() << "no exception; expected one with: " << text;
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(SimulationComparisonTest, BadFilesAreNamedWithWhatIsWrong) {
+  // No hardware run at all.
+  ExpectThrowWith([&] { Compare(); }, "hw/trajectory.csv: cannot be read");
+  // A trajectory without τ.
+  std::ofstream(dir_ / "hw/trajectory.csv") << "t,theta\n0,0\n0.001,0\n";
+  ExpectThrowWith([&] { Compare(); }, "no column 'tau'");
+  // A value that is not a number, on its line.
+  std::ofstream(dir_ / "hw/trajectory.csv") << "t,theta,tau\n0,0,0\n0.001,x,0\n";
+  ExpectThrowWith([&] { Compare(); }, "trajectory.csv:3: not a number in column 2");
+  // Another period.
+  WriteTrajectory(dir_ / "hw", 100, 2e-3, Angle, Torque);
+  WriteSummary();
+  ExpectThrowWith([&] { Compare(); }, "is not the simulation's");
+  // A summary without the latency record.
+  WriteTrajectory(dir_ / "hw", 100, kPeriod, Angle, Torque);
+  std::ofstream(dir_ / "hw/summary.json") << "{\"hardware\": {\"counters\": {}}}\n";
+  ExpectThrowWith([&] { Compare(); }, "no entry hardware.counters.max_drive_feedback_age");
+  // An emulator log that has not ended.
+  WriteSummary();
+  std::ofstream(dir_ / "emulate.jsonl") << "{\"src\":\"emulator\",\"kind\":\"ready\"}\n";
+  ExpectThrowWith([&] { Compare(dir_ / "emulate.jsonl"); }, "no stop line");
+}
+
+}  // namespace
+}  // namespace forcesync::study
