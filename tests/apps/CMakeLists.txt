@@ -7,18 +7,25 @@ if(TARGET forcesync)
   target_compile_options(apps_tests PRIVATE ${FORCESYNC_WARNINGS})
   target_compile_definitions(apps_tests PRIVATE FORCESYNC_BINARY="$<TARGET_FILE:forcesync>"
     FORCESYNC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  target_link_libraries(apps_tests PRIVATE forcesync_diagrams forcesync_study nlohmann_json::nlohmann_json
-    GTest::gtest GTest::gtest_main)
+  target_link_libraries(apps_tests PRIVATE forcesync_diagrams forcesync_study
+    forcesync_test_emulate_process nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
   add_dependencies(apps_tests forcesync)
   # One label per discovery call: a list value ("unit;cli") is split by gtest_discover_tests into
   # separate property arguments. "cli" comes from the directory property instead.
   set_property(DIRECTORY APPEND PROPERTY LABELS cli)
   gtest_discover_tests(apps_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
-    TEST_FILTER "-*Slow*"
+    TEST_FILTER "-*Slow*:HardwareAgainstEmulate.*"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
     PROPERTIES LABELS unit TIMEOUT 120)
   gtest_discover_tests(apps_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
-    TEST_FILTER "*Slow*"
+    TEST_FILTER "*Slow*-HardwareAgainstEmulate.*"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
     PROPERTIES LABELS slow TIMEOUT 600)
+  # `forcesync hardware` against `forcesync emulate` at 1 kHz for each case's full length (≈ 15,
+  # 80 and 15 s per transport) and the heartbeat test: two processes keeping deadlines against
+  # the wall clock, so each runs alone.
+  gtest_discover_tests(apps_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+    TEST_FILTER "HardwareAgainstEmulate.*"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+    PROPERTIES LABELS slow TIMEOUT 600 RUN_SERIAL TRUE)
 endif()

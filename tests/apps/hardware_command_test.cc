@@ -9,9 +9,7 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
-#include <spawn.h>
 #include <sys/socket.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -38,8 +36,7 @@
 #include "study/hardware_run.h"
 #include "study/yaml_config_reader.h"
 #include "systems/framework/diagram.h"
-
-extern char** environ;
+#include "tests/support/emulate_process.h"
 
 namespace {
 
@@ -52,12 +49,7 @@ struct Outcome {
   std::string out, err;
 };
 
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::ReadWholeFile;
 
 int CountLines(const std::string& text) {
   return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
@@ -113,35 +105,14 @@ class HardwareCommand : public ::testing::Test {
   }
 
   Outcome Run(const std::vector<std::string>& args) {
-    std::vector<std::string> argv_s{FORCESYNC_BINARY};
-    argv_s.insert(argv_s.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& a : argv_s) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    const std::string out_file = (dir_ / "stdout").string(), err_file = (dir_ / "stderr").string();
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, out_file.c_str(),
-                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err_file.c_str(),
-                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    pid_t pid = 0;
-    Outcome o;
-    if (posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ) == 0) {
-      int status = 0;
-      waitpid(pid, &status, 0);
-      if (WIFEXITED(status)) o.status = WEXITSTATUS(status);
-    }
-    posix_spawn_file_actions_destroy(&actions);
-    o.out = ReadFile(out_file);
-    o.err = ReadFile(err_file);
-    return o;
+    const test::ProcessOutcome p = test::RunToEnd(FORCESYNC_BINARY, args, dir_);
+    return {p.status, p.out, p.err};
   }
 
   /// The shipped rig file with `edit` applied line by line (a regex and its replacement).
   fs::path EditedRigFile(const std::string& name, const std::string& pattern,
                          const std::string& replacement) {
-    std::string text = ReadFile(rig_file_);
+    std::string text = ReadWholeFile(rig_file_);
     const std::string edited = std::regex_replace(text, std::regex(pattern), replacement);
     EXPECT_NE(edited, text) << "the edit " << pattern << " matched nothing";
     const fs::path p = dir_ / name;
@@ -272,7 +243,7 @@ TEST_F(HardwareCommandOnLoopback, ADryRunChecksEverythingAndEnablesNothing) {
   for (const std::string& a : Endpoints()) args.push_back(a);
   const Outcome o = Run(args);
   ASSERT_EQ(o.status, 0) << o.err;
-  const nlohmann::json j = nlohmann::json::parse(ReadFile(dir_ / "dry/preflight.json"));
+  const nlohmann::json j = nlohmann::json::parse(ReadWholeFile(dir_ / "dry/preflight.json"));
   EXPECT_TRUE(j["dry_run"].get<bool>());
   EXPECT_TRUE(j["preflight"]["ok"].get<bool>()) << j.dump(2);
   std::vector<std::string> names;
@@ -296,7 +267,7 @@ TEST_F(HardwareCommandOnLoopback, ARunWritesTheTrajectoryTheSummaryAndTheLatenci
   args.insert(args.end(), {"--set", "limits.deadline_misses=100000"});
   const Outcome o = Run(args);
   ASSERT_TRUE(fs::exists(dir_ / "run/summary.json")) << o.err;
-  const nlohmann::json j = nlohmann::json::parse(ReadFile(dir_ / "run/summary.json"));
+  const nlohmann::json j = nlohmann::json::parse(ReadWholeFile(dir_ / "run/summary.json"));
   ASSERT_EQ(o.status, 0) << o.err << j["hardware"]["latency"].dump() << "\n"
                          << j["hardware"]["events"].dump(1);
   EXPECT_EQ(j["world"], "hardware");
@@ -305,10 +276,10 @@ TEST_F(HardwareCommandOnLoopback, ARunWritesTheTrajectoryTheSummaryAndTheLatenci
   EXPECT_EQ(hw["latency"]["ticks"].get<long>(), 2001);
   EXPECT_TRUE(hw["latency"]["wake_up"]["p99"].is_number());
   EXPECT_EQ(hw["final_drive_state"], "switch on disabled");
-  const std::string csv = ReadFile(dir_ / "run/trajectory.csv");
+  const std::string csv = ReadWholeFile(dir_ / "run/trajectory.csv");
   EXPECT_EQ(csv.rfind("t,theta,thetadot", 0), 0u) << csv.substr(0, 200);
   EXPECT_GE(CountLines(csv), 2);
-  EXPECT_EQ(CountLines(ReadFile(dir_ / "run/latency.csv")), 1 + 2001);
+  EXPECT_EQ(CountLines(ReadWholeFile(dir_ / "run/latency.csv")), 1 + 2001);
   // The figures, for the record (not asserted: this machine is shared).
   const nlohmann::json& l = hw["latency"];
   std::cout << "[ figures  ] 2001 ticks at 1 kHz: wake-up jitter p50 " << l["wake_up"]["p50"]

@@ -1,0 +1,302 @@
+// `forcesync hardware` against `forcesync emulate`, both as a user runs them (two real processes,
+// the CAN bus on the emulator's pseudo-terminal (slcan) or on UDP loopback (cannelloni), the
+// Net F/T box on UDP loopback), at 1 kHz for each wrist case's full length, compared tick by
+// tick with `forcesync simulate --rig wrist` of the same configuration (study::
+// CompareWithSimulation: the tolerance follows from the timing each run measured). And: the
+// drive faults by itself when our heartbeat stops (the hardware process held by SIGSTOP), in the
+// emulator's log, and the run ends in a fault with its data kept.
+//
+// Each test keeps 1 kHz deadlines against the wall clock: ctest runs them alone (RUN_SERIAL,
+// label "slow"; tests/apps/CMakeLists.txt).
+
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <signal.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "study/simulation_comparison.h"
+#include "tests/support/emulate_process.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace forcesync;
+using forcesync::test::EmulateProcess;
+using forcesync::test::ForcesyncProcess;
+using forcesync::test::ReadWholeFile;
+using nlohmann::json;
+
+// examples/rigs/emulated_wrist.yaml's measurements: one encoder count (500 lines, ×4, gear 50)
+// and one Net F/T torque count (counts_per_torque 1e6, the lever arm 0 about z).
+constexpr double kAngleCount = 2 * M_PI / (4 * 500 * 50);
+constexpr double kTorqueCount = 1e-6;
+// The wrist's impedance model's time constant M_d/C_d = 0.01/0.8 s: the means the comparison
+// holds the two runs to (study/simulation_comparison.h).
+constexpr double kWindow = 0.01 / 0.8;
+// The loop's gain on a timing difference (study/simulation_comparison.h): 2, and for the
+// learning law 2/(1 − ρ), ρ = 1/(1 + γ k_h) its contraction per period (γ = 0.36 learning.gamma,
+// k_h = 2 N m/rad human.k_h, the defaults both runs use).
+double LoopGain(const std::string& controller) {
+  const double gamma_k_h = 0.36 * 2.0;
+  return controller == "learning" ? 2.0 * (1.0 + gamma_k_h) / gamma_k_h : 2.0;
+}
+
+/// A free UDP port on 127.0.0.1 (bound, then released).
+int FreeUdpPort() {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
+  socklen_t n = sizeof a;
+  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &n);
+  ::close(fd);
+  return ntohs(a.sin_port);
+}
+
+json ReadJson(const fs::path& p) {
+  try {
+    return json::parse(ReadWholeFile(p));
+  } catch (const json::exception& e) {
+    ADD_FAILURE() << p << ": " << e.what();
+    return json::object();
+  }
+}
+
+class HardwareAgainstEmulate : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string pattern = (fs::temp_directory_path() / "forcesync_hw_emulate.XXXXXX").string();
+    ASSERT_NE(mkdtemp(pattern.data()), nullptr);
+    dir_ = pattern;
+  }
+  void TearDown() override {
+    if (!HasFailure())
+      fs::remove_all(dir_);
+    else
+      std::cout << "[ kept     ] " << dir_ << "\n";
+  }
+
+  // The emulator for `scenario` (its simulated human follows the scenario's intention) on
+  // `transport`, ready, with the `--set can.uri=…` and `--set netft.port=…` that reach it.
+  struct Emulated {
+    std::unique_ptr<EmulateProcess> process;
+    std::vector<std::string> endpoints;
+  };
+  Emulated StartEmulator(const fs::path& dir, const std::string& transport,
+                         const std::string& scenario, std::vector<std::string> extra = {}) {
+    fs::create_directories(dir);
+    const int master_port = FreeUdpPort();
+    const std::string can =
+        transport == "slcan" ? std::string("slcan:pty")
+                             : "cannelloni:127.0.0.1:" + std::to_string(master_port) + "?local=0";
+    std::vector<std::string> args{"--rig",      "wrist",
+                                  "--can",      can,
+                                  "--netft",    "127.0.0.1:0",
+                                  "--log",      (dir / "emulate.jsonl").string(),
+                                  "--set",      "run.scenario=" + scenario,
+                                  "--duration", "400"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    Emulated e;
+    e.process = std::make_unique<EmulateProcess>(FORCESYNC_BINARY, dir, args);
+    EXPECT_TRUE(e.process->WaitReady()) << e.process->Stderr();
+    const std::string uri = transport == "slcan"
+                                ? "slcan:" + e.process->slcan() + "?bitrate=1000000"
+                                : "cannelloni:" + e.process->cannelloni() +
+                                      "?local=" + std::to_string(master_port) + "&batch=on";
+    e.endpoints = {"--set", "can.uri=" + uri, "--set",
+                   "netft.port=" + std::to_string(e.process->netft_port())};
+    return e;
+  }
+
+  std::vector<std::string> HardwareArgs(const fs::path& out, const std::string& scenario,
+                                        const std::string& controller,
+                                        const std::vector<std::string>& endpoints) {
+    std::vector<std::string> args{
+        "hardware",
+        "--config",
+        std::string(FORCESYNC_SOURCE_DIR) + "/examples/rigs/emulated_wrist.yaml",
+        "--scenario",
+        scenario,
+        "--controller",
+        controller,
+        "--no-plots",
+        "--out",
+        out.string()};
+    args.insert(args.end(), endpoints.begin(), endpoints.end());
+    return args;
+  }
+
+  // One case at full length against a fresh emulator (its world starts at rest, as simulate's),
+  // then simulate of the same configuration, compared. The tolerance grows with δ, which a stall
+  // of the shared host makes large: a run with δ > kTightDelta, or that the scheduler ended with
+  // a timing fault (deadline misses, a stale sample), is run again, at most three runs in all,
+  // and the completed run with the smallest δ is judged (said in the output when it is not a
+  // tight one). Any other fault fails at once.
+  static constexpr double kTightDelta = 0.025;  // [s]
+  void RunCaseAndCompare(const std::string& transport, const std::string& scenario,
+                         const std::string& controller) {
+    const fs::path sim = dir_ / "sim";
+    fs::create_directories(sim);
+    const test::ProcessOutcome s =
+        test::RunToEnd(FORCESYNC_BINARY,
+                       {"simulate", "--rig", "wrist", "--scenario", scenario, "--controller",
+                        controller, "--no-plots", "--out", (sim / "out").string()},
+                       sim);
+    ASSERT_EQ(s.status, 0) << s.err;
+    struct Judged {
+      study::SimulationComparison comparison;
+      json hardware;
+    };
+    std::optional<Judged> best;
+    for (int attempt = 1; attempt <= 3; ++attempt) {
+      const fs::path run = dir_ / ("attempt" + std::to_string(attempt));
+      Emulated e = StartEmulator(run, transport, scenario);
+      const test::ProcessOutcome h = test::RunToEnd(
+          FORCESYNC_BINARY, HardwareArgs(run / "hw", scenario, controller, e.endpoints), run);
+      EXPECT_EQ(e.process->Stop(SIGTERM), 0) << e.process->Stderr();
+      ASSERT_TRUE(fs::exists(run / "hw/summary.json")) << h.err;
+      const json summary = ReadJson(run / "hw/summary.json");
+      const json& hw = summary["hardware"];
+      if (h.status != 0) {
+        const std::string cause = hw["fault"].is_object() ? hw["fault"].value("cause", "") : "";
+        const bool timing = cause == "deadline-misses" || cause == "sensor-stale" ||
+                            cause == "drive-feedback-stale" || cause == "drive-heartbeat-lost";
+        std::cout << "[ attempt  ] " << attempt << ": " << transport << " " << scenario
+                  << " ended in " << hw["outcome"] << " (" << cause << "): " << hw["message"]
+                  << "\n";
+        ASSERT_TRUE(timing) << h.err;
+        continue;
+      }
+      EXPECT_EQ(hw["outcome"], "completed") << hw["message"];
+      const study::SimulationComparison c =
+          study::CompareWithSimulation(run / "hw", sim / "out", e.process->log_path(), kAngleCount,
+                                       kTorqueCount, kWindow, LoopGain(controller));
+      std::cout << "[ attempt  ] " << attempt << ": delta " << 1e3 * c.timing.Total() << " ms\n";
+      if (!best || c.timing.Total() < best->comparison.timing.Total()) best = Judged{c, hw};
+      if (c.timing.Total() <= kTightDelta) break;
+    }
+    ASSERT_TRUE(best) << "three runs ended in timing faults: the host is too loaded to judge";
+    const study::SimulationComparison& c = best->comparison;
+    const json& l = best->hardware["latency"];
+    if (c.timing.Total() > kTightDelta)
+      std::cout << "[ warning  ] no run with delta <= " << 1e3 * kTightDelta
+                << " ms: the host held the processes back; judged with delta "
+                << 1e3 * c.timing.Total() << " ms\n";
+    std::cout << "[ figures  ] " << transport << " " << scenario << " / " << controller << ": "
+              << c.Describe() << "; wake-up jitter p50 " << l["wake_up"]["p50"] << " us, p99 "
+              << l["wake_up"]["p99"] << " us, max " << l["wake_up"]["max"]
+              << " us; missed deadlines " << l["missed_deadlines"] << " of " << l["ticks"]
+              << " (rate " << l["miss_rate"] << ")\n";
+    const std::string key = transport + "_" + scenario;
+    ::testing::Test::RecordProperty(key + "_delta_ms", std::to_string(1e3 * c.timing.Total()));
+    ::testing::Test::RecordProperty(key + "_max_dtheta", std::to_string(c.angle.max_error));
+    ::testing::Test::RecordProperty(key + "_max_dtau", std::to_string(c.torque.max_error));
+    ::testing::Test::RecordProperty(key + "_wake_up_p99_us", l["wake_up"]["p99"].dump());
+    ::testing::Test::RecordProperty(key + "_miss_rate", l["miss_rate"].dump());
+    EXPECT_EQ(c.ticks_compared, l["ticks"].get<long>());
+    EXPECT_TRUE(c.pass()) << c.Describe();
+  }
+
+  fs::path dir_;
+};
+
+// The paper's three cases (EQUATIONS §7 / docs/wrist_experiment.md), each with its proposed
+// law: point-to-point 12 s, periodic 6 × 12.6 s, arbitrary 12.6 s.
+TEST_F(HardwareAgainstEmulate, SlowSlcanPointToPointAdaptive) {
+  RunCaseAndCompare("slcan", "point-to-point", "adaptive");
+}
+TEST_F(HardwareAgainstEmulate, SlowSlcanPeriodicLearning) {
+  RunCaseAndCompare("slcan", "periodic", "learning");
+}
+TEST_F(HardwareAgainstEmulate, SlowSlcanArbitraryNn) {
+  RunCaseAndCompare("slcan", "arbitrary", "nn");
+}
+TEST_F(HardwareAgainstEmulate, SlowCannelloniPointToPointAdaptive) {
+  RunCaseAndCompare("cannelloni", "point-to-point", "adaptive");
+}
+TEST_F(HardwareAgainstEmulate, SlowCannelloniPeriodicLearning) {
+  RunCaseAndCompare("cannelloni", "periodic", "learning");
+}
+TEST_F(HardwareAgainstEmulate, SlowCannelloniArbitraryNn) {
+  RunCaseAndCompare("cannelloni", "arbitrary", "nn");
+}
+
+// Our heartbeat stops: the hardware process is held (SIGSTOP) for 1.5 s in its control phase,
+// so it sends nothing — no heartbeat, no SYNC, no setpoint, no quick stop. The drive consumes
+// our heartbeat with epos2.master_heartbeat_timeout = 0.5 s (the rig file) and must fault by
+// itself: EMCY 0x8130 (CAN life guard / heartbeat error) and the 402 fault, in the emulator's
+// log. Resumed, the run finds the drive in fault, ends in a fault with its cause, exit status
+// non-zero, its trajectory so far kept.
+TEST_F(HardwareAgainstEmulate, TheDriveFaultsByItselfWhenOurHeartbeatStops) {
+  const fs::path run = dir_ / "run";
+  Emulated e = StartEmulator(run, "slcan", "point-to-point");
+  std::vector<std::string> args =
+      HardwareArgs(run / "hw", "point-to-point", "impedance", e.endpoints);
+  args.erase(args.begin());  // "hardware", the subcommand
+  ForcesyncProcess hardware(FORCESYNC_BINARY, "hardware", args, run / "hardware.stderr");
+  // Wait for the drive to be enabled (the emulator's log), then for the control phase.
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  bool enabled = false;
+  while (!enabled && std::chrono::steady_clock::now() < until) {
+    for (const json& l : e.process->Log("epos2", "402-state"))
+      if (l.value("detail", "").find("operation enabled") != std::string::npos) enabled = true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ASSERT_TRUE(enabled) << hardware.Stderr();
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  hardware.Signal(SIGSTOP);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  hardware.Signal(SIGCONT);
+  const int status = hardware.Wait(std::chrono::seconds(30));
+  EXPECT_EQ(e.process->Stop(SIGTERM), 0) << e.process->Stderr();
+
+  // The drive, by itself.
+  const auto lost = e.process->Log("epos2", "master-heartbeat-lost");
+  ASSERT_EQ(lost.size(), 1u) << ReadWholeFile(e.process->log_path()).substr(0, 4000);
+  EXPECT_NE(lost[0]["detail"].get<std::string>().find("500 ms"), std::string::npos)
+      << lost[0].dump();
+  const auto emcy = e.process->Log("epos2", "emcy");
+  ASSERT_FALSE(emcy.empty());
+  EXPECT_EQ(emcy[0]["code"], "0x8130");
+  bool faulted = false;
+  for (const json& l : e.process->Log("epos2", "402-state"))
+    if (l.value("detail", "").rfind("fault", 0) == 0 && l["mono"] >= lost[0]["mono"])
+      faulted = true;
+  EXPECT_TRUE(faulted) << "no 402 fault after the heartbeat was lost";
+
+  // Our side: a fault with its cause, the data so far kept.
+  EXPECT_NE(status, 0) << hardware.Stderr();
+  ASSERT_TRUE(fs::exists(run / "hw/summary.json")) << hardware.Stderr();
+  const json summary = ReadJson(run / "hw/summary.json");
+  const json& hw = summary["hardware"];
+  EXPECT_EQ(hw["outcome"], "fault") << hw.dump(1).substr(0, 2000);
+  ASSERT_TRUE(hw["fault"].is_object());
+  const std::string cause = hw["fault"].value("cause", "");
+  // What the resumed loop sees first: the drive's EMCY or state, or that its own deadlines (and
+  // so the drive's answers) were missed for 1.5 s — each a documented cause.
+  EXPECT_TRUE(cause == "drive-emcy" || cause == "drive-state" || cause == "deadline-misses" ||
+              cause == "drive-feedback-stale" || cause == "drive-heartbeat-lost" ||
+              cause == "sensor-stale")
+      << cause;
+  std::cout << "[ figures  ] after 1.5 s without our heartbeat: the drive lost it "
+            << lost[0]["detail"] << ", sent EMCY " << emcy[0]["code"]
+            << "; forcesync hardware ended with status " << status << ", cause " << cause << "\n";
+  const std::string csv = ReadWholeFile(run / "hw/trajectory.csv");
+  EXPECT_GT(std::count(csv.begin(), csv.end(), '\n'), 1000) << "the data so far is not kept";
+}
+
+}  // namespace
