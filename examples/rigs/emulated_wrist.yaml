@@ -1,10 +1,12 @@
-# The rig file for the rig emulator (`forcesync emulate --rig wrist`, docs/hardware_emulator.md):
+# The rig file for the rig emulator (`forcesync emulate --rig wrist`, docs/rig_emulator.md):
 # the wrist of the paper's experiment played by the simulated world of `forcesync simulate --rig
 # wrist`, reached over loopback. First start the emulator, e.g.
 #
-#   forcesync emulate --rig wrist --can slcan:pty --netft 127.0.0.1:0 --set world.start_delay=0
+#   forcesync emulate --rig wrist --can slcan:pty --netft 127.0.0.1:0 --set world.start_delay=0 \
+#       --set run.scenario=point-to-point
 #
-# which prints its endpoints ("slcan: /dev/pts/7", "netft: 127.0.0.1:40123", "ready"), then run
+# (its simulated human follows run.scenario: give it the hardware run's), which prints its
+# endpoints ("slcan: /dev/pts/7", "netft: 127.0.0.1:40123", "ready"), then run
 #
 #   forcesync hardware --config examples/rigs/emulated_wrist.yaml \
 #       --set can.uri=slcan:/dev/pts/7?bitrate=1000000 --set netft.port=40123 \
