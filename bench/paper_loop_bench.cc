@@ -1,8 +1,12 @@
 // Google Benchmarks of the paper's closed loop against the hand-fused reference loop
 // (bench/reference), in one process so the ratios are measured under the same load:
-// - FusedReference/periodic_learning: RunFused, closed-form arm, RK4 h = 1e-4 s, 20 s.
+// - FusedReference/periodic_learning: RunFused of reference::PaperCase (closed-form arm, RK4
+//   h = 1e-4 s, 20 s), recording its 22 signals at every tick and computing its metrics.
 // - Framework/periodic_learning_closed_form_rk4: the same case through the block diagram
-//   (PaperLoop + Simulator), closed-form arm, rk4 with the same step.
+//   (RunPaperCase: PaperLoop + Simulator), closed-form arm, rk4 with the same step, logging its
+//   trajectory columns at every tick (log.period = 1 ms) and computing its metrics: the same
+//   work as the fused loop (no monitor runs: monitor.lyapunov is off by default, and Theorem 1 is
+//   watched only on adaptive point-to-point runs).
 // - Framework/periodic_learning_simbody_<integrator>: the default path (Simbody arm).
 // The ratio Framework / FusedReference is the framework's cost over the lower bound.
 //
@@ -18,9 +22,10 @@ namespace forcesync {
 namespace {
 
 void FusedReference(benchmark::State& state) {
-  reference::FusedConfig config;
-  config.scenario = reference::Scenario::kPeriodic;
-  config.controller = reference::Controller::kLearning;
+  // PaperCase sets the case's nominal duration (20 s): a bare FusedConfig runs 15 s (the
+  // point-to-point default), which made this reference do 3/4 of the framework's work.
+  const reference::FusedConfig config =
+      reference::PaperCase(reference::Scenario::kPeriodic, reference::Controller::kLearning);
   for (auto _ : state) {
     reference::FusedResult r = reference::RunFused(config);
     benchmark::DoNotOptimize(r.f.back());

@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "analysis/lyapunov_functions.h"
-#include "analysis/lyapunov_monitor.h"
 #include "diagrams/paper_loop.h"
 #include "diagrams/progress_callback.h"
 #include "diagrams/stability_monitors.h"
@@ -31,6 +29,24 @@ double MaxAbsOfColumns(const systems::Logger& log, const std::vector<std::string
 
 }  // namespace
 
+Theorem1Check Theorem1CheckOf(const StabilityReport& report) {
+  Theorem1Check check;
+  const StabilityReport::Inequality* plain = report.Find("paper", "plain");
+  if (report.theorem != "Theorem 1" || plain == nullptr) return check;
+  check.checked = true;
+  check.v_initial = plain->v_initial;
+  check.v_final = plain->v_final;
+  check.violations = plain->violations;
+  check.worst_margin = plain->worst_cumulative_margin;
+  for (const StabilityReport::L2Budget& budget : report.l2_budgets) {
+    if (budget.reading != "paper") continue;
+    check.force_l2_squared = budget.integral;
+    check.l2_bound = budget.bound;
+    check.l2_bound_holds = budget.holds();
+  }
+  return check;
+}
+
 PaperCaseResult RunPaperCase(const PaperLoopConfig& config, const ProgressCallback& progress,
                              const std::atomic<bool>* stop) {
   PaperLoop loop = BuildPaperLoop(config);
@@ -47,37 +63,26 @@ PaperCaseResult RunPaperCase(const PaperLoopConfig& config, const ProgressCallba
   simulator.AddLogger(result.trajectory.get());
   const double t_final = config.EffectiveDuration();
   if (progress) simulator.AddMonitor(ProgressMonitor(progress, t_final));
-  std::unique_ptr<analysis::LyapunovMonitor> lyapunov;
+  // Theorem 1 is watched on every adaptive point-to-point run (PaperCaseResult::theorem1, in
+  // summary.json's stability.theorem1) by the same monitors as monitor.lyapunov; their whole
+  // report is kept only when monitor.lyapunov asks for it, and only monitor.lyapunov may stop a
+  // run (monitor.stop).
   const bool theorem1 = config.scenario == Scenario::kPointToPoint &&
                         config.controller == Controller::kAdaptive && !config.estimator_factory &&
                         loop.estimate.valid();
-  if (theorem1) {
-    analysis::LyapunovMonitor::Options options;
-    options.name = "Theorem 1";
-    options.absolute_tolerance = 1e-9;
-    options.decimation = 10;
-    lyapunov = std::make_unique<analysis::LyapunovMonitor>(analysis::MakeTheorem1Monitor(
-        loop.estimate, loop.true_force,
-        analysis::Theorem1TrueParameters(config.target, config.c_h, config.k_h, config.k1,
-                                         config.k2),
-        config.gamma, config.k_h, options));
-    lyapunov->AttachTo(simulator);
+  std::unique_ptr<StabilityMonitors> stability = MakeStabilityMonitors(loop);
+  if (!stability && theorem1) {
+    PaperLoopConfig watch = loop.config;
+    watch.stability.monitors.stop = false;
+    stability = std::make_unique<StabilityMonitors>(*loop.diagram, StabilitySignalsOf(loop), watch);
   }
-  const std::unique_ptr<StabilityMonitors> stability = MakeStabilityMonitors(loop);
   if (stability) stability->AttachTo(simulator, t_final);  // docs/stability_analysis.md
   result.status = simulator.AdvanceTo(t_final);
   result.stats = simulator.stats();
-  if (stability) result.stability = stability->Report();
-  if (lyapunov) {
-    Theorem1Check& check = result.theorem1;
-    check.checked = true;
-    check.v_initial = lyapunov->initial_value();
-    check.v_final = lyapunov->last_value();
-    check.violations = lyapunov->violations();
-    check.worst_margin = lyapunov->worst_margin();
-    check.force_l2_squared = -lyapunov->supply_integral() * config.k_h;  // ∫ f² over the steps
-    check.l2_bound = config.k_h * check.v_initial;
-    check.l2_bound_holds = check.force_l2_squared <= check.l2_bound;
+  if (stability) {
+    StabilityReport report = stability->Report();
+    if (theorem1) result.theorem1 = Theorem1CheckOf(report);
+    if (config.stability.monitors.lyapunov) result.stability = std::move(report);
   }
 
   const systems::Logger& log = *result.trajectory;

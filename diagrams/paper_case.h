@@ -17,22 +17,32 @@
 namespace forcesync::diagrams {
 
 /// Theorem 1 watched along a point-to-point run with the adaptive law (18): V1 = θ̃ᵀθ̃/(2γ) with
-/// θ = [x_h, c_h/k_h, k1/k_h, k2/k_h] (known in simulation) must satisfy dV1/dt ≤ −f²/k_h (28),
-/// hence ∫ f² dt ≤ k_h V1(0) (f ∈ L2). The theorem assumes continuous time and perfect tracking;
-/// with the 1 kHz sampled controller, the reference shaper's lag and the inner loop's error
-/// (Lemma 2) the pointwise inequality does not hold exactly: measured at the paper's values, V1
-/// falls from 0.148 to 0.037 but by up to 0.020 less than ∫ f²/k_h requires (recorded as
-/// violations, not fatal), while the integral bound ∫ f² dt = 6.6 ≤ k_h V1(0) = 7.4 holds.
+/// θ = [x_h, c_h/k_h, k1/k_h, k2/k_h] (known in simulation; the paper's reading of the signs) must
+/// satisfy dV1/dt ≤ −f²/k_h (28), hence ∫ f² dt ≤ k_h V1(0) (f ∈ L2). It is the paper reading's
+/// plain inequality of StabilityMonitors (the one implementation of docs/equations.md §5; see
+/// Theorem1CheckOf), summarised for summary.json's stability.theorem1. The theorem assumes
+/// continuous time and perfect tracking; with the 1 kHz sampled controller, the reference shaper's
+/// lag and the inner loop's error (Lemma 2) the per-interval inequality fails (recorded as
+/// violations, not fatal; at the paper's values on all 15000 tick intervals, and the integrated
+/// form by up to 0.020), while the integral bound holds: V1 falls from 0.148 to 0.037 and
+/// ∫ f² dt = 6.56 ≤ k_h V1(0) = 7.42.
 struct Theorem1Check {
   bool checked = false;    ///< false for the other scenarios/controllers
-  double v_initial = 0.0;  ///< V1(0)
-  double v_final = 0.0;    ///< V1 at the end
-  long violations = 0;     ///< monitor calls where V1(t) − V1(0) > ∫ −f²/k_h dt + tolerance
-  double worst_margin = 0.0;      ///< min of (∫ −f²/k_h dt − (V1(t) − V1(0))) over the run
-  double force_l2_squared = 0.0;  ///< ∫ f² dt [N² s] over the run
+  double v_initial = 0.0;  ///< V1 at the first tick
+  double v_final = 0.0;    ///< V1 at the last tick
+  /// Tick intervals [t_k, t_k+1] where V1(t_k+1) − V1(t_k) > −∫ f²/k_h dt + tolerance.
+  long violations = 0;
+  /// Worst (smallest) margin of the integrated form, min over the ticks of
+  /// (−∫ f²/k_h dt − (V1(t) − V1(t_0))); negative where V1 fell by less than the theorem asks.
+  double worst_margin = 0.0;
+  double force_l2_squared = 0.0;  ///< ∫ f² dt [N² s] over the checked ticks
   double l2_bound = 0.0;          ///< k_h V1(0) [N² s]
   bool l2_bound_holds = false;    ///< ∫ f² dt ≤ k_h V1(0)
 };
+
+/// Theorem 1's summary from a StabilityMonitors report of an adaptive run (checked = false for a
+/// report of another law).
+Theorem1Check Theorem1CheckOf(const StabilityReport& report);
 
 /// The outcome of one run of the paper's loop: the logged trajectory (PaperLoop's columns), how the
 /// run ended, the simulator's statistics and the metrics of docs/equations.md §8.

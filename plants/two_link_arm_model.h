@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 
 #include "plants/two_link_arm_parameters.h"
 
@@ -45,7 +46,7 @@ class TwoLinkArmModel {
   };
   static Trig ComputeTrig(const Eigen::Vector2d& q);
   /// The same quantities from precomputed sin/cos (results identical to the q overloads up to the
-  /// angle-sum identity's rounding).
+  /// angle-sum identity's rounding). Inline (defined below the class).
   Eigen::Vector2d ForwardKinematicsOf(const Trig& t) const;
   Eigen::Matrix2d JacobianOf(const Trig& t) const;
   Eigen::Vector2d ForwardDynamicsOf(const Trig& t, const Eigen::Vector2d& qdot,
@@ -93,5 +94,57 @@ class TwoLinkArmModel {
   TwoLinkArmParameters parameters_;
   Eigen::Vector3d upsilon_;  // Υ, see TwoLinkArmParameters::InnerLoopParameters().
 };
+
+// The functions of precomputed sin/cos are inline: they run in every right-hand side of the
+// plant, where a call costs as much as their arithmetic.
+inline TwoLinkArmModel::Trig TwoLinkArmModel::ComputeTrig(const Eigen::Vector2d& q) {
+  Trig t;
+  t.s1 = std::sin(q[0]);
+  t.c1 = std::cos(q[0]);
+  t.s2 = std::sin(q[1]);
+  t.c2 = std::cos(q[1]);
+  // sin/cos of q1 + q2 from the angle-sum identities: two fewer transcendental calls.
+  t.s12 = t.s1 * t.c2 + t.c1 * t.s2;
+  t.c12 = t.c1 * t.c2 - t.s1 * t.s2;
+  return t;
+}
+
+inline Eigen::Vector2d TwoLinkArmModel::ForwardKinematicsOf(const Trig& t) const {
+  return {parameters_.l1 * t.c1 + parameters_.l2 * t.c12,
+          parameters_.l1 * t.s1 + parameters_.l2 * t.s12};
+}
+
+inline Eigen::Matrix2d TwoLinkArmModel::JacobianOf(const Trig& t) const {
+  const double a1 = parameters_.l1 * t.s1;
+  const double b1 = parameters_.l1 * t.c1;
+  const double a2 = parameters_.l2 * t.s12;
+  const double b2 = parameters_.l2 * t.c12;
+  Eigen::Matrix2d J;
+  J << -a1 - a2, -a2,  //
+      b1 + b2, b2;
+  return J;
+}
+
+inline Eigen::Vector2d TwoLinkArmModel::ForwardDynamicsOf(const Trig& t,
+                                                          const Eigen::Vector2d& qdot,
+                                                          const Eigen::Vector2d& tau,
+                                                          const Eigen::Vector2d& tip_force) const {
+  const double l1 = parameters_.l1;
+  const double l2 = parameters_.l2;
+  // Right-hand side τ + Jᵀ F − C q̇.
+  const double h = upsilon_[1] * t.s2;
+  const double Fx = tip_force[0];
+  const double Fy = tip_force[1];
+  const double link2_moment = l2 * (t.c12 * Fy - t.s12 * Fx);  // (Jᵀ F)_2
+  const double f1 = tau[0] + l1 * (t.c1 * Fy - t.s1 * Fx) + link2_moment +
+                    h * qdot[1] * (2.0 * qdot[0] + qdot[1]);
+  const double f2 = tau[1] + link2_moment - h * qdot[0] * qdot[0];
+  // M q̈ = f, M = [m11 m12; m12 m22], solved by the explicit 2×2 inverse.
+  const double m12 = upsilon_[2] + upsilon_[1] * t.c2;
+  const double m11 = upsilon_[0] + 2.0 * upsilon_[1] * t.c2;
+  const double m22 = upsilon_[2];
+  const double inv_det = 1.0 / (m11 * m22 - m12 * m12);
+  return {(m22 * f1 - m12 * f2) * inv_det, (m11 * f2 - m12 * f1) * inv_det};
+}
 
 }  // namespace forcesync::plants

@@ -73,29 +73,28 @@ TwoLinkArmPlant::TwoLinkArmPlant(std::string name, const TwoLinkArmPlantConfig& 
   initial << config.initial_q, config.initial_qdot;
   DeclareContinuousState(initial, {"q1", "q2", "qdot1", "qdot2"});
 
+  if (!simbody_) {
+    Eigen::VectorXd cache = Eigen::VectorXd::Zero(kCacheSize);
+    cache[kCacheSerial] = -1.0;  // no serial: computed at the first evaluation
+    DeclareCache(cache);
+  }
+  // Lambdas capturing `this` only: std::function stores them in place and inlines the call (a
+  // member-function pointer would not fit its small-object buffer), which these ports, evaluated
+  // in every right-hand side, notice.
   joint_state_ = DeclareOutputPort<Eigen::Vector4d>(
       "joint_state",
-      [this](const systems::Context& c, Eigen::Vector4d* y) { *y = continuous_state<4>(c); },
+      [this](const systems::Context& c, Eigen::Vector4d* x) { CalcJointState(c, x); },
       systems::Feedthrough::None());
   tip_position_ = DeclareOutputPort<Eigen::Vector2d>(
       "tip_position",
-      [this](const systems::Context& c, Eigen::Vector2d* X) {
-        *X = simbody_ ? simbody_->ForwardKinematics(Positions(c))
-                      : closed_form_.ForwardKinematicsOf(TrigOf(c));
-      },
+      [this](const systems::Context& c, Eigen::Vector2d* X) { CalcTipPosition(c, X); },
       systems::Feedthrough::None());
   tip_velocity_ = DeclareOutputPort<Eigen::Vector2d>(
       "tip_velocity",
-      [this](const systems::Context& c, Eigen::Vector2d* Xdot) {
-        *Xdot = simbody_ ? simbody_->TipVelocity(Positions(c), Rates(c))
-                         : Eigen::Vector2d(closed_form_.JacobianOf(TrigOf(c)) * Rates(c));
-      },
+      [this](const systems::Context& c, Eigen::Vector2d* Xdot) { CalcTipVelocity(c, Xdot); },
       systems::Feedthrough::None());
   jacobian_ = DeclareOutputPort<Eigen::Matrix2d>(
-      "jacobian",
-      [this](const systems::Context& c, Eigen::Matrix2d* J) {
-        *J = simbody_ ? simbody_->Jacobian(Positions(c)) : closed_form_.JacobianOf(TrigOf(c));
-      },
+      "jacobian", [this](const systems::Context& c, Eigen::Matrix2d* J) { CalcJacobian(c, J); },
       systems::Feedthrough::None());
 }
 
@@ -109,13 +108,65 @@ Eigen::Vector2d TwoLinkArmPlant::Rates(const systems::Context& context) const {
   return continuous_state<4>(context).tail<2>();
 }
 
-const TwoLinkArmModel::Trig& TwoLinkArmPlant::TrigOf(const systems::Context& context) const {
-  const auto x = continuous_state<4>(context);
-  if (x[0] != trig_q_[0] || x[1] != trig_q_[1]) {
-    trig_q_ = x.head<2>();
-    trig_ = TwoLinkArmModel::ComputeTrig(trig_q_);
+std::span<const double> TwoLinkArmPlant::StateCache(const systems::Context& context) const {
+  const std::span<double> cache = mutable_cache(context);
+  if (cache[kCacheSerial] != static_cast<double>(context.continuous_state_serial())) {
+    UpdateStateCache(context, cache);
   }
-  return trig_;
+  return cache;
+}
+
+void TwoLinkArmPlant::UpdateStateCache(const systems::Context& context,
+                                       std::span<double> cache) const {
+  const auto x = continuous_state<4>(context);
+  const TwoLinkArmModel::Trig t = TwoLinkArmModel::ComputeTrig(x.head<2>());
+  const Eigen::Vector2d X = closed_form_.ForwardKinematicsOf(t);
+  const Eigen::Vector2d Xdot = closed_form_.JacobianOf(t) * x.tail<2>();
+  cache[kCacheSerial] = static_cast<double>(context.continuous_state_serial());
+  double* trig = cache.data() + kCacheTrig;
+  trig[0] = t.s1;
+  trig[1] = t.c1;
+  trig[2] = t.s2;
+  trig[3] = t.c2;
+  trig[4] = t.s12;
+  trig[5] = t.c12;
+  cache[kCacheTipPosition] = X[0];
+  cache[kCacheTipPosition + 1] = X[1];
+  cache[kCacheTipVelocity] = Xdot[0];
+  cache[kCacheTipVelocity + 1] = Xdot[1];
+}
+
+TwoLinkArmModel::Trig TwoLinkArmPlant::TrigIn(std::span<const double> cache) {
+  const double* t = cache.data() + kCacheTrig;
+  return {t[0], t[1], t[2], t[3], t[4], t[5]};
+}
+
+void TwoLinkArmPlant::CalcJointState(const systems::Context& context, Eigen::Vector4d* x) const {
+  *x = continuous_state<4>(context);
+}
+
+void TwoLinkArmPlant::CalcTipPosition(const systems::Context& context, Eigen::Vector2d* X) const {
+  if (simbody_) {
+    *X = simbody_->ForwardKinematics(Positions(context));
+    return;
+  }
+  const std::span<const double> cache = StateCache(context);
+  *X = {cache[kCacheTipPosition], cache[kCacheTipPosition + 1]};
+}
+
+void TwoLinkArmPlant::CalcTipVelocity(const systems::Context& context,
+                                      Eigen::Vector2d* Xdot) const {
+  if (simbody_) {
+    *Xdot = simbody_->TipVelocity(Positions(context), Rates(context));
+    return;
+  }
+  const std::span<const double> cache = StateCache(context);
+  *Xdot = {cache[kCacheTipVelocity], cache[kCacheTipVelocity + 1]};
+}
+
+void TwoLinkArmPlant::CalcJacobian(const systems::Context& context, Eigen::Matrix2d* J) const {
+  *J = simbody_ ? simbody_->Jacobian(Positions(context))
+                : closed_form_.JacobianOf(TrigIn(StateCache(context)));
 }
 
 void TwoLinkArmPlant::SetJointState(systems::Context& context, const Eigen::Vector2d& q,
@@ -133,7 +184,7 @@ void TwoLinkArmPlant::DoCalcTimeDerivatives(const systems::Context& context,
   const Eigen::Vector2d& force = EvalInput(context, tip_force_);
   const Eigen::Vector2d qddot =
       simbody_ ? simbody_->ForwardDynamics(q, qdot, tau, force)
-               : closed_form_.ForwardDynamicsOf(TrigOf(context), qdot, tau, force);
+               : closed_form_.ForwardDynamicsOf(TrigIn(StateCache(context)), qdot, tau, force);
   derivatives[0] = qdot[0];
   derivatives[1] = qdot[1];
   derivatives[2] = qddot[0];

@@ -1,7 +1,6 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <limits>
 #include <memory>
 #include <numbers>
 #include <span>
@@ -58,6 +57,8 @@ struct TwoLinkArmPlantConfig {
 ///   at run time with SetJointState() or Context::SetContinuousState.
 /// - Parameters: structural (fixed at construction): TwoLinkArmParameters, refused with
 ///   systems::ParameterError naming the block, the parameter, the value and the allowed range.
+/// - Cache (closed-form backend): sin/cos of q, X and Ẋ at the state they were computed at, so that
+///   the outputs and the derivatives of one right-hand-side evaluation share one evaluation.
 ///
 /// With the Simbody backend the block owns a SimTK::State that its calc functions update: one
 /// plant must not be evaluated from two threads at once (build one diagram per thread).
@@ -95,18 +96,31 @@ class TwoLinkArmPlant final : public systems::LeafSystem {
                              std::span<double> derivatives) const override;
 
  private:
+  // Closed-form backend: what the outputs and the derivatives of one state share, computed once
+  // per continuous state (Context::continuous_state_serial()) into the block's cache in the
+  // Context (a cache the framework owns and copies with the Context, not block state: one
+  // Context's evaluations never touch another's). Layout: [serial | Trig | X | Ẋ].
+  static constexpr int kCacheSerial = 0;
+  static constexpr int kCacheTrig = 1;
+  static constexpr int kCacheTipPosition = 7;
+  static constexpr int kCacheTipVelocity = 9;
+  static constexpr int kCacheSize = 11;
+  /// The cache, brought up to date with the context's state (closed-form backend only).
+  std::span<const double> StateCache(const systems::Context& context) const;
+  [[gnu::noinline]] void UpdateStateCache(const systems::Context& context,
+                                          std::span<double> cache) const;
+  static TwoLinkArmModel::Trig TrigIn(std::span<const double> cache);
+
+  void CalcJointState(const systems::Context& context, Eigen::Vector4d* x) const;
+  void CalcTipPosition(const systems::Context& context, Eigen::Vector2d* X) const;
+  void CalcTipVelocity(const systems::Context& context, Eigen::Vector2d* Xdot) const;
+  void CalcJacobian(const systems::Context& context, Eigen::Matrix2d* J) const;
   Eigen::Vector2d Positions(const systems::Context& context) const;
   Eigen::Vector2d Rates(const systems::Context& context) const;
-  /// sin/cos of the context's q, computed once per distinct q (the outputs and the derivatives of
-  /// one right-hand-side evaluation share them). A cache, not state: it only saves time.
-  const TwoLinkArmModel::Trig& TrigOf(const systems::Context& context) const;
 
   ArmBackend backend_;
   TwoLinkArmModel closed_form_;
   std::unique_ptr<SimbodyTwoLinkArmModel> simbody_;  // null unless backend_ == kSimbody
-  mutable Eigen::Vector2d trig_q_ =
-      Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
-  mutable TwoLinkArmModel::Trig trig_{};
   systems::InputPort<Eigen::Vector2d> joint_torque_;
   systems::InputPort<Eigen::Vector2d> tip_force_;
   systems::OutputPort<Eigen::Vector4d> joint_state_;

@@ -63,6 +63,7 @@ void Context::SetFrom(const Context& other) {
                        flat_->root().name() + "' (or to another build of it)");
   time_ = other.time_;
   events_done_time_ = other.events_done_time_;
+  xc_serial_ = other.xc_serial_;
   xc_ = other.xc_;  // same sizes: Eigen assigns in place
   xd_ = other.xd_;
   p_ = other.p_;
@@ -92,6 +93,7 @@ void Context::SetDynamicState(std::span<const double> value) {
     throw DiagramError("Context::SetDynamicState: vector of size " + std::to_string(value.size()) +
                        " given; the dynamic state of '" + flat_->root().name() + "' has size " +
                        std::to_string(num_dynamic_states()));
+  ++xc_serial_;
   std::copy(value.data(), value.data() + xc_.size(), xc_.data());
   std::copy(value.data() + xc_.size(), value.data() + value.size(), xd_.data());
 }
@@ -169,6 +171,7 @@ Eigen::VectorXd Context::GetContinuousState(const System& block) const {
 void Context::SetContinuousState(const System& block, const Eigen::VectorXd& value) {
   const LeafData& d = DataOf(block);
   CheckSize(block, "continuous state", value.size(), d.xc_size);
+  ++xc_serial_;
   xc_.segment(d.xc_begin, d.xc_size) = value;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <span>
@@ -33,8 +34,9 @@ struct ParameterInfo {
 ///   block owns a contiguous slice of each), readable and settable as one named vector;
 /// - the numeric parameters, also as one named vector with ranges;
 /// - the cache: what blocks compute at a tick but is not state (held output copies,
-///   discretisations keyed on parameters), and the value of every output port (overwritten by
-///   evaluation in the root's static order; there is no invalidation).
+///   discretisations keyed on parameters, values of the continuous state shared by a block's
+///   outputs and derivatives, keyed on continuous_state_serial()), and the value of every output
+///   port (overwritten by evaluation in the root's static order; there is no invalidation).
 /// Made once by System::CreateDefaultContext(); stepping allocates nothing. Clone() makes an
 /// independent copy; SetFrom() restores one (without allocating).
 class Context {
@@ -74,7 +76,18 @@ class Context {
   void ClearEventsDone() { events_done_time_ = -std::numeric_limits<double>::infinity(); }
 
   const Eigen::VectorXd& continuous_state() const { return xc_; }
-  Eigen::VectorXd& mutable_continuous_state() { return xc_; }
+  /// The continuous state, writable. Every call counts as a change of it (see
+  /// continuous_state_serial()): write through the reference at once, do not keep it.
+  Eigen::VectorXd& mutable_continuous_state() {
+    ++xc_serial_;
+    return xc_;
+  }
+  /// A number that changes whenever the continuous state may have changed
+  /// (mutable_continuous_state(), SetContinuousState, SetDynamicState; Clone and SetFrom copy it
+  /// with the cache). A block's cached values of the continuous state (e.g. sin/cos of joint angles
+  /// shared by its outputs and derivatives) are current if they were computed at the same serial:
+  /// one comparison instead of comparing the state.
+  std::uint64_t continuous_state_serial() const { return xc_serial_; }
   const Eigen::VectorXd& discrete_state() const { return xd_; }
   Eigen::VectorXd& mutable_discrete_state() { return xd_; }
   const Eigen::VectorXd& parameters() const { return p_; }
@@ -149,6 +162,7 @@ class Context {
   std::shared_ptr<const FlatSystem> flat_;
   double time_ = 0.0;
   double events_done_time_ = -std::numeric_limits<double>::infinity();
+  std::uint64_t xc_serial_ = 0;
   Eigen::VectorXd xc_;
   Eigen::VectorXd xd_;
   Eigen::VectorXd p_;

@@ -71,7 +71,7 @@ EventStatus EventExecutor::NonFinite(double t, int update_index) {
   return s;
 }
 
-EventStatus EventExecutor::RunEvents(double t) {
+EventStatus EventExecutor::RunEvents(double t, Changed changed) {
   if (!HasEventsAt(t))
     throw std::logic_error("EventExecutor::RunEvents: no events are due at t = " + FormatTime(t) +
                            " s; the next are at " + FormatTime(NextEventTime()) + " s");
@@ -93,7 +93,11 @@ EventStatus EventExecutor::RunEvents(double t) {
   EventStatus status;
   status.time = t;
   c.SetTime(t);
-  c.EvalOutputs();
+  if (changed == Changed::kTimeAndContinuousState) {
+    c.EvalContinuousOutputs();
+  } else {
+    c.EvalOutputs();
+  }
   const auto& ports = flat.outputs();
   for (int u : due_updates_) {
     const FlatSystem::Update& update = flat.updates()[u];

@@ -49,8 +49,16 @@ class EventExecutor {
   double NextEventTime() const;
   /// True if events are due at t (t is NextEventTime(), within SameInstant).
   bool HasEventsAt(double t) const;
+  /// What may have changed in the context since every output was last evaluated.
+  enum class Changed {
+    kAnything,  ///< inputs, parameters, state: step 1 evaluates every output
+    /// Only time and continuous state (a Simulator between its own instants, which leave every
+    /// output current): step 1 evaluates only the outputs that depend on them
+    /// (Context::EvalContinuousOutputs); the others would be recomputed to the same values.
+    kTimeAndContinuousState,
+  };
   /// Runs the events due at t (steps 1–4 above). Throws std::logic_error unless HasEventsAt(t).
-  EventStatus RunEvents(double t);
+  EventStatus RunEvents(double t, Changed changed = Changed::kAnything);
   /// One tick of a diagram without continuous state (a controller against hardware): sets the
   /// time to t and runs the events due at t, if any (then marks t done). Throws std::logic_error if
   /// the diagram has continuous state (use a Simulator), if t is before the context's time, or if

@@ -40,15 +40,19 @@ template <typename T>
 class InputPort {
  public:
   InputPort() = default;
-  explicit InputPort(const InputPortBase* base) : base_(base) {}
+  explicit InputPort(const InputPortBase* base)
+      : base_(base), index_(base != nullptr ? base->index() : -1) {}
   const InputPortBase& base() const { return *base_; }
   const System& system() const { return base_->system(); }
-  int index() const { return base_->index(); }
+  /// The port's index in its block (held here: blocks read their inputs by it in every
+  /// evaluation, and a copy saves following the pointer).
+  int index() const { return index_; }
   const std::string& name() const { return base_->name(); }
   bool valid() const { return base_ != nullptr; }
 
  private:
   const InputPortBase* base_ = nullptr;
+  int index_ = -1;
 };
 
 }  // namespace forcesync::systems

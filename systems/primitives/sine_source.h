@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cmath>
+#include <span>
 #include <type_traits>
 
 #include "systems/framework/leaf_system.h"
@@ -13,7 +14,7 @@ namespace forcesync::primitives {
 ///   ┌────────────┐
 ///   │ SineSource │──▶ y        y: T (double or fixed-size Eigen vector) [unit of amplitude]
 ///   └────────────┘
-/// No inputs (systems::Feedthrough::None()), no state.
+/// No inputs (systems::Feedthrough::None()), no state; a cache of the last (t, y).
 ///
 /// Parameters (fixed at construction), each a T (one value per component) or, in the second
 /// constructor, one double for all components:
@@ -40,15 +41,11 @@ class SineSource final : public systems::LeafSystem {
         internal::ThrowParameterError(
             label + ": " + internal::ComponentLabel("omega [rad/s]", i, kSignalSize<T>) + " = " +
             internal::FormatNumber(Component(omega, i)) + " is not allowed; it must be >= 0");
+    // Cache: [1 once computed, t, y(t)]. A right-hand side asks for y at the same t more than once
+    // (RK4's two midpoint stages), and sin costs more than the look-up.
+    DeclareCache(Eigen::VectorXd::Zero(2 + kSignalSize<T>));
     y_ = DeclareOutputPort<T>(
-        "y",
-        [this](const systems::Context& c, T* y) {
-          const double t = c.time();
-          for (int i = 0; i < kSignalSize<T>; ++i)
-            Component(*y, i) = Component(offset_, i) +
-                               Component(amplitude_, i) *
-                                   std::sin(Component(omega_, i) * t + Component(phase_, i));
-        },
+        "y", [this](const systems::Context& c, T* y) { CalcOutput(c, y); },
         systems::Feedthrough::None());
   }
   /// The same amplitude, ω, phase and offset for every component.
@@ -60,6 +57,20 @@ class SineSource final : public systems::LeafSystem {
   const systems::OutputPort<T>& get_output() const { return y_; }
 
  private:
+  void CalcOutput(const systems::Context& c, T* y) const {
+    const double t = c.time();
+    const std::span<double> cache = mutable_cache(c);
+    if (cache[0] == 0.0 || cache[1] != t) {
+      cache[0] = 1.0;
+      cache[1] = t;
+      for (int i = 0; i < kSignalSize<T>; ++i)
+        cache[2 + i] =
+            Component(offset_, i) +
+            Component(amplitude_, i) * std::sin(Component(omega_, i) * t + Component(phase_, i));
+    }
+    for (int i = 0; i < kSignalSize<T>; ++i) Component(*y, i) = cache[2 + i];
+  }
+
   T amplitude_, omega_, phase_, offset_;
   systems::OutputPort<T> y_;
 };

@@ -33,18 +33,52 @@ struct Rk4Integrator::Impl {
     ++stats.rhs_evaluations;
     (*rhs)(time, state, derivative);
   }
-  /// One classic RK4 step of size h from (t, x) with k1 = dxdt into x_new.
+  /// One classic RK4 step of size h from (t, x) with k1 = dxdt into x_new. Sizes up to 8 run
+  /// through a version with the size known at compile time (fully unrolled loops: for the
+  /// handful of states of a plant the loop control costs more than the arithmetic).
   void ClassicStep(double h) {
+    switch (n) {
+      case 1:
+        return ClassicStepOf<1>(h);
+      case 2:
+        return ClassicStepOf<2>(h);
+      case 3:
+        return ClassicStepOf<3>(h);
+      case 4:
+        return ClassicStepOf<4>(h);
+      case 5:
+        return ClassicStepOf<5>(h);
+      case 6:
+        return ClassicStepOf<6>(h);
+      case 7:
+        return ClassicStepOf<7>(h);
+      case 8:
+        return ClassicStepOf<8>(h);
+      default:
+        return ClassicStepOf<0>(h);
+    }
+  }
+  /// N > 0: n == N; N == 0: any n. The vectors are distinct slices of one buffer (restrict).
+  template <int N>
+  void ClassicStepOf(double h) {
+    const int size = N > 0 ? N : n;
     const double half = 0.5 * h;
-    for (int i = 0; i < n; ++i) x_tmp[i] = x[i] + half * dxdt[i];
-    Evaluate(t + half, x_tmp.data(), k2.data());
-    for (int i = 0; i < n; ++i) x_tmp[i] = x[i] + half * k2[i];
-    Evaluate(t + half, x_tmp.data(), k3.data());
-    for (int i = 0; i < n; ++i) x_tmp[i] = x[i] + h * k3[i];
-    Evaluate(t + h, x_tmp.data(), k4.data());
+    const double* __restrict xs = x;
+    const double* __restrict k1 = dxdt;
+    double* __restrict tmp = x_tmp;
+    for (int i = 0; i < size; ++i) tmp[i] = xs[i] + half * k1[i];
+    Evaluate(t + half, x_tmp, k2);
+    const double* __restrict s2 = k2;
+    for (int i = 0; i < size; ++i) tmp[i] = xs[i] + half * s2[i];
+    Evaluate(t + half, x_tmp, k3);
+    const double* __restrict s3 = k3;
+    for (int i = 0; i < size; ++i) tmp[i] = xs[i] + h * s3[i];
+    Evaluate(t + h, x_tmp, k4);
     const double sixth = h / 6.0;
-    for (int i = 0; i < n; ++i)
-      x_new[i] = x[i] + sixth * (dxdt[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    const double* __restrict s4 = k4;
+    double* __restrict out = x_new;
+    for (int i = 0; i < size; ++i)
+      out[i] = xs[i] + sixth * (k1[i] + 2.0 * s2[i] + 2.0 * s3[i] + s4[i]);
   }
   // Forgets the history and starts a new run of steps at t; the next Step() evaluates f(t, x).
   void Restart() {
@@ -59,13 +93,19 @@ struct Rk4Integrator::Impl {
   OdeRhs* rhs = nullptr;
   int n = 0;
 
+  // One allocation (Initialize) holds every vector below, n doubles each. x stays where it is (the
+  // state() pointer is stable); the others are swapped by pointer as steps are accepted.
+  State buffer;
   double t = 0.0;
-  State x, dxdt;                // state and derivative at t
+  double* x = nullptr;          // state at t
+  double* dxdt = nullptr;       // derivative at t
   bool has_derivative = false;  // dxdt is f(t, x)
-  State x_old, dxdt_old;        // start of the last step
+  double* x_old = nullptr;      // start of the last step
+  double* dxdt_old = nullptr;
   double t_old = 0.0;
-  State x_new, dxdt_new;    // the step being computed
-  State k2, k3, k4, x_tmp;  // stages
+  double* x_new = nullptr;  // the step being computed
+  double* dxdt_new = nullptr;
+  double *k2 = nullptr, *k3 = nullptr, *k4 = nullptr, *x_tmp = nullptr;  // stages
 
   long steps_since_init = 0;
   double run_start = 0.0;  // times are run_start + run_steps * fixed_step, until t_stop is hit
@@ -92,10 +132,14 @@ void Rk4Integrator::Initialize(int n, double t0, const double* x0, OdeRhs* rhs) 
   m.n = n;
   m.rhs = rhs;
   m.t = t0;
-  m.x.assign(x0, x0 + n);
-  for (State* v :
-       {&m.dxdt, &m.x_old, &m.dxdt_old, &m.x_new, &m.dxdt_new, &m.k2, &m.k3, &m.k4, &m.x_tmp})
-    v->assign(n, 0.0);
+  m.buffer.assign(static_cast<size_t>(10) * static_cast<size_t>(n), 0.0);
+  double* next = m.buffer.data();
+  for (double** v : {&m.x, &m.dxdt, &m.x_old, &m.dxdt_old, &m.x_new, &m.dxdt_new, &m.k2, &m.k3,
+                     &m.k4, &m.x_tmp}) {
+    *v = next;
+    next += n;
+  }
+  std::copy(x0, x0 + n, m.x);
   m.stats = IntegratorStats{};
   m.Restart();
 }
@@ -105,7 +149,7 @@ void Rk4Integrator::Reinitialize(double t, const double* x) {
   m.RequireInitialized("Reinitialize");
   if (!std::isfinite(t)) throw std::invalid_argument("rk4: Reinitialize: t is not finite");
   m.t = t;
-  std::copy(x, x + m.n, m.x.begin());
+  std::copy(x, x + m.n, m.x);
   ++m.stats.restarts;
   m.Restart();
 }
@@ -124,17 +168,20 @@ double Rk4Integrator::Step(double t_stop) {
   const double h = lands ? remaining : h_fixed;
 
   if (!m.has_derivative) {  // here, not in (Re)Initialize: those never call the rhs
-    m.Evaluate(m.t, m.x.data(), m.dxdt.data());
+    m.Evaluate(m.t, m.x, m.dxdt);
     m.has_derivative = true;
   }
   m.ClassicStep(h);
-  m.Evaluate(m.t + h, m.x_new.data(), m.dxdt_new.data());
+  m.Evaluate(m.t + h, m.x_new, m.dxdt_new);
 
-  // Commit (nothing above changed the accepted state, so an exception leaves it intact).
-  m.x_old.swap(m.x_new);
-  std::swap_ranges(m.x.begin(), m.x.end(), m.x_old.begin());
-  m.dxdt_old.swap(m.dxdt_new);
-  std::swap_ranges(m.dxdt.begin(), m.dxdt.end(), m.dxdt_old.begin());
+  // Commit (nothing above changed the accepted state, so an exception leaves it intact): the old
+  // state moves to x_old, the new one into x (whose address is fixed); the derivatives rotate.
+  std::swap(m.x_old, m.x_new);
+  std::swap_ranges(m.x, m.x + m.n, m.x_old);
+  double* const free_derivative = m.dxdt_old;
+  m.dxdt_old = m.dxdt;
+  m.dxdt = m.dxdt_new;
+  m.dxdt_new = free_derivative;
   m.t_old = m.t;
   if (lands) {
     m.t = t_stop;
@@ -151,17 +198,17 @@ double Rk4Integrator::Step(double t_stop) {
 
 double Rk4Integrator::time() const { return impl_->t; }
 
-const double* Rk4Integrator::state() const { return impl_->x.data(); }
+const double* Rk4Integrator::state() const { return impl_->x; }
 
 void Rk4Integrator::InterpolateState(double t, double* x) const {
   const Impl& m = *impl_;
   m.RequireInitialized("InterpolateState");
   if (t == m.t) {
-    std::copy(m.x.begin(), m.x.end(), x);
+    std::copy(m.x, m.x + m.n, x);
     return;
   }
   if (m.steps_since_init > 0 && t == m.t_old) {
-    std::copy(m.x_old.begin(), m.x_old.end(), x);
+    std::copy(m.x_old, m.x_old + m.n, x);
     return;
   }
   if (m.steps_since_init == 0 || !(t > m.t_old && t < m.t)) {

@@ -40,20 +40,23 @@ SimulationStatus NonFiniteStatus(double t, std::string block, std::string port) 
 /// block with continuous state for its derivatives.
 class Simulator::Rhs final : public OdeRhs {
  public:
-  Rhs(Context* context, bool check) : context_(context), check_(check) {}
-  void operator()(double t, const double* x, double* xdot) override {
-    Context& c = *context_;
-    const FlatSystem& flat = c.flat();
-    c.SetTime(t);
-    const int n = flat.num_continuous_states();
-    std::memcpy(c.mutable_continuous_state().data(), x, sizeof(double) * n);
-    c.EvalDerivativeInputs();
+  Rhs(Context* context, bool check) : context_(context), check_(check) {
+    const FlatSystem& flat = context->flat();
+    n_ = flat.num_continuous_states();
     for (int l : flat.continuous_leaves()) {
       const FlatSystem::Leaf& leaf = flat.leaves()[l];
-      leaf.system->DoCalcTimeDerivatives(c, std::span<double>(xdot + leaf.xc_begin, leaf.xc_size));
+      leaves_.push_back({leaf.system, leaf.xc_begin, leaf.xc_size});
     }
+  }
+  void operator()(double t, const double* x, double* xdot) override {
+    Context& c = *context_;
+    c.SetTime(t);
+    std::memcpy(c.mutable_continuous_state().data(), x, sizeof(double) * n_);
+    c.EvalDerivativeInputs();
+    for (const ContinuousLeaf& leaf : leaves_)
+      leaf.system->DoCalcTimeDerivatives(c, std::span<double>(xdot + leaf.begin, leaf.size));
     if (!check_) return;
-    for (int i = 0; i < n; ++i)
+    for (int i = 0; i < n_; ++i)
       if (!std::isfinite(xdot[i])) Diagnose(t, xdot);
   }
 
@@ -75,8 +78,14 @@ class Simulator::Rhs final : public OdeRhs {
     }
     throw NonFiniteError{t, flat.root().name(), "derivatives"};
   }
+  struct ContinuousLeaf {
+    const LeafSystem* system;
+    int begin, size;  // its slice of the continuous state
+  };
   Context* context_;
   bool check_;
+  int n_ = 0;
+  std::vector<ContinuousLeaf> leaves_;  // the blocks with continuous state, resolved once
 };
 
 Simulator::Simulator(const System& system, SimulatorConfig config)
@@ -139,8 +148,11 @@ void Simulator::SetContextFromIntegrator() {
   if (!integrator_) return;
   context_->SetTime(integrator_->time());
   const int n = context_->flat().num_continuous_states();
-  std::memcpy(context_->mutable_continuous_state().data(), integrator_->state(),
-              sizeof(double) * n);
+  // After a step the context usually holds this state already (the step's last evaluation was
+  // there): left untouched, it keeps its serial, and the blocks' caches of it stay valid.
+  const size_t bytes = sizeof(double) * static_cast<size_t>(n);
+  if (std::memcmp(context_->continuous_state().data(), integrator_->state(), bytes) == 0) return;
+  std::memcpy(context_->mutable_continuous_state().data(), integrator_->state(), bytes);
 }
 
 void Simulator::SyncStats() {
@@ -151,7 +163,9 @@ void Simulator::SyncStats() {
 }
 
 bool Simulator::ProcessEvents(double t, SimulationStatus* status) {
-  const EventStatus result = events_->RunEvents(t);
+  // Between its instants the Simulator changes only time and continuous state, and every
+  // instant (and Initialize, and the start of every AdvanceTo) leaves all outputs current.
+  const EventStatus result = events_->RunEvents(t, EventExecutor::Changed::kTimeAndContinuousState);
   stats_.events = events_->events();
   stats_.discrete_updates = events_->updates();
   stats_.publishes = events_->publishes();
@@ -188,11 +202,12 @@ bool Simulator::CheckRecorded(int logger, int column, double t, SimulationStatus
   return false;
 }
 
-bool Simulator::LogDue(double t, SimulationStatus* status) {
+bool Simulator::LogDue(double t, bool outputs_current, SimulationStatus* status) {
   for (size_t i = 0; i < loggers_.size(); ++i) {
     Logger& logger = *loggers_[i];
     if (!SameInstant(static_cast<double>(next_log_k_[i]) * logger.period(), t)) continue;
-    context_->EvalContinuousOutputs();
+    if (!outputs_current) context_->EvalContinuousOutputs();
+    outputs_current = true;
     const int bad = logger.Record(*context_, t);
     ++next_log_k_[i];
     ++stats_.logged_rows;
@@ -267,8 +282,9 @@ SimulationStatus Simulator::Advance(double t_final, bool run_final_events) {
       const double t = context_->time();
       if (!run_final_events && t >= t_final) break;
       if (!context_->EventsDoneAt(t)) {
-        if (events_->HasEventsAt(t) && !ProcessEvents(t, &status)) return finish(status);
-        if (!LogDue(t, &status)) return finish(status);
+        const bool events = events_->HasEventsAt(t);
+        if (events && !ProcessEvents(t, &status)) return finish(status);
+        if (!LogDue(t, events, &status)) return finish(status);
         context_->MarkEventsDone(t);
       }
       if (t >= t_final) break;

@@ -54,8 +54,8 @@ struct SimulatorConfig {
 /// A NaN/Inf in derivatives, an update's outputs or a logged row ends the run with kNonFinite
 /// naming the block and port; an integrator failure with kIntegratorFailure; a failed allocation
 /// (std::bad_alloc, anywhere in the run) with kOutOfMemory; another exception of a block with
-/// kBlockError; a stop request (SimulatorConfig::stop_request) with kInterrupted. In every case the context holds the last good instant and what was
-/// logged is kept. Stepping allocates nothing.
+/// kBlockError; a stop request (SimulatorConfig::stop_request) with kInterrupted. In every case the
+/// context holds the last good instant and what was logged is kept. Stepping allocates nothing.
 ///
 /// Snapshots: everything the run needs to continue is in the Context (its time, the phase of
 /// the instant, state, cache), so a Simulator made on a Clone() continues a run exactly where it
@@ -104,14 +104,15 @@ class Simulator {
   class Rhs;
   SimulationStatus Advance(double t_final, bool run_final_events);
   bool ProcessEvents(double t, SimulationStatus* status);
-  bool LogDue(double t, SimulationStatus* status);
+  /// Records the rows due at t; `outputs_current`: every output is evaluated at the context's
+  /// (t, x) (right after the instant's events).
+  bool LogDue(double t, bool outputs_current, SimulationStatus* status);
   bool LogInside(double t_begin, double t_end, bool include_end, double target,
                  SimulationStatus* status);
   bool RunMonitors(SimulationStatus* status);
   bool CheckRecorded(int logger, int column, double t, SimulationStatus* status);
   bool StopRequested() const {
-    return config_.stop_request != nullptr &&
-           config_.stop_request->load(std::memory_order_relaxed);
+    return config_.stop_request != nullptr && config_.stop_request->load(std::memory_order_relaxed);
   }
   void SetContextFromIntegrator();
   void SyncStats();

@@ -86,6 +86,51 @@ TEST_P(TwoLinkArmPlantBackendTest, OutputsAndDerivativesAreTheModels) {
   EXPECT_TRUE(derivatives.tail<2>().isApprox(model.ForwardDynamics(q, qdot, tau, F), 1e-12));
 }
 
+// The closed-form backend keeps the sin/cos, X and Ẋ of a state in the context's cache: two
+// contexts of one plant evaluated in turn, a write of the state between evaluations and a clone
+// must each see the values of their own state.
+TEST_P(TwoLinkArmPlantBackendTest, EachContextSeesTheValuesOfItsOwnState) {
+  const TwoLinkArmPlant plant("arm", WithBackend(GetParam()));
+  const TwoLinkArmModel model;
+  auto a = plant.CreateDefaultContext();
+  auto b = plant.CreateDefaultContext();
+  const auto expect_model = [&](const systems::Context& c, const Eigen::Vector2d& q,
+                                const Eigen::Vector2d& qdot) {
+    EXPECT_TRUE(
+        c.GetOutput(plant.get_tip_position_output()).isApprox(model.ForwardKinematics(q), 1e-14));
+    EXPECT_TRUE(
+        c.GetOutput(plant.get_tip_velocity_output()).isApprox(model.TipVelocity(q, qdot), 1e-13));
+    EXPECT_TRUE(c.GetOutput(plant.get_jacobian_output()).isApprox(model.Jacobian(q), 1e-13));
+  };
+  for (auto* c : {a.get(), b.get()}) {
+    c->FixInputPort(plant.get_joint_torque_input(), Eigen::Vector2d(0.2, -0.1));
+    c->FixInputPort(plant.get_tip_force_input(), Eigen::Vector2d(-1.0, 0.5));
+  }
+  const Eigen::Vector2d qa(0.4, -1.2), va(0.7, -0.3), qb(-0.9, 2.0), vb(-0.2, 0.6);
+  plant.SetJointState(*a, qa, va);
+  plant.SetJointState(*b, qb, vb);
+  a->EvalOutputs();
+  b->EvalOutputs();
+  expect_model(*a, qa, va);
+  expect_model(*b, qb, vb);
+  // Only q̇ changes: Ẋ must follow (the cache is of the whole state).
+  const Eigen::Vector2d va2(-1.5, 0.25);
+  a->mutable_continuous_state().tail<2>() = va2;
+  a->EvalOutputs();
+  expect_model(*a, qa, va2);
+  Eigen::Vector4d derivatives;
+  plant.DoCalcTimeDerivatives(*a, std::span<double>(derivatives.data(), 4));
+  EXPECT_TRUE(derivatives.tail<2>().isApprox(
+      model.ForwardDynamics(qa, va2, Eigen::Vector2d(0.2, -0.1), Eigen::Vector2d(-1.0, 0.5)),
+      1e-12));
+  const std::unique_ptr<systems::Context> copy = b->Clone();
+  plant.SetJointState(*copy, qa, va);
+  copy->EvalOutputs();
+  expect_model(*copy, qa, va);
+  b->EvalOutputs();
+  expect_model(*b, qb, vb);
+}
+
 TEST_P(TwoLinkArmPlantBackendTest, FreeMotionConservesKineticEnergy) {
   TwoLinkArmPlantConfig config = WithBackend(GetParam());
   config.initial_qdot = Eigen::Vector2d(1.5, -2.0);

@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdint>
+
 #include "systems/framework/diagram_builder.h"
 #include "tests/support/counting_allocator.h"
 #include "tests/systems/framework/test_blocks.h"
@@ -173,6 +175,40 @@ TEST(ContextSnapshotTest, CloneCopiesTimePhaseStateParametersCacheAndOutputs) {
   EXPECT_EQ(copy->GetContinuousState(*s), Eigen::Vector2d(3, 4));
   Fixture other;
   EXPECT_THROW(copy->SetFrom(*other.context), DiagramError);
+}
+
+// Blocks key caches of values of the continuous state on the serial (TwoLinkArmPlant's sin/cos):
+// every way of writing the continuous state must change it, reading must not, and a copy carries
+// it with the cache it describes.
+TEST(ContextTest, ContinuousStateSerialChangesWithEveryWriteOfTheContinuousState) {
+  Fixture f;
+  Context& c = *f.context;
+  std::uint64_t last = c.continuous_state_serial();
+  const auto changed = [&] {
+    const std::uint64_t now = c.continuous_state_serial();
+    const bool different = now != last;
+    last = now;
+    return different;
+  };
+  c.mutable_continuous_state()[0] = 9.0;
+  EXPECT_TRUE(changed());
+  c.SetContinuousState(*f.first, Eigen::Vector2d(1, 1));
+  EXPECT_TRUE(changed());
+  c.SetDynamicState(c.GetDynamicState());
+  EXPECT_TRUE(changed());
+  // Reading, evaluating, time, discrete state and parameters leave it.
+  (void)c.continuous_state();
+  c.EvalOutputs();
+  c.SetTime(0.5);
+  c.SetDiscreteState(*f.first, Eigen::Vector3d(0, 0, 0));
+  c.SetParameter(*f.first, "gain", 3.0);
+  EXPECT_FALSE(changed());
+  const std::unique_ptr<Context> copy = c.Clone();
+  EXPECT_EQ(copy->continuous_state_serial(), c.continuous_state_serial());
+  copy->mutable_continuous_state()[1] = 4.0;
+  EXPECT_NE(copy->continuous_state_serial(), c.continuous_state_serial());
+  copy->SetFrom(c);
+  EXPECT_EQ(copy->continuous_state_serial(), c.continuous_state_serial());
 }
 
 TEST(ContextSnapshotTest, DynamicStateIsOneNamedVectorOfContinuousThenDiscreteState) {

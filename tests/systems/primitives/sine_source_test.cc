@@ -47,6 +47,29 @@ TEST(SineSourceTest, ScalarParametersApplyToEveryComponent) {
             Eigen::Vector3d::Constant(3.0 + 2.0 * std::sin(0.7 + 0.5)));
 }
 
+// The source caches y at the last t (RK4 asks twice at its midpoint): going back to an earlier t,
+// and two contexts of one block evaluated in turn, must still give y(t) of each.
+TEST(SineSourceTest, TheCachedValueIsThatOfTheContextsTime) {
+  SineSource<double> sine("sine", 2.0, 3.0, 0.1, -1.0);
+  auto a = sine.CreateDefaultContext();
+  auto b = sine.CreateDefaultContext();
+  const auto y = [&](systems::Context& c, double t) {
+    c.SetTime(t);
+    c.EvalOutputs();
+    return c.GetOutput(sine.get_output());
+  };
+  const auto exact = [](double t) { return -1.0 + 2.0 * std::sin(3.0 * t + 0.1); };
+  EXPECT_EQ(y(*a, 0.0), exact(0.0));  // t = 0 at the first evaluation: computed, not the zeros
+  EXPECT_EQ(y(*a, 0.3), exact(0.3));
+  EXPECT_EQ(y(*b, 0.7), exact(0.7));
+  EXPECT_EQ(y(*a, 0.3), exact(0.3));
+  EXPECT_EQ(y(*a, 0.1), exact(0.1));
+  EXPECT_EQ(y(*b, 0.7), exact(0.7));
+  const std::unique_ptr<systems::Context> copy = a->Clone();
+  EXPECT_EQ(y(*copy, 0.1), exact(0.1));
+  EXPECT_EQ(y(*copy, 0.2), exact(0.2));
+}
+
 TEST(SineSourceTest, RefusesBadParameters) {
   std::string e = test::ParameterErrorOf([] {
     SineSource<Eigen::Vector2d>("ref", Eigen::Vector2d(1, 1), Eigen::Vector2d(1, -2),
