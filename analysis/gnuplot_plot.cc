@@ -175,17 +175,28 @@ GnuplotPlot::Panel& GnuplotPlot::AddPanel() { return panels_.emplace_back(); }
 
 namespace {
 
-/// Appends "x y" lines of the series, decimated to `columns` pixel columns when it has more than
-/// kDecimationFactor points per column: each column keeps its first, lowest, highest and last
-/// point in order, so lines are drawn through the same envelope. NaN points (gaps) are kept.
+/// Appends "x y" lines of the series as the figure can show them (GnuplotPlot::DecimatedPoints).
 void AppendSeries(const GnuplotPlot::Series& s, int columns, std::string* out) {
+  for (const GnuplotPlot::Point& p : GnuplotPlot::DecimatedPoints(s, columns))
+    *out += Num(p.x) + " " + Num(p.y) + "\n";
+}
+
+}  // namespace
+
+/// Decimated to `columns` pixel columns when the series has more than kDecimationFactor points
+/// per column: each column keeps its first, lowest, highest and last point in order, so lines are
+/// drawn through the same envelope. NaN points (gaps) are kept: a column with one ends in a gap.
+std::vector<GnuplotPlot::Point> GnuplotPlot::DecimatedPoints(const Series& s, int columns) {
   const size_t n = s.x.size();
-  auto line = [&](size_t i) { *out += Num(s.x[i]) + " " + Num(s.y[i]) + "\n"; };
-  if (n <= static_cast<size_t>(GnuplotPlot::kDecimationFactor) * columns) {
-    for (size_t i = 0; i < n; ++i) line(i);
-    return;
+  std::vector<Point> out;
+  if (columns < 1) columns = 1;
+  if (n <= static_cast<size_t>(kDecimationFactor) * static_cast<size_t>(columns)) {
+    out.reserve(n);
+    for (size_t i = 0; i < n; ++i) out.push_back({s.x[i], s.y[i]});
+    return out;
   }
   const size_t per = (n + columns - 1) / columns;
+  out.reserve(5 * static_cast<size_t>(columns));
   for (size_t begin = 0; begin < n; begin += per) {
     const size_t end = std::min(n, begin + per);
     size_t lo = begin, hi = begin;
@@ -199,14 +210,13 @@ void AppendSeries(const GnuplotPlot::Series& s, int columns, std::string* out) {
     size_t last = n;
     for (size_t i : keep)
       if (i != last) {
-        line(i);
+        out.push_back({s.x[i], s.y[i]});
         last = i;
       }
-    if (gap) *out += Num(s.x[end - 1]) + " NaN\n";
+    if (gap) out.push_back({s.x[end - 1], std::nan("")});
   }
+  return out;
 }
-
-}  // namespace
 
 std::string GnuplotPlot::DataText() const {
   std::string out;

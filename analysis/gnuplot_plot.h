@@ -9,9 +9,11 @@
 
 namespace forcesync::analysis {
 
-/// A figure made by gnuplot: one or more panels stacked vertically (a multiplot), each with named
-/// data series y(x), axis labels (put the units in them, e.g. "f [N]"), an optional title, log-y,
-/// ranges and horizontal reference lines (a threshold, an intention x_h). WritePng writes the data
+/// A figure: one or more panels stacked vertically (a multiplot), each with named data series
+/// y(x), axis labels (put the units in them, e.g. "f [N]"), an optional title, log-y, ranges and
+/// horizontal reference lines (a threshold, an intention x_h). Drawn by gnuplot (WritePng,
+/// WritePngs, below) or in process by PngFigureRenderer, which reads the same description through
+/// the const accessors (analysis::WritePlots chooses, plots.renderer). WritePng writes the data
 /// to a temporary .dat file (one block per series, addressed by `index`) and a readable .gp script
 /// (pngcairo terminal, UTF-8, no enhanced-text markup, so "x_h" prints as written), runs `gnuplot`,
 /// and renames the finished PNG into place: a failure leaves no half PNG. The PNG is exactly
@@ -58,7 +60,14 @@ class GnuplotPlot {
     Panel& AddHorizontalLine(double y, std::string title = "");
 
     const std::string& title() const { return title_; }
+    const std::string& x_label() const { return x_label_; }
+    const std::string& y_label() const { return y_label_; }
+    bool log_y() const { return log_y_; }
+    const std::optional<std::pair<double, double>>& x_range() const { return x_range_; }
+    const std::optional<std::pair<double, double>>& y_range() const { return y_range_; }
+    const std::string& key() const { return key_; }
     const std::vector<Series>& series() const { return series_; }
+    const std::vector<HorizontalLine>& horizontal_lines() const { return lines_; }
 
    private:
     friend class GnuplotPlot;
@@ -85,6 +94,8 @@ class GnuplotPlot {
   /// Adds a panel below the others and returns it.
   Panel& AddPanel();
   int num_panels() const { return static_cast<int>(panels_.size()); }
+  const std::string& title() const { return title_; }
+  const std::string& font() const { return font_; }
   /// The PNG's size in pixels.
   int width() const { return width_; }
   int height() const;
@@ -96,6 +107,13 @@ class GnuplotPlot {
   /// files of a run, its CSV, are untouched).
   std::string DataText() const;
   static constexpr int kDecimationFactor = 2;
+  /// The points of `series` that DataText writes, in order, for a figure `columns` pixels wide: all
+  /// of them, or the decimated envelope described there (a gap is a point with y NaN). Used by
+  /// every renderer, so that gnuplot and the built-in one draw the same points.
+  struct Point {
+    double x, y;
+  };
+  static std::vector<Point> DecimatedPoints(const Series& series, int columns);
   /// The gnuplot script that reads `data_file` and writes `png_file` (paths as written in it).
   std::string ScriptText(const std::string& data_file, const std::string& png_file) const;
 
@@ -113,8 +131,10 @@ class GnuplotPlot {
   };
   static void WritePngs(const std::vector<Figure>& figures);
 
- private:
+  /// Throws std::invalid_argument naming the first panel without series (every renderer calls it).
   void CheckDrawable() const;
+
+ private:
   std::string title_;
   int width_ = 1000, height_ = 0;  // height_ 0: by the number of panels
   std::string font_ = "Sans,11";

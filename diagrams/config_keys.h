@@ -11,6 +11,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "analysis/plot_renderer.h"
 #include "diagrams/force_sensor_chain.h"
 #include "diagrams/study_cases.h"
 #include "systems/control/learning_estimator.h"
@@ -202,6 +203,21 @@ std::vector<Entry<Config>> SensorEntries(const SensorKeyTexts& text) {
 /// The integrator.* settings of a config's `settings` member (the rtol … initial_step keys),
 /// in effect for the error-controlled methods or for rk4. Their lower bounds bound the integrator
 /// steps per simulated second (≤ 1e7 for rk4 and any max_step).
+/// plots.renderer: what draws the run's PNG figures (analysis::PlotRenderer;
+/// Config::plots_renderer). It changes no result, only how the figures are made.
+template <class Config>
+Entry<Config> PlotsRendererEntry() {
+  return Entry<Config>{
+      "plots.renderer",
+      "what draws the PNG figures: in process (libpng + FreeType, DejaVu Sans), "
+      "or gnuplot (pngcairo, one process for all figures)",
+      [](const Config& c) { return std::string(analysis::PlotRendererName(c.plots_renderer)); },
+      [](Config& c, std::string_view k, std::string_view v) {
+        c.plots_renderer = analysis::ParsePlotRenderer(k, v);
+      }}
+      .Allowed("builtin | gnuplot");
+}
+
 template <class Config>
 std::vector<Entry<Config>> IntegratorEntries(
     systems::IntegratorSettings Config::*settings, const std::string& error_controlled_text,

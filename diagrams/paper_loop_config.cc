@@ -85,6 +85,7 @@ const std::vector<Entry>& Table() {
     t.push_back(Number("log.period", "trajectory row period [s] (rows are bounded: --max-rows)",
                        &C::log_period)
                     .Allowed(Positive("s")));
+    t.push_back(config_keys::PlotsRendererEntry<C>());
     t.push_back(Entry{
         "arm.backend",
         "arm model: Simbody, or the same equations in closed form ('closed-form' is a "

@@ -6,6 +6,7 @@
 #include <string_view>
 #include <vector>
 
+#include "analysis/plot_renderer.h"
 #include "diagrams/estimator_factory.h"
 #include "diagrams/force_sensor_chain.h"
 #include "diagrams/intention_source.h"
@@ -54,6 +55,10 @@ struct PaperLoopConfig {
   /// A recorded intention (CSV "t,x_h", linearly interpolated) that replaces the scenario's curve
   /// (plants::CsvIntentionSource); "" = none.
   std::string intention_csv;
+
+  /// plots.renderer: what draws the PNG figures of the run (the CSV and the results do not depend
+  /// on it): in process (default) or gnuplot.
+  analysis::PlotRenderer plots_renderer = analysis::PlotRenderer::kBuiltin;
 
   /// The world's force sensor (ideal by default).
   SensorSettings sensor;

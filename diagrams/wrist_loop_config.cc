@@ -69,6 +69,7 @@ const std::vector<Entry>& Table() {
     t.push_back(Number("log.period", "trajectory row period [s] (rows are bounded: --max-rows)",
                        &C::log_period)
                     .Allowed(Positive("s")));
+    t.push_back(config_keys::PlotsRendererEntry<C>());
     t.push_back(Number("joint.J", "joint inertia without the rotor [kg m^2]", &C::joint_inertia)
                     .Allowed(Positive("kg m^2")));
     t.push_back(Number("joint.b", "joint viscous friction [N m s/rad]", &C::joint_friction)

@@ -5,6 +5,7 @@
 #include <string_view>
 #include <vector>
 
+#include "analysis/plot_renderer.h"
 #include "diagrams/estimator_factory.h"
 #include "diagrams/force_sensor_chain.h"
 #include "diagrams/intention_source.h"
@@ -74,6 +75,10 @@ struct WristLoopConfig {
   double stroke_duration = 0.6;    ///< each stroke's minimum-jerk move [s], in (0, T/2]
   /// A recorded intention (CSV "t,x_h" with x_h in rad) replacing the scenario's curve; "" = none.
   std::string intention_csv;
+
+  /// plots.renderer: what draws the PNG figures of the run (the CSV and the results do not depend
+  /// on it): in process (default) or gnuplot.
+  analysis::PlotRenderer plots_renderer = analysis::PlotRenderer::kBuiltin;
 
   /// The torque sensor at the wrist (ideal by default).
   SensorSettings sensor;

@@ -8,6 +8,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   gnuplot-nox
+  libpng-dev zlib1g-dev libfreetype-dev libfontconfig-dev fonts-dejavu-core
   libopenmpi-dev openmpi-bin
   clang-14 libclang-rt-14-dev
 )

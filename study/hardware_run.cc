@@ -10,6 +10,7 @@
 #include "analysis/force_metrics.h"
 #include "analysis/gnuplot_plot.h"
 #include "analysis/json_summary.h"
+#include "analysis/write_plots.h"
 #include "diagrams/wrist_controller.h"
 #include "diagrams/wrist_loop.h"
 #include "hardware/realtime/stop_request.h"
@@ -460,7 +461,7 @@ std::vector<std::string> WriteHardwareRun(const HardwarePlan& plan,
           .AddSeries("compute", k, result.compute_us)
           .AddSeries("command sent", k, result.command_us)
           .AddHorizontalLine(200.0, "200 us");
-      latency.WritePng(plan.out / "latency.png");
+      analysis::WritePlots({{&latency, plan.out / "latency.png"}}, run.config.plots_renderer);
       plots.push_back("latency.png");
     }
   }

@@ -12,6 +12,7 @@
 #include "analysis/gnuplot_plot.h"
 #include "analysis/json_summary.h"
 #include "analysis/markdown_report.h"
+#include "analysis/write_plots.h"
 #include "diagrams/paper_loop.h"
 #include "study/run_in_parallel.h"
 #include "study/run_output.h"
@@ -219,7 +220,7 @@ bool Drawable(const GnuplotPlot& plot) {
 
 std::vector<StudyFigure> WriteStudyFigures(const Study& study, const fs::path& dir) {
   std::vector<StudyFigure> figures;
-  // All figures in one gnuplot run (its start-up costs more than a figure).
+  // All figures at once (with gnuplot: one process, its start-up costs more than a figure).
   std::deque<GnuplotPlot> plots;
   std::vector<GnuplotPlot::Figure> batch;
   auto write = [&](GnuplotPlot& plot, const std::string& file, const std::string& caption) {
@@ -354,7 +355,9 @@ std::vector<StudyFigure> WriteStudyFigures(const Study& study, const fs::path& d
            "x − x_h).");
   force(a_imp, a_nn, "fig12_force_arbitrary.png", "Fig. 12: arbitrary motion, interaction force",
         "Fig. 12 — arbitrary: interaction force f.");
-  GnuplotPlot::WritePngs(batch);
+  // --set applies to every run: the first one's plots.renderer is the study's.
+  analysis::WritePlots(batch, study.runs.empty() ? analysis::PlotRenderer::kBuiltin
+                                                 : study.runs.front().config.plots_renderer);
   return figures;
 }
 

@@ -11,6 +11,7 @@
 #include "analysis/atomic_file.h"
 #include "analysis/gnuplot_plot.h"
 #include "analysis/json_summary.h"
+#include "analysis/write_plots.h"
 #include "study/config_loader.h"
 #include "study/output_directory.h"
 #include "study/stability_json.h"
@@ -230,7 +231,7 @@ std::vector<std::string> WriteRunPlots(const diagrams::PaperCaseResult& r, const
   if (!r.trajectory || r.trajectory->num_rows() < 2) return written;
   const std::string title = RunLabel(r.config);
   const std::vector<double> t = ColumnOrEmpty(r, "t");
-  // All figures in one gnuplot run (its start-up costs more than a figure).
+  // All figures at once (with gnuplot: one process, its start-up costs more than a figure).
   std::deque<GnuplotPlot> plots;
   std::vector<GnuplotPlot::Figure> figures;
   auto write = [&](GnuplotPlot& plot, const std::string& name) {
@@ -293,7 +294,7 @@ std::vector<std::string> WriteRunPlots(const diagrams::PaperCaseResult& r, const
     panel.AddSeries("Υ̂" + std::to_string(i), t, ColumnOrEmpty(r, "upsilon" + std::to_string(i)));
   if (!panel.series().empty()) write(inner, "inner_parameters.png");
   for (auto& [plot, name] : StabilityPlots(r.stability, title)) write(plot, name);  // V(t)
-  GnuplotPlot::WritePngs(figures);
+  analysis::WritePlots(figures, r.config.plots_renderer);
   return written;
 }
 

@@ -13,6 +13,7 @@
 #include "analysis/gnuplot_plot.h"
 #include "analysis/json_summary.h"
 #include "analysis/markdown_report.h"
+#include "analysis/write_plots.h"
 #include "diagrams/wrist_loop.h"
 #include "study/run_in_parallel.h"
 #include "study/run_output.h"
@@ -501,7 +502,7 @@ std::vector<std::string> WriteWristRunPlots(const WristCaseResult& r, const fs::
     drive.AddPanel().SetXLabel("t [s]").SetYLabel("θ_r − θ [rad]").AddSeries("tracking", t, err);
     add(drive, "drive.png");
   }
-  GnuplotPlot::WritePngs(figures);
+  analysis::WritePlots(figures, r.config.plots_renderer);
   return written;
 }
 
@@ -587,7 +588,8 @@ StudyOutputs WriteWristStudy(const WristStudy& study, OutputDirectory& directory
   if (plots && !batch.empty()) {
     try {
       fs::create_directories(out / "figures");
-      GnuplotPlot::WritePngs(batch);
+      analysis::WritePlots(batch, study.runs.empty() ? analysis::PlotRenderer::kBuiltin
+                                                     : study.runs.front().config.plots_renderer);
     } catch (const std::exception& e) {
       outputs.plot_error = e.what();
     }

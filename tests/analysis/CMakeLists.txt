@@ -1,1 +1,2 @@
-forcesync_test(analysis_tests DEPS forcesync_analysis forcesync_test_support)
+find_package(PNG REQUIRED)  # the tests decode the PNGs the renderer writes
+forcesync_test(analysis_tests DEPS forcesync_analysis forcesync_test_support PNG::PNG)

@@ -334,9 +334,9 @@ TEST_F(ForcesyncHardeningTest, TickAndStepRatesThatWouldHangAreRefusedValues) {
 
 TEST_F(ForcesyncHardeningTest, WithoutGnuplotTheSummaryIsStillWrittenAndRecordsThePlotFailure) {
   const fs::path out = dir_ / "run";
-  const Outcome o =
-      Run({"simulate", "--plant", "analytic", "--duration", "0.2", "-q", "--out", out.string()},
-          {.path = "/nonexistent"});
+  const Outcome o = Run({"simulate", "--plant", "analytic", "--duration", "0.2", "--set",
+                         "plots.renderer=gnuplot", "-q", "--out", out.string()},
+                        {.path = "/nonexistent"});
   const nlohmann::json j = ExpectRunFailure(o, out);
   EXPECT_NE(o.err.find("plots could not be drawn"), std::string::npos) << o.err;
   EXPECT_NE(o.err.find("--no-plots"), std::string::npos) << o.err;
@@ -348,9 +348,9 @@ TEST_F(ForcesyncHardeningTest, WithoutGnuplotTheSummaryIsStillWrittenAndRecordsT
 
   // paper: report.md and summary.json whatever the figures do; --no-plots needs no gnuplot.
   const fs::path paper = dir_ / "paper";
-  const Outcome p = Run(
-      {"paper", "--plant", "analytic", "--set", "run.duration=0.2", "-q", "--out", paper.string()},
-      {.path = "/nonexistent"});
+  const Outcome p = Run({"paper", "--plant", "analytic", "--set", "run.duration=0.2", "--set",
+                         "plots.renderer=gnuplot", "-q", "--out", paper.string()},
+                        {.path = "/nonexistent"});
   EXPECT_EQ(p.status, 1) << p.err;
   ExpectWithinBounds(p);
   EXPECT_NE(p.err.find("figures could not be drawn"), std::string::npos) << p.err;

@@ -1,0 +1,131 @@
+// The figures of one run (WriteRunPlots) as the config key plots.renderer chooses who draws them:
+// a real short run of the paper's loop, real files; gnuplot made unreachable through PATH.
+
+#include "study/run_output.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "study/config_loader.h"
+#include "study/usage_error.h"
+
+namespace forcesync::study {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+
+// A short adaptive run (closed-form arm, rk4, 0.2 s) with `renderer` ("" = the default).
+diagrams::PaperCaseResult ShortRun(const std::string& renderer = "") {
+  diagrams::PaperLoopConfig c;
+  c.SetValue("arm.backend", "closed-form");
+  c.SetValue("integrator.method", "rk4");
+  c.SetValue("integrator.fixed_step", "0.001");
+  c.SetValue("run.duration", "0.2");
+  if (!renderer.empty()) c.SetValue("plots.renderer", renderer);
+  return diagrams::RunPaperCase(c);
+}
+
+// The width and height from a PNG's IHDR chunk (after checking the signature).
+std::pair<int, int> PngSize(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  unsigned char head[24] = {};
+  in.read(reinterpret_cast<char*>(head), 24);
+  const unsigned char signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (in.gcount() != 24 || !std::equal(signature, signature + 8, head)) return {0, 0};
+  auto be32 = [&](int at) {
+    return static_cast<int>((head[at] << 24) | (head[at + 1] << 16) | (head[at + 2] << 8) |
+                            head[at + 3]);
+  };
+  return {be32(16), be32(20)};
+}
+
+// PATH without gnuplot for the life of the object (the process's environment; restored).
+class NoGnuplotOnPath {
+ public:
+  NoGnuplotOnPath() : saved_(std::getenv("PATH") ? std::getenv("PATH") : "") {
+    ::setenv("PATH", "/nonexistent", 1);
+  }
+  ~NoGnuplotOnPath() { ::setenv("PATH", saved_.c_str(), 1); }
+
+ private:
+  std::string saved_;
+};
+
+class RunOutputTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("forcesync-run-output-test-" + std::to_string(::getpid()) + "-" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+TEST_F(RunOutputTest, TheBuiltInRendererDrawsEveryFigureWithoutGnuplot) {
+  const diagrams::PaperCaseResult r = ShortRun();
+  ASSERT_TRUE(r.status.ok()) << r.status.message;
+  ASSERT_EQ(r.config.plots_renderer, analysis::PlotRenderer::kBuiltin);  // the default
+  std::vector<std::string> written;
+  {
+    NoGnuplotOnPath no_gnuplot;
+    written = WriteRunPlots(r, dir_);
+  }
+  EXPECT_THAT(written, ElementsAre("position.png", "force.png", "estimates.png", "joint_error.png",
+                                   "inner_parameters.png"));
+  for (const std::string& name : written) {
+    SCOPED_TRACE(name);
+    const auto [width, height] = PngSize(dir_ / name);
+    EXPECT_EQ(width, 1000);
+    // One panel 600 px, two stacked panels 400 px each (GnuplotPlot's default sizes).
+    EXPECT_EQ(height, name == "force.png" || name == "estimates.png" ? 800 : 600);
+  }
+}
+
+TEST_F(RunOutputTest, TheGnuplotRendererNeedsGnuplotAndThenWritesNothing) {
+  const diagrams::PaperCaseResult r = ShortRun("gnuplot");
+  ASSERT_TRUE(r.status.ok()) << r.status.message;
+  {
+    NoGnuplotOnPath no_gnuplot;
+    try {
+      WriteRunPlots(r, dir_);
+      FAIL() << "expected std::runtime_error";
+    } catch (const std::runtime_error& e) {
+      EXPECT_THAT(e.what(), HasSubstr("gnuplot is not installed"));
+    }
+  }
+  EXPECT_TRUE(fs::is_empty(dir_));  // no PNG, no temporary
+}
+
+TEST_F(RunOutputTest, PlotsRendererIsAConfigKeyCheckedWhereItIsSet) {
+  ConfigRequest request;
+  request.sets = {"plots.renderer=gnuplot"};
+  EXPECT_EQ(ResolveConfig(request).config.plots_renderer, analysis::PlotRenderer::kGnuplot);
+  EXPECT_THAT(ChangedKeys(ResolveConfig(request).config), ElementsAre("plots.renderer=gnuplot"));
+  request.sets = {"plots.renderer=cairo"};
+  try {
+    ResolveConfig(request);
+    FAIL() << "expected UsageError";
+  } catch (const UsageError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("--set plots.renderer=cairo"));
+    EXPECT_THAT(e.what(), HasSubstr("allowed: builtin, gnuplot"));
+  }
+  ConfigRequest wrist;
+  wrist.config_text = "plots:\n  renderer: gnuplot\n";
+  EXPECT_EQ(ResolveWristConfig(wrist).config.plots_renderer, analysis::PlotRenderer::kGnuplot);
+}
+
+}  // namespace
+}  // namespace forcesync::study
