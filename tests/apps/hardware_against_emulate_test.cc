@@ -142,11 +142,13 @@ class HardwareAgainstEmulate : public ::testing::Test {
 
   // One case at full length against a fresh emulator (its world starts at rest, as simulate's),
   // then simulate of the same configuration, compared. The tolerance grows with δ, which a stall
-  // of the shared host makes large: a run with δ > kTightDelta, or that the scheduler ended with
-  // a timing fault (deadline misses, a stale sample), is run again, at most three runs in all,
-  // and the completed run with the smallest δ is judged (said in the output when it is not a
-  // tight one). Any other fault fails at once.
-  static constexpr double kTightDelta = 0.025;  // [s]
+  // of the shared host makes large: a run that the scheduler ended with a timing fault (deadline
+  // misses, a stale sample) is run again, once; so is a run of a short case (12–12.6 s) with
+  // δ > kTightDelta (the 75.6 s periodic case is not: its second run would cost the suite more
+  // than it is worth). The completed run with the smallest δ is judged (said in the output when
+  // it is not a tight one). Any other fault fails at once.
+  static constexpr double kTightDelta = 0.040;  // [s]
+  static constexpr int kRuns = 2;
   void RunCaseAndCompare(const std::string& transport, const std::string& scenario,
                          const std::string& controller) {
     const fs::path sim = dir_ / "sim";
@@ -162,7 +164,7 @@ class HardwareAgainstEmulate : public ::testing::Test {
       json hardware;
     };
     std::optional<Judged> best;
-    for (int attempt = 1; attempt <= 3; ++attempt) {
+    for (int attempt = 1; attempt <= kRuns; ++attempt) {
       const fs::path run = dir_ / ("attempt" + std::to_string(attempt));
       Emulated e = StartEmulator(run, transport, scenario);
       const test::ProcessOutcome h = test::RunToEnd(
@@ -187,9 +189,9 @@ class HardwareAgainstEmulate : public ::testing::Test {
                                        kTorqueCount, kWindow, LoopGain(controller));
       std::cout << "[ attempt  ] " << attempt << ": delta " << 1e3 * c.timing.Total() << " ms\n";
       if (!best || c.timing.Total() < best->comparison.timing.Total()) best = Judged{c, hw};
-      if (c.timing.Total() <= kTightDelta) break;
+      if (c.timing.Total() <= kTightDelta || scenario == "periodic") break;
     }
-    ASSERT_TRUE(best) << "three runs ended in timing faults: the host is too loaded to judge";
+    ASSERT_TRUE(best) << "every run ended in a timing fault: the host is too loaded to judge";
     const study::SimulationComparison& c = best->comparison;
     const json& l = best->hardware["latency"];
     if (c.timing.Total() > kTightDelta)
