@@ -89,6 +89,13 @@ TEST(Epos2JointExample, RunsAgainstTheEmulatedDriveOverSlcan) {
   EXPECT_EQ(status, 0) << output;
   EXPECT_NE(output.find("held at 0.2500 rad for 2 s"), std::string::npos) << output;
   EXPECT_EQ(emulator.Snapshot().state, Cia402State::kSwitchOnDisabled);
+  // The program's last frame (NMT enter pre-operational) may still be on its way through the pty
+  // when the program has exited: the emulator's thread takes it up within a few ms; wait for it,
+  // bounded.
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+  while (emulator.Snapshot().nmt_state != canopen::NmtState::kPreOperational &&
+         std::chrono::steady_clock::now() < until)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
   EXPECT_EQ(emulator.Snapshot().nmt_state, canopen::NmtState::kPreOperational);
 }
 
