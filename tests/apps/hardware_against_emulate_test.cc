@@ -36,6 +36,7 @@ namespace fs = std::filesystem;
 using namespace forcesync;
 using forcesync::test::EmulateProcess;
 using forcesync::test::ForcesyncProcess;
+using forcesync::test::FreeUdpPort;
 using forcesync::test::ReadWholeFile;
 using nlohmann::json;
 
@@ -52,19 +53,6 @@ constexpr double kWindow = 0.01 / 0.8;
 double LoopGain(const std::string& controller) {
   const double gamma_k_h = 0.36 * 2.0;
   return controller == "learning" ? 2.0 * (1.0 + gamma_k_h) / gamma_k_h : 2.0;
-}
-
-/// A free UDP port on 127.0.0.1 (bound, then released).
-int FreeUdpPort() {
-  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
-  socklen_t n = sizeof a;
-  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &n);
-  ::close(fd);
-  return ntohs(a.sin_port);
 }
 
 json ReadJson(const fs::path& p) {

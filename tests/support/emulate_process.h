@@ -87,6 +87,10 @@ struct ProcessOutcome {
 ProcessOutcome RunToEnd(const std::string& binary, const std::vector<std::string>& args,
                         const std::filesystem::path& dir);
 
+/// A free UDP port on 127.0.0.1 (bound, read, released: the emulator or the master binds it
+/// next).
+std::uint16_t FreeUdpPort();
+
 /// Reads a whole file ("" if it cannot be read).
 std::string ReadWholeFile(const std::filesystem::path& path);
 

@@ -142,18 +142,7 @@ class Master {
   double hold_ = 0;
 };
 
-// A free UDP port on 127.0.0.1 (bound, read, released: the emulator or the master binds it next).
-std::uint16_t FreeUdpPort() {
-  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
-  socklen_t n = sizeof a;
-  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &n);
-  ::close(fd);
-  return ntohs(a.sin_port);
-}
+using forcesync::test::FreeUdpPort;
 
 // A time point in seconds of the monotonic clock, as the emulator's log writes it ("mono":
 // CLOCK_MONOTONIC, which std::chrono::steady_clock reads in both processes). The timing tests
