@@ -110,7 +110,7 @@ Eigen::Vector2d TwoLinkArmPlant::Rates(const systems::Context& context) const {
 
 std::span<const double> TwoLinkArmPlant::StateCache(const systems::Context& context) const {
   const std::span<double> cache = mutable_cache(context);
-  if (cache[kCacheSerial] != static_cast<double>(context.continuous_state_serial())) {
+  if (cache[kCacheSerial] != context.continuous_state_serial()) {
     UpdateStateCache(context, cache);
   }
   return cache;
@@ -122,7 +122,7 @@ void TwoLinkArmPlant::UpdateStateCache(const systems::Context& context,
   const TwoLinkArmModel::Trig t = TwoLinkArmModel::ComputeTrig(x.head<2>());
   const Eigen::Vector2d X = closed_form_.ForwardKinematicsOf(t);
   const Eigen::Vector2d Xdot = closed_form_.JacobianOf(t) * x.tail<2>();
-  cache[kCacheSerial] = static_cast<double>(context.continuous_state_serial());
+  cache[kCacheSerial] = context.continuous_state_serial();
   double* trig = cache.data() + kCacheTrig;
   trig[0] = t.s1;
   trig[1] = t.c1;

@@ -36,10 +36,13 @@ Context::Context(std::shared_ptr<const FlatSystem> flat) : flat_(std::move(flat)
     cache_.segment(leaf.cache_begin, leaf.cache_size) = leaf.system->initial_cache();
     const auto& params = leaf.system->numeric_parameters();
     for (int k = 0; k < leaf.p_size; ++k) p_[leaf.p_begin + k] = params[k].default_value;
-    for (FlatSystem::Source s : leaf.input_sources)
-      d.inputs.push_back(s >= 0 ? outputs_[s].get() : fixed_inputs_[-1 - s].get());
-    for (int k = 0; k < leaf.system->num_output_ports(); ++k)
-      d.outputs.push_back(outputs_[leaf.output_begin + k].get());
+    d.input_begin = leaf.input_begin;
+    d.input_size = static_cast<int>(leaf.input_sources.size());
+    inputs_.resize(static_cast<size_t>(leaf.input_begin) + leaf.input_sources.size());
+    for (int k = 0; k < d.input_size; ++k) {
+      const FlatSystem::Source s = leaf.input_sources[k];
+      inputs_[leaf.input_begin + k] = s >= 0 ? outputs_[s].get() : fixed_inputs_[-1 - s].get();
+    }
   }
   for (int i : f.eval_order()) eval_.push_back({&f.outputs()[i]->calc(), outputs_[i].get()});
   for (int i : f.continuous_eval_order())
@@ -93,7 +96,7 @@ void Context::SetDynamicState(std::span<const double> value) {
     throw DiagramError("Context::SetDynamicState: vector of size " + std::to_string(value.size()) +
                        " given; the dynamic state of '" + flat_->root().name() + "' has size " +
                        std::to_string(num_dynamic_states()));
-  ++xc_serial_;
+  xc_serial_ += 1.0;
   std::copy(value.data(), value.data() + xc_.size(), xc_.data());
   std::copy(value.data() + xc_.size(), value.data() + value.size(), xd_.data());
 }
@@ -171,7 +174,7 @@ Eigen::VectorXd Context::GetContinuousState(const System& block) const {
 void Context::SetContinuousState(const System& block, const Eigen::VectorXd& value) {
   const LeafData& d = DataOf(block);
   CheckSize(block, "continuous state", value.size(), d.xc_size);
-  ++xc_serial_;
+  xc_serial_ += 1.0;
   xc_.segment(d.xc_begin, d.xc_size) = value;
 }
 

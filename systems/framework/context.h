@@ -47,8 +47,7 @@ class Context {
     int xd_begin = 0, xd_size = 0;
     int cache_begin = 0, cache_size = 0;
     int p_begin = 0, p_size = 0;
-    std::vector<const AbstractValue*> inputs;  ///< the output value each input reads
-    std::vector<AbstractValue*> outputs;
+    int input_begin = 0, input_size = 0;  ///< its inputs in input_source()'s numbering
   };
 
   ~Context();
@@ -79,15 +78,17 @@ class Context {
   /// The continuous state, writable. Every call counts as a change of it (see
   /// continuous_state_serial()): write through the reference at once, do not keep it.
   Eigen::VectorXd& mutable_continuous_state() {
-    ++xc_serial_;
+    xc_serial_ += 1.0;
     return xc_;
   }
   /// A number that changes whenever the continuous state may have changed
   /// (mutable_continuous_state(), SetContinuousState, SetDynamicState; Clone and SetFrom copy it
   /// with the cache). A block's cached values of the continuous state (e.g. sin/cos of joint angles
   /// shared by its outputs and derivatives) are current if they were computed at the same serial:
-  /// one comparison instead of comparing the state.
-  std::uint64_t continuous_state_serial() const { return xc_serial_; }
+  /// one comparison instead of comparing the state. A whole number counted in a double (exact for
+  /// 2^53 changes: centuries of right-hand sides at 1 MHz) so that a block keeps it in its cache
+  /// of doubles and compares it without a conversion in every evaluation.
+  double continuous_state_serial() const { return xc_serial_; }
   const Eigen::VectorXd& discrete_state() const { return xd_; }
   Eigen::VectorXd& mutable_discrete_state() { return xd_; }
   const Eigen::VectorXd& parameters() const { return p_; }
@@ -151,6 +152,10 @@ class Context {
   const LeafData& leaf_data(int leaf_index) const { return leaves_[leaf_index]; }
   /// Output value by flat index (FlatSystem numbering).
   AbstractValue& output_value(int flat_index) const { return *outputs_[flat_index]; }
+  /// The value an input reads, by flat input index (the inputs of all leaves, leaf by leaf, each
+  /// leaf's in port order: LeafData::input_begin + port index). Resolved once, when the context is
+  /// made, so that a block's EvalInput is one indexed load.
+  const AbstractValue* input_source(int flat_input) const { return inputs_[flat_input]; }
 
  private:
   friend class System;
@@ -162,13 +167,14 @@ class Context {
   std::shared_ptr<const FlatSystem> flat_;
   double time_ = 0.0;
   double events_done_time_ = -std::numeric_limits<double>::infinity();
-  std::uint64_t xc_serial_ = 0;
+  double xc_serial_ = 0.0;
   Eigen::VectorXd xc_;
   Eigen::VectorXd xd_;
   Eigen::VectorXd p_;
   mutable Eigen::VectorXd cache_;
   std::vector<std::unique_ptr<AbstractValue>> outputs_;
   std::vector<std::unique_ptr<AbstractValue>> fixed_inputs_;
+  std::vector<const AbstractValue*> inputs_;  ///< what each leaf input reads (input_source())
   std::vector<LeafData> leaves_;
   struct EvalItem {
     const OutputPortBase::CalcFunction* calc;

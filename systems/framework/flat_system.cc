@@ -35,8 +35,12 @@ FlatSystem::FlatSystem(const System& root, bool assign_indices) : root_(&root) {
   ScheduleUpdates();
   // Only DiagramBuilder::Build() asks for this, on systems it owns and is still assembling.
   if (assign_indices)
-    for (size_t l = 0; l < leaves_.size(); ++l)
-      const_cast<LeafSystem*>(leaves_[l].system)->leaf_index_ = static_cast<int>(l);
+    for (size_t l = 0; l < leaves_.size(); ++l) {
+      const Leaf& leaf = leaves_[l];
+      const_cast<LeafSystem*>(leaf.system)->layout_ = {static_cast<int>(l), leaf.xc_begin,
+                                                       leaf.xd_begin,       leaf.cache_begin,
+                                                       leaf.p_begin,        leaf.input_begin};
+    }
 }
 
 void FlatSystem::CollectLeaves(const System& system) {
@@ -56,7 +60,9 @@ void FlatSystem::CollectLeaves(const System& system) {
             num_p_,
             static_cast<int>(s.numeric_parameters().size()),
             static_cast<int>(outputs_.size()),
+            num_inputs_,
             {}};
+  num_inputs_ += s.num_input_ports();
   num_xc_ += leaf.xc_size;
   num_xd_ += leaf.xd_size;
   num_cache_ += leaf.cache_size;

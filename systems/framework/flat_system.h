@@ -25,6 +25,7 @@ class FlatSystem {
     const LeafSystem* system;
     int xc_begin, xc_size, xd_begin, xd_size, cache_begin, cache_size, p_begin, p_size;
     int output_begin;  ///< flat index of its output 0
+    int input_begin;   ///< flat index of its input 0 (the leaves' inputs, leaf by leaf)
     std::vector<Source> input_sources;
   };
 
@@ -111,7 +112,7 @@ class FlatSystem {
   std::vector<EventGroup> groups_;
   std::vector<int> root_output_sources_;
   std::unordered_map<const System*, int> leaf_index_;
-  int num_xc_ = 0, num_xd_ = 0, num_cache_ = 0, num_p_ = 0;
+  int num_xc_ = 0, num_xd_ = 0, num_cache_ = 0, num_p_ = 0, num_inputs_ = 0;
 };
 
 }  // namespace forcesync::systems

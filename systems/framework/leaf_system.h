@@ -88,7 +88,7 @@ class LeafSystem : public System {
   virtual void DoCalcTimeDerivatives(const Context& context, std::span<double> derivatives) const;
 
   /// The block's index in its root's flat layout (assigned when its root diagram is built).
-  int leaf_index() const { return leaf_index_; }
+  int leaf_index() const { return layout_.leaf_index; }
 
  protected:
   explicit LeafSystem(std::string name) : System(std::move(name)) {}
@@ -155,36 +155,38 @@ class LeafSystem : public System {
   /// Declares a scalar parameter; the default must lie in [lower, upper]. Returns its index.
   int DeclareNumericParameter(std::string name, double default_value, double lower, double upper);
 
-  // --- accessors for calc, derivative and update functions (no allocation, no look-up) ---
+  // --- accessors for calc, derivative and update functions (no allocation, no look-up: the
+  // block's offsets into its root's flat arrays are held by the block, see layout_) ---
   template <typename T>
   const T& EvalInput(const Context& context, const InputPort<T>& port) const {
-    return static_cast<const Value<T>*>(context.leaf_data(leaf_index_).inputs[port.index()])->value;
+    return static_cast<const Value<T>*>(context.input_source(layout_.input_begin + port.index()))
+        ->value;
   }
   std::span<const double> continuous_state(const Context& context) const {
-    const auto& d = context.leaf_data(leaf_index_);
-    return {context.continuous_state().data() + d.xc_begin, static_cast<size_t>(d.xc_size)};
+    return {context.continuous_state().data() + layout_.xc_begin,
+            static_cast<size_t>(initial_continuous_.size())};
   }
   template <int N>
   Eigen::Map<const Eigen::Matrix<double, N, 1>> continuous_state(const Context& context) const {
     return Eigen::Map<const Eigen::Matrix<double, N, 1>>(context.continuous_state().data() +
-                                                         context.leaf_data(leaf_index_).xc_begin);
+                                                         layout_.xc_begin);
   }
   std::span<const double> discrete_state(const Context& context) const {
-    const auto& d = context.leaf_data(leaf_index_);
-    return {context.discrete_state().data() + d.xd_begin, static_cast<size_t>(d.xd_size)};
+    return {context.discrete_state().data() + layout_.xd_begin,
+            static_cast<size_t>(initial_discrete_.size())};
   }
   std::span<const double> cache(const Context& context) const {
-    const auto& d = context.leaf_data(leaf_index_);
-    return {context.cache().data() + d.cache_begin, static_cast<size_t>(d.cache_size)};
+    return {context.cache().data() + layout_.cache_begin,
+            static_cast<size_t>(initial_cache_.size())};
   }
   /// The block's cache, writable: for update functions (and caches filled on demand), never for
   /// the dynamic state.
   std::span<double> mutable_cache(const Context& context) const {
-    const auto& d = context.leaf_data(leaf_index_);
-    return {context.mutable_cache_data() + d.cache_begin, static_cast<size_t>(d.cache_size)};
+    return {context.mutable_cache_data() + layout_.cache_begin,
+            static_cast<size_t>(initial_cache_.size())};
   }
   double parameter(const Context& context, int index) const {
-    return context.parameters()[context.leaf_data(leaf_index_).p_begin + index];
+    return context.parameters()[layout_.p_begin + index];
   }
 
  private:
@@ -197,9 +199,18 @@ class LeafSystem : public System {
   std::vector<PeriodicUpdate> updates_;
   std::vector<PeriodicPublish> publishes_;
   std::vector<NumericParameter> parameters_;
-  // Written by FlatSystem while its root diagram is built (DiagramBuilder::Build), never while a
-  // context is made or used, so that diagrams built and run in parallel threads share nothing.
-  int leaf_index_ = 0;
+  // Where the block sits in its root's flat layout: its leaf index and the first entry of each of
+  // its slices (Context::LeafData has the same numbers; held here too so that an accessor reads
+  // one member instead of following the context's per-leaf table in every evaluation). Written
+  // by FlatSystem while its root diagram is built (DiagramBuilder::Build; again for an enclosing
+  // diagram), never while a context is made or used, so that diagrams built and run in parallel
+  // threads share nothing. All zero for a lone block, which is its own root; a block inside a
+  // diagram cannot make a context of its own (System::CreateDefaultContext).
+  struct Layout {
+    int leaf_index = 0;
+    int xc_begin = 0, xd_begin = 0, cache_begin = 0, p_begin = 0, input_begin = 0;
+  };
+  Layout layout_;
 };
 
 /// "name[0]", …, "name[n−1]", for DeclareDiscreteState / DeclareContinuousState.

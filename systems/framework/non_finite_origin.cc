@@ -28,9 +28,10 @@ int FindNonFiniteOrigin(const Context& context) {
     const FlatSystem::Leaf& leaf = flat.leaves()[leaf_index];
     bool origin = SliceIsFinite(context.continuous_state(), leaf.xc_begin, leaf.xc_size) &&
                   SliceIsFinite(context.discrete_state(), leaf.xd_begin, leaf.xd_size);
-    const auto& inputs = context.leaf_data(leaf_index).inputs;
-    for (size_t k = 0; origin && k < inputs.size(); ++k)
-      if (port.feedthrough().Reads(static_cast<int>(k)) && !inputs[k]->AllFinite()) origin = false;
+    const Context::LeafData& data = context.leaf_data(leaf_index);
+    for (int k = 0; origin && k < data.input_size; ++k)
+      if (port.feedthrough().Reads(k) && !context.input_source(data.input_begin + k)->AllFinite())
+        origin = false;
     if (origin) return i;
   }
   return first;

@@ -56,8 +56,11 @@ class Simulator::Rhs final : public OdeRhs {
     for (const ContinuousLeaf& leaf : leaves_)
       leaf.system->DoCalcTimeDerivatives(c, std::span<double>(xdot + leaf.begin, leaf.size));
     if (!check_) return;
-    for (int i = 0; i < n_; ++i)
-      if (!std::isfinite(xdot[i])) Diagnose(t, xdot);
+    // x·0 is 0 (or −0) for a finite x and NaN for NaN or ±Inf: one sum and one comparison instead
+    // of a classified test per component (the loop vectorises; no fast-math here to fold it).
+    double probe = 0.0;
+    for (int i = 0; i < n_; ++i) probe += xdot[i] * 0.0;
+    if (probe != 0.0) Diagnose(t, xdot);
   }
 
  private:

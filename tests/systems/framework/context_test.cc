@@ -183,9 +183,9 @@ TEST(ContextSnapshotTest, CloneCopiesTimePhaseStateParametersCacheAndOutputs) {
 TEST(ContextTest, ContinuousStateSerialChangesWithEveryWriteOfTheContinuousState) {
   Fixture f;
   Context& c = *f.context;
-  std::uint64_t last = c.continuous_state_serial();
+  double last = c.continuous_state_serial();
   const auto changed = [&] {
-    const std::uint64_t now = c.continuous_state_serial();
+    const double now = c.continuous_state_serial();
     const bool different = now != last;
     last = now;
     return different;
