@@ -3,11 +3,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+
+#include "tests/support/test_directory.h"
 
 namespace forcesync::analysis {
 namespace {
@@ -16,10 +17,8 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
 TEST(AtomicFileTest, WritesReplacesAndCleansUp) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("forcesync-atomic-test-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const forcesync::test::TestDirectory scratch("forcesync-atomic-test");
+  const fs::path& dir = scratch.path();
   const fs::path path = dir / "a.txt";
   AtomicFile::Write(path, "first");
   AtomicFile::Write(path, "second");
@@ -39,7 +38,6 @@ TEST(AtomicFileTest, WritesReplacesAndCleansUp) {
   } catch (const std::runtime_error& e) {
     EXPECT_THAT(e.what(), HasSubstr("Test: cannot write '" + dir.string() + "'"));
   }
-  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -2,11 +2,12 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+
+#include "tests/support/test_directory.h"
 
 namespace forcesync::analysis {
 namespace {
@@ -61,9 +62,8 @@ TEST(GnuplotHeatMapTest, TheBoundaryRunsAlongTheEdgesBetweenStableAndUnstableCel
 
 TEST(GnuplotHeatMapTest, WritesAPngOfTheRequestedSize) {
   if (std::system("gnuplot --version > /dev/null 2>&1") != 0) GTEST_SKIP() << "no gnuplot";
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("heat_map_test_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  const forcesync::test::TestDirectory scratch("heat_map_test");
+  const std::filesystem::path& dir = scratch.path();
   GnuplotHeatMap map = ThreeByTwo();
   map.SetSize(640, 480);
   map.WritePng(dir / "map.png");
@@ -77,7 +77,6 @@ TEST(GnuplotHeatMapTest, WritesAPngOfTheRequestedSize) {
   };
   EXPECT_EQ(be32(16), 640);  // IHDR width
   EXPECT_EQ(be32(20), 480);  // IHDR height
-  std::filesystem::remove_all(dir);
 }
 
 TEST(GnuplotHeatMapTest, RefusesBadAxesCellsAndColours) {

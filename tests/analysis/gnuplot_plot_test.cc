@@ -2,7 +2,6 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -13,23 +12,17 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "tests/support/test_directory.h"
+
 namespace forcesync::analysis {
 namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-// A fresh directory under the system temp directory, removed afterwards.
 class GnuplotPlotTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("forcesync-gnuplot-test-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  void SetUp() override { dir_ = scratch_.path(); }
 
   static GnuplotPlot ForcePlot() {
     std::vector<double> t, f, g;
@@ -48,6 +41,7 @@ class GnuplotPlotTest : public ::testing::Test {
     return plot;
   }
 
+  forcesync::test::TestDirectory scratch_{"forcesync-gnuplot-test"};
   fs::path dir_;
 };
 

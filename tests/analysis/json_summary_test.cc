@@ -2,10 +2,11 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
+
+#include "tests/support/test_directory.h"
 
 namespace forcesync::analysis {
 namespace {
@@ -36,13 +37,12 @@ TEST(JsonSummaryTest, MonitorsAndFile) {
   EXPECT_TRUE(b["ok"].get<bool>());
   EXPECT_TRUE(b["t"].is_array());
 
-  const fs::path path =
-      fs::temp_directory_path() / ("forcesync-json-test-" + std::to_string(::getpid()) + ".json");
+  const forcesync::test::TestDirectory scratch("forcesync-json-test");
+  const fs::path path = scratch.path() / "summary.json";
   JsonSummary::WriteTo({{"l2", a}, {"lyapunov", b}}, path);
   std::ifstream in(path);
   const nlohmann::json back = nlohmann::json::parse(in);
   EXPECT_EQ(back["l2"]["name"], "s");
-  fs::remove(path);
   EXPECT_THROW(JsonSummary::WriteTo(a, "/nonexistent-dir/x.json"), std::runtime_error);
 }
 

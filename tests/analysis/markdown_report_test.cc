@@ -2,13 +2,14 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <limits>
+
+#include "tests/support/test_directory.h"
 
 namespace forcesync::analysis {
 namespace {
@@ -86,10 +87,8 @@ TEST(MarkdownReportTest, RefusesBadInput) {
 }
 
 TEST(MarkdownReportTest, WritesAtomically) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("forcesync-md-test-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const forcesync::test::TestDirectory scratch("forcesync-md-test");
+  const fs::path& dir = scratch.path();
   MarkdownReport r;
   r.AddHeading(2, "Results").AddParagraph("ok");
   const fs::path path = dir / "report.md";
@@ -106,7 +105,6 @@ TEST(MarkdownReportTest, WritesAtomically) {
   } catch (const std::runtime_error& e) {
     EXPECT_THAT(e.what(), HasSubstr("MarkdownReport: cannot write '" + bad.string() + "'"));
   }
-  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -3,7 +3,6 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <png.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstring>
@@ -12,6 +11,8 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "tests/support/test_directory.h"
 
 namespace forcesync::analysis {
 namespace {
@@ -110,14 +111,7 @@ std::vector<int> RowsOf(const Decoded& d, int x, Rgb c) {
 
 class PngFigureRendererTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("forcesync-png-renderer-test-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  void SetUp() override { dir_ = scratch_.path(); }
 
   /// A 640 × 400 figure with fixed ranges x [0, 1], y [0, 10], no title, labels or key.
   static GnuplotPlot Bare() {
@@ -139,6 +133,7 @@ class PngFigureRendererTest : public ::testing::Test {
     return ReadPng(dir_ / name);
   }
 
+  forcesync::test::TestDirectory scratch_{"forcesync-png-renderer-test"};
   fs::path dir_;
 };
 

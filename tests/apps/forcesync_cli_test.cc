@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "diagrams/paper_loop_config.h"
+#include "tests/support/test_directory.h"
 
 extern char** environ;
 
@@ -52,16 +53,14 @@ int CountLines(const std::string& text) {
 class ForcesyncCliTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    std::string pattern = (fs::temp_directory_path() / "forcesync_cli_test.XXXXXX").string();
-    ASSERT_NE(mkdtemp(pattern.data()), nullptr);
-    dir_ = pattern;
+    dir_ = scratch_.path();
     io_ = dir_ / ".io";
     fs::create_directory(io_);
   }
+  // Some tests take away the directory's permissions; give them back so that it can be removed.
   void TearDown() override {
     std::error_code ec;
     fs::permissions(dir_, fs::perms::owner_all, fs::perm_options::add, ec);
-    fs::remove_all(dir_, ec);
   }
 
   /// Runs forcesync with `args`, stdout and stderr captured in files outside the output dirs.
@@ -105,6 +104,7 @@ class ForcesyncCliTest : public ::testing::Test {
     EXPECT_EQ(o.out, "");
   }
 
+  forcesync::test::TestDirectory scratch_{"forcesync_cli_test"};
   fs::path dir_, io_;
 };
 

@@ -30,6 +30,8 @@
 #include <thread>
 #include <vector>
 
+#include "tests/support/test_directory.h"
+
 extern char** environ;
 
 namespace {
@@ -105,17 +107,16 @@ std::set<std::string> FilesUnder(const fs::path& dir) {
 class ForcesyncHardeningTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    std::string pattern = (fs::temp_directory_path() / "forcesync_hardening.XXXXXX").string();
-    ASSERT_NE(mkdtemp(pattern.data()), nullptr);
-    dir_ = pattern;
+    dir_ = scratch_.path();
     io_ = dir_ / ".io";
     fs::create_directory(io_);
   }
+  // Some tests take away permissions inside the directory; give them back so that it can be
+  // removed.
   void TearDown() override {
     std::error_code ec;
     for (const auto& e : fs::recursive_directory_iterator(dir_, ec))
       fs::permissions(e.path(), fs::perms::owner_all, fs::perm_options::add, ec);
-    fs::remove_all(dir_, ec);
   }
 
   /// Runs forcesync with `args` in a forked child (so that limits and a lower uid can be set
@@ -231,6 +232,7 @@ class ForcesyncHardeningTest : public ::testing::Test {
       EXPECT_EQ(f.find(".tmp"), std::string::npos) << "temporary left behind: " << f;
   }
 
+  forcesync::test::TestDirectory scratch_{"forcesync_hardening"};
   fs::path dir_, io_;
 };
 

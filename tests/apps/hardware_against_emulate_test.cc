@@ -29,6 +29,7 @@
 
 #include "study/simulation_comparison.h"
 #include "tests/support/emulate_process.h"
+#include "tests/support/test_directory.h"
 
 namespace {
 
@@ -66,17 +67,7 @@ json ReadJson(const fs::path& p) {
 
 class HardwareAgainstEmulate : public ::testing::Test {
  protected:
-  void SetUp() override {
-    std::string pattern = (fs::temp_directory_path() / "forcesync_hw_emulate.XXXXXX").string();
-    ASSERT_NE(mkdtemp(pattern.data()), nullptr);
-    dir_ = pattern;
-  }
-  void TearDown() override {
-    if (!HasFailure())
-      fs::remove_all(dir_);
-    else
-      std::cout << "[ kept     ] " << dir_ << "\n";
-  }
+  void SetUp() override { dir_ = scratch_.path(); }
 
   // The emulator for `scenario` (its simulated human follows the scenario's intention) on
   // `transport`, ready, with the `--set can.uri=…` and `--set netft.port=…` that reach it.
@@ -201,6 +192,7 @@ class HardwareAgainstEmulate : public ::testing::Test {
     EXPECT_TRUE(c.pass()) << c.Describe();
   }
 
+  forcesync::test::TestDirectory scratch_{"forcesync_hw_emulate"};
   fs::path dir_;
 };
 

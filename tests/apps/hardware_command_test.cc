@@ -37,6 +37,7 @@
 #include "study/yaml_config_reader.h"
 #include "systems/framework/diagram.h"
 #include "tests/support/emulate_process.h"
+#include "tests/support/test_directory.h"
 
 namespace {
 
@@ -94,14 +95,8 @@ int FreeUdpPort() {
 class HardwareCommand : public ::testing::Test {
  protected:
   void SetUp() override {
-    std::string pattern = (fs::temp_directory_path() / "forcesync_hw_test.XXXXXX").string();
-    ASSERT_NE(mkdtemp(pattern.data()), nullptr);
-    dir_ = pattern;
+    dir_ = scratch_.path();
     rig_file_ = fs::path(FORCESYNC_SOURCE_DIR) / "examples/rigs/emulated_wrist.yaml";
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
   }
 
   Outcome Run(const std::vector<std::string>& args) {
@@ -120,6 +115,7 @@ class HardwareCommand : public ::testing::Test {
     return p;
   }
 
+  forcesync::test::TestDirectory scratch_{"forcesync_hw_test"};
   fs::path dir_;
   fs::path rig_file_;
 };
@@ -216,7 +212,6 @@ class HardwareCommandOnLoopback : public HardwareCommand {
     box_thread_.join();
     thread_.request_stop();
     thread_.join();
-    HardwareCommand::TearDown();
   }
   std::vector<std::string> Endpoints() const {
     return {"--set",

@@ -6,7 +6,7 @@ file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 add_executable(emulation_tests ${sources})
 target_compile_options(emulation_tests PRIVATE ${FORCESYNC_WARNINGS})
 target_link_libraries(emulation_tests PRIVATE forcesync_emulation forcesync_test_support
-  nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+  forcesync_test_directory nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
 gtest_discover_tests(emulation_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
   TEST_FILTER "-*Slow*" WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
   PROPERTIES LABELS unit TIMEOUT 120)
@@ -21,7 +21,7 @@ if(TARGET forcesync)
   target_compile_options(emulate_cli_tests PRIVATE ${FORCESYNC_WARNINGS})
   target_compile_definitions(emulate_cli_tests PRIVATE FORCESYNC_BINARY="$<TARGET_FILE:forcesync>")
   target_link_libraries(emulate_cli_tests PRIVATE forcesync_hardware_epos2 forcesync_hardware_netft forcesync_test_emulate_process
-    nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+    forcesync_test_directory nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
   add_dependencies(emulate_cli_tests forcesync)
   gtest_discover_tests(emulate_cli_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
     TEST_FILTER "-*Slow*" WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}

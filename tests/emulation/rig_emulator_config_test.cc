@@ -1,7 +1,6 @@
 #include "emulation/rig_emulator_config.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -9,6 +8,7 @@
 #include <string>
 
 #include "study/usage_error.h"
+#include "tests/support/test_directory.h"
 
 namespace forcesync::emulation {
 namespace {
@@ -108,17 +108,13 @@ TEST(RigEmulatorConfigTest, SetValueLeavesTheConfigUnchangedOnError) {
 
 class ResolveTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    std::string pattern = (fs::temp_directory_path() / "rig_emulator_config.XXXXXX").string();
-    ASSERT_NE(mkdtemp(pattern.data()), nullptr);
-    dir_ = pattern;
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  void SetUp() override { dir_ = scratch_.path(); }
   std::string Write(const std::string& text) {
     const fs::path p = dir_ / "rig.yaml";
     std::ofstream(p) << text;
     return p.string();
   }
+  forcesync::test::TestDirectory scratch_{"rig_emulator_config"};
   fs::path dir_;
 };
 

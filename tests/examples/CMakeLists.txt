@@ -6,7 +6,7 @@ target_compile_definitions(examples_tests PRIVATE
   POINT_TO_POINT_BY_HAND_EXE="$<TARGET_FILE:point_to_point_by_hand>"
   CUSTOM_ESTIMATOR_EXE="$<TARGET_FILE:custom_estimator>"
   ONE_CASE_METRICS_EXE="$<TARGET_FILE:one_case_metrics>")
-target_link_libraries(examples_tests PRIVATE GTest::gtest GTest::gtest_main)
+target_link_libraries(examples_tests PRIVATE forcesync_test_directory GTest::gtest GTest::gtest_main)
 add_dependencies(examples_tests mass_spring_damper point_to_point_by_hand custom_estimator
   one_case_metrics)
 gtest_discover_tests(examples_tests DISCOVERY_MODE PRE_TEST

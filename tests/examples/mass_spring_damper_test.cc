@@ -2,7 +2,6 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -12,6 +11,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "tests/support/test_directory.h"
 
 namespace {
 
@@ -36,9 +37,9 @@ Csv ReadCsv(const std::filesystem::path& path) {
 }
 
 TEST(MassSpringDamperExampleTest, WritesOneCsvPerIntegratorThatAgree) {
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("msd_example_test_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
+  // The example makes its output directory itself: give it one that does not exist yet.
+  const forcesync::test::TestDirectory scratch("msd_example_test");
+  const std::filesystem::path dir = scratch.path() / "out";
   const std::string command =
       std::string(MASS_SPRING_DAMPER_EXE) + " " + dir.string() + " > " + (dir.string() + ".txt");
   ASSERT_EQ(std::system(command.c_str()), 0) << command;
@@ -66,8 +67,6 @@ TEST(MassSpringDamperExampleTest, WritesOneCsvPerIntegratorThatAgree) {
     }
     EXPECT_LE(std::abs(ref[5]), 10.0) << "force limit";
   }
-  std::filesystem::remove_all(dir);
-  std::filesystem::remove(dir.string() + ".txt");
 }
 
 }  // namespace

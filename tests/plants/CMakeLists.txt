@@ -1,1 +1,2 @@
-forcesync_test(plants_tests DEPS forcesync_plants forcesync_simulation forcesync_test_support)
+forcesync_test(plants_tests DEPS forcesync_plants forcesync_simulation forcesync_test_support
+  forcesync_test_directory)

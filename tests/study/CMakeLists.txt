@@ -1,4 +1,4 @@
-forcesync_test(study_tests DEPS forcesync_study)
+forcesync_test(study_tests DEPS forcesync_study forcesync_test_directory)
 
 # `forcesync sweep` / `forcesync linearize` as a user runs them (real processes, real files), and
 # the MPI check of issue 9 (`mpirun --allow-run-as-root --oversubscribe -np 2` on localhost, the
@@ -11,8 +11,8 @@ if(TARGET forcesync)
   if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
     target_compile_definitions(sweep_cli_tests PRIVATE FORCESYNC_MPIEXEC="${MPIEXEC_EXECUTABLE}")
   endif()
-  target_link_libraries(sweep_cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gmock
-    GTest::gtest GTest::gtest_main)
+  target_link_libraries(sweep_cli_tests PRIVATE forcesync_test_directory nlohmann_json::nlohmann_json
+    GTest::gmock GTest::gtest GTest::gtest_main)
   add_dependencies(sweep_cli_tests forcesync)
   gtest_discover_tests(sweep_cli_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
     TEST_FILTER "-*Mpi*" WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}

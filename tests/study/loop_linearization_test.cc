@@ -6,7 +6,6 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -17,6 +16,7 @@
 #include "study/sweep_study.h"
 #include "study/usage_error.h"
 #include "tests/study/sweep_test_keys.h"
+#include "tests/support/test_directory.h"
 
 namespace forcesync::study {
 namespace {
@@ -101,10 +101,8 @@ TEST(LoopLinearizationTest, ThePredictedK2BoundaryAgreesWithTheSweepWithinTenPer
   ASSERT_TRUE(predicted.found) << predicted.note;
   EXPECT_TRUE(predicted.stable_below);
 
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    ("linearization_sweep_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
+  const forcesync::test::TestDirectory scratch("linearization_sweep");
+  const std::filesystem::path& dir = scratch.path();
   const std::string file = (dir / "k2.yaml").string();
   std::ofstream(file) << "base:\n  arm.backend: closed-form\n  " << k::kIntegrator << ": rk4\n  "
                       << k::kLogPeriod << ": 0.01\ngrid:\n  inner.K2: {lin: [60, 90], count: 16}\n";
@@ -117,7 +115,6 @@ TEST(LoopLinearizationTest, ThePredictedK2BoundaryAgreesWithTheSweepWithinTenPer
   const SweepPlan plan = SweepPlan::Make(ReadSweepSpec(file));
   const SweepTable table(plan, SweepDirectory::Open(request.out, plan, {}, true, true).ReadRows());
   const AxisBoundary measured = MeasureAxisBoundary(table, "inner.K2");
-  std::filesystem::remove_all(dir);
   ASSERT_TRUE(measured.estimate) << table.CsvText();
   EXPECT_LT(std::abs(predicted.boundary - *measured.estimate) / *measured.estimate, 0.10)
       << "predicted " << predicted.boundary << ", measured between " << *measured.last_stable

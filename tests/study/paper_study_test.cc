@@ -6,7 +6,6 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <atomic>
 #include <filesystem>
@@ -15,6 +14,7 @@
 #include <string>
 
 #include "study/usage_error.h"
+#include "tests/support/test_directory.h"
 
 namespace forcesync::study {
 namespace {
@@ -50,16 +50,14 @@ TEST(PaperStudyTest, EveryAcceptanceBoundHoldsAtTheDefaults) {
     EXPECT_TRUE(run.result.stability.checked) << run.name;
     EXPECT_EQ(run.result.stability.inequalities.size(), estimator ? 4u : 0u) << run.name;
   }
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("paper_study_test_" + std::to_string(getpid()));
-  std::filesystem::create_directories(dir);
+  const forcesync::test::TestDirectory scratch("paper_study_test");
+  const std::filesystem::path& dir = scratch.path();
   WriteStudyReport(study, checks, {}, ReportContext{}, dir);
   std::ifstream in(dir / "report.md");
   const std::string report((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_THAT(report, HasSubstr("## Stability statements"));
   EXPECT_THAT(report, HasSubstr("| point-to-point / adaptive | Theorem 1 (28), corrected reading, "
                                 "Lemma 2 form | 0 / 15000 |"));
-  std::filesystem::remove_all(dir);
 }
 
 TEST(PaperStudyTest, ARunThatDidNotCompleteFailsItsBounds) {

@@ -5,7 +5,6 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -16,6 +15,7 @@
 
 #include "study/config_loader.h"
 #include "study/usage_error.h"
+#include "tests/support/test_directory.h"
 
 namespace forcesync::study {
 namespace {
@@ -63,14 +63,8 @@ class NoGnuplotOnPath {
 
 class RunOutputTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("forcesync-run-output-test-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  void SetUp() override { dir_ = scratch_.path(); }
+  forcesync::test::TestDirectory scratch_{"forcesync-run-output-test"};
   fs::path dir_;
 };
 

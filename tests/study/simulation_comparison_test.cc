@@ -13,6 +13,8 @@
 #include <fstream>
 #include <functional>
 
+#include "tests/support/test_directory.h"
+
 namespace forcesync::study {
 namespace {
 
@@ -29,16 +31,13 @@ double Torque(double t) { return 0.5 * std::cos(2 * t); }
 class SimulationComparisonTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    std::string pattern = (fs::temp_directory_path() / "simulation_comparison.XXXXXX").string();
-    ASSERT_NE(mkdtemp(pattern.data()), nullptr);
-    dir_ = pattern;
+    dir_ = scratch_.path();
     fs::create_directories(dir_ / "hw");
     fs::create_directories(dir_ / "sim");
     WriteTrajectory(
         dir_ / "sim", 2001, kPeriod, [](double t) { return Angle(t); },
         [](double t) { return Torque(t); });
   }
-  void TearDown() override { fs::remove_all(dir_); }
 
   static void WriteTrajectory(const fs::path& d, int rows, double period,
                               const std::function<double(double)>& theta,
@@ -66,6 +65,7 @@ class SimulationComparisonTest : public ::testing::Test {
     return CompareWithSimulation(dir_ / "hw", dir_ / "sim", emulator_log, kAngleCount, kTorqueCount,
                                  window, gain);
   }
+  forcesync::test::TestDirectory scratch_{"simulation_comparison"};
   fs::path dir_;
 };
 

@@ -2,12 +2,12 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 
 #include "study/usage_error.h"
+#include "tests/support/test_directory.h"
 
 namespace forcesync::study {
 namespace {
@@ -16,14 +16,7 @@ namespace fs = std::filesystem;
 
 class SweepJournalTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("sweep_journal_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  void SetUp() override { dir_ = scratch_.path(); }
   static SweepRow Row(long index, std::string text) {
     return SweepRow{index, {std::to_string(index), std::move(text), "x,y \"quoted\""}};
   }
@@ -31,6 +24,7 @@ class SweepJournalTest : public ::testing::Test {
     std::ifstream in(p, std::ios::binary);
     return std::string(std::istreambuf_iterator<char>(in), {});
   }
+  forcesync::test::TestDirectory scratch_{"sweep_journal_test"};
   fs::path dir_;
 };
 

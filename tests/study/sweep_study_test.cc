@@ -6,7 +6,6 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -15,6 +14,7 @@
 #include "study/sweep_directory.h"
 #include "study/usage_error.h"
 #include "tests/study/sweep_test_keys.h"
+#include "tests/support/test_directory.h"
 
 namespace forcesync::study {
 namespace {
@@ -26,11 +26,7 @@ using ::testing::HasSubstr;
 class SweepStudyTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("sweep_study_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = scratch_.path();
     sweep_file_ = (dir_ / "sweep.yaml").string();
     // 3 gains × 3 Monte Carlo humans; γ = 5 diverges within the 2 s.
     Write(sweep_file_,
@@ -41,7 +37,6 @@ class SweepStudyTest : public ::testing::Test {
               "monte_carlo:\n  runs: 3\n  seed: 5\n  parameters:\n"
               "    human.k_h: {uniform: [20, 200]}\n    human.k1: {uniform: [0, 0.5]}\n");
   }
-  void TearDown() override { fs::remove_all(dir_); }
   static void Write(const std::string& path, const std::string& text) {
     std::ofstream(path, std::ios::binary) << text;
   }
@@ -57,6 +52,7 @@ class SweepStudyTest : public ::testing::Test {
     r.plots = false;
     return r;
   }
+  forcesync::test::TestDirectory scratch_{"sweep_study_test"};
   fs::path dir_;
   std::string sweep_file_;
   MpiSession mpi_;  // one rank: no launcher in the environment

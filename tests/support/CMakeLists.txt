@@ -9,3 +9,9 @@ add_library(forcesync_test_emulate_process STATIC emulate_process.cc)
 target_include_directories(forcesync_test_emulate_process PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(forcesync_test_emulate_process PRIVATE ${FORCESYNC_WARNINGS})
 target_link_libraries(forcesync_test_emulate_process PUBLIC nlohmann_json::nlohmann_json GTest::gtest)
+
+# A fresh temporary directory per test (tests/support/test_directory.h).
+add_library(forcesync_test_directory STATIC test_directory.cc)
+target_include_directories(forcesync_test_directory PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_options(forcesync_test_directory PRIVATE ${FORCESYNC_WARNINGS})
+target_link_libraries(forcesync_test_directory PUBLIC GTest::gtest)

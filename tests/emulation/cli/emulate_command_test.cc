@@ -31,6 +31,7 @@
 #include "hardware/epos2/epos2_error_codes.h"
 #include "hardware/netft/netft_client.h"
 #include "tests/support/emulate_process.h"
+#include "tests/support/test_directory.h"
 
 #ifndef FORCESYNC_BINARY
 #error "FORCESYNC_BINARY must name the forcesync executable"
@@ -199,15 +200,7 @@ HeldLog PollFor(netft::NetFtClient& sensor, milliseconds duration, milliseconds 
 
 class EmulateTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    std::string pattern = (fs::temp_directory_path() / "emulate_cli_test.XXXXXX").string();
-    ASSERT_NE(mkdtemp(pattern.data()), nullptr);
-    dir_ = pattern;
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
+  void SetUp() override { dir_ = scratch_.path(); }
 
   // An emulator on a new pty with the log in the test's directory, ready; extra flags appended.
   std::unique_ptr<Emulator> Start(std::vector<std::string> extra = {}) {
@@ -236,6 +229,7 @@ class EmulateTest : public ::testing::Test {
     return {status, e.stdout_text(), e.Stderr()};
   }
 
+  forcesync::test::TestDirectory scratch_{"emulate_cli_test"};
   fs::path dir_;
 };
 

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "tests/study/sweep_test_keys.h"
+#include "tests/support/test_directory.h"
 
 extern char** environ;
 
@@ -40,12 +41,7 @@ std::string Read(const fs::path& p) {
 
 class SweepCommandTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    std::string pattern = (fs::temp_directory_path() / "sweep_cli_test.XXXXXX").string();
-    ASSERT_NE(mkdtemp(pattern.data()), nullptr);
-    dir_ = pattern;
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  void SetUp() override { dir_ = scratch_.path(); }
 
   // Runs `program args…` with stdout to /dev/null and stderr captured.
   Outcome Run(const std::string& program, std::vector<std::string> args) const {
@@ -89,6 +85,7 @@ class SweepCommandTest : public ::testing::Test {
                                         "    human.k_h: {uniform: [20, 200]}\n"
                                         "    human.c_h: {uniform: [0.5, 5]}\n");
   }
+  forcesync::test::TestDirectory scratch_{"sweep_cli_test"};
   fs::path dir_;
 };
 
