@@ -8,6 +8,7 @@
 //   work as the fused loop (no monitor runs: monitor.lyapunov is off by default, and Theorem 1 is
 //   watched only on adaptive point-to-point runs).
 // - Framework/periodic_learning_simbody_<integrator>: the default path (Simbody arm).
+// - Framework/right_hand_sides_only_closed_form: the 820 k right-hand sides of that run alone.
 // The ratio Framework / FusedReference is the framework's cost over the lower bound.
 //
 //   ./build/bench/paper_loop_bench --benchmark_min_time=1
@@ -17,6 +18,8 @@
 #include "bench/reference/fused_reference.h"
 #include "diagrams/paper_case.h"
 #include "diagrams/paper_loop.h"
+#include "systems/framework/flat_system.h"
+#include "systems/framework/leaf_system.h"
 
 namespace forcesync {
 namespace {
@@ -58,6 +61,44 @@ BENCHMARK_CAPTURE(Framework, periodic_learning_simbody_cvode_adams, plants::ArmB
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(Framework, periodic_learning_simbody_cvode_bdf, plants::ArmBackend::kSimbody,
                   "cvode-bdf")
+    ->Unit(benchmark::kMillisecond);
+
+// The right-hand sides alone: what the Simulator does in each of the 820 k evaluations of the
+// periodic/learning run above (time and continuous state into the context, the outputs that the
+// derivatives read, the arm's derivatives), through the public API, at RK4's pattern of instants
+// (t, t + h/2 twice, t + h) with a new state each time. Its time against FusedReference's is the
+// floor the in-process ratio cannot go below while events, integrator and logging are on top.
+void FrameworkRightHandSides(benchmark::State& state) {
+  diagrams::PaperLoopConfig config;
+  config.scenario = diagrams::Scenario::kPeriodic;
+  config.controller = diagrams::Controller::kLearning;
+  config.arm.backend = plants::ArmBackend::kClosedForm;
+  const diagrams::PaperLoop loop = diagrams::BuildPaperLoop(config);
+  const std::unique_ptr<systems::Context> context = loop.diagram->CreateDefaultContext();
+  const systems::FlatSystem& flat = context->flat();
+  const systems::LeafSystem& arm = *flat.leaves()[flat.continuous_leaves().at(0)].system;
+  constexpr int kSteps = 205'000;  // 20 s at h = 1e-4 s, plus one evaluation per tick
+  constexpr double kStep = 1e-4;
+  const double stage_time[4] = {0.0, 0.5 * kStep, 0.5 * kStep, kStep};
+  Eigen::Vector4d x(0.3, 1.2, 0.0, 0.0);
+  Eigen::Vector4d xdot;
+  for (auto _ : state) {
+    for (int step = 0; step < kSteps; ++step) {
+      for (int stage = 0; stage < 4; ++stage) {
+        context->SetTime(step * kStep + stage_time[stage]);
+        context->mutable_continuous_state() = x;
+        context->EvalDerivativeInputs();
+        arm.DoCalcTimeDerivatives(*context, std::span<double>(xdot.data(), 4));
+        x += 1e-6 * xdot;
+      }
+    }
+    benchmark::DoNotOptimize(x);
+  }
+  state.counters["ns_per_rhs"] = benchmark::Counter(
+      4.0 * kSteps, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(FrameworkRightHandSides)
+    ->Name("Framework/right_hand_sides_only_closed_form")
     ->Unit(benchmark::kMillisecond);
 
 // Building the loop and its context, as a sweep does for every run.
