@@ -86,12 +86,6 @@ class UdpListener {
   int port_ = 0;
 };
 
-/// A free UDP port on 127.0.0.1 (bound, then released).
-int FreeUdpPort() {
-  UdpListener l;
-  return l.port();
-}
-
 class HardwareCommand : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -142,7 +136,7 @@ TEST_P(MalformedRigFile, IsOneLineAndStatus2BeforeAnythingIsSentOnTheBus) {
            "adaptive", "--out", (dir_ / "out").string(), "--no-plots", "--set",
            "can.uri=cannelloni:127.0.0.1:" + std::to_string(can_bus.port()), "--set",
            std::string("netft.port=") + (std::string(m.name) == "unreachable_sensor"
-                                             ? std::to_string(FreeUdpPort())
+                                             ? std::to_string(forcesync::test::FreeUdpPort())
                                              : std::to_string(sensor.port()))});
   EXPECT_EQ(o.status, 2) << o.err;
   EXPECT_EQ(CountLines(o.err), 1) << o.err;
@@ -170,7 +164,8 @@ TEST_F(HardwareCommand, AMissingUsbCanAdapterIsOneLineAndStatus2) {
   const Outcome o =
       Run({"hardware", "--config", rig_file_.string(), "--out", (dir_ / "out").string(),
            "--no-plots", "--set", "can.uri=slcan:/dev/forcesync_no_such_adapter", "--set",
-           "netft.port=" + std::to_string(FreeUdpPort()), "--set", "netft.start_timeout=0.2"});
+           "netft.port=" + std::to_string(forcesync::test::FreeUdpPort()), "--set",
+           "netft.start_timeout=0.2"});
   EXPECT_EQ(o.status, 2) << o.err;
   EXPECT_EQ(CountLines(o.err), 1) << o.err;
   EXPECT_NE(o.err.find("can.uri: /dev/forcesync_no_such_adapter: No such file or directory (is "
@@ -187,8 +182,8 @@ class HardwareCommandOnLoopback : public HardwareCommand {
  protected:
   void SetUp() override {
     HardwareCommand::SetUp();
-    can_port_ = FreeUdpPort();
-    master_port_ = FreeUdpPort();
+    can_port_ = forcesync::test::FreeUdpPort();
+    master_port_ = forcesync::test::FreeUdpPort();
     drive_end_ =
         hardware::can::OpenCanTransport("cannelloni:127.0.0.1:" + std::to_string(master_port_) +
                                         "?local=" + std::to_string(can_port_));

@@ -8,10 +8,16 @@ target_compile_options(forcesync_test_support PRIVATE ${FORCESYNC_WARNINGS})
 add_library(forcesync_test_emulate_process STATIC emulate_process.cc)
 target_include_directories(forcesync_test_emulate_process PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(forcesync_test_emulate_process PRIVATE ${FORCESYNC_WARNINGS})
-target_link_libraries(forcesync_test_emulate_process PUBLIC nlohmann_json::nlohmann_json GTest::gtest)
+target_link_libraries(forcesync_test_emulate_process PUBLIC nlohmann_json::nlohmann_json GTest::gtest
+                                                            forcesync_test_udp_port)
 
 # A fresh temporary directory per test (tests/support/test_directory.h).
 add_library(forcesync_test_directory STATIC test_directory.cc)
 target_include_directories(forcesync_test_directory PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(forcesync_test_directory PRIVATE ${FORCESYNC_WARNINGS})
 target_link_libraries(forcesync_test_directory PUBLIC GTest::gtest)
+
+# A free UDP port on loopback (tests/support/free_udp_port.h).
+add_library(forcesync_test_udp_port STATIC free_udp_port.cc)
+target_include_directories(forcesync_test_udp_port PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_options(forcesync_test_udp_port PRIVATE ${FORCESYNC_WARNINGS})

@@ -30,18 +30,6 @@ std::string ReadWholeFile(const fs::path& path) {
   return s.str();
 }
 
-std::uint16_t FreeUdpPort() {
-  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
-  socklen_t n = sizeof a;
-  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &n);
-  ::close(fd);
-  return ntohs(a.sin_port);
-}
-
 ProcessOutcome RunToEnd(const std::string& binary, const std::vector<std::string>& args,
                         const fs::path& dir) {
   std::vector<std::string> argv_s{binary};

@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/free_udp_port.h"  // the ports the tests give the emulator
+
 namespace forcesync::test {
 
 /// One spawned process of the forcesync executable (`binary subcommand args…`) with its stdout
@@ -86,10 +88,6 @@ struct ProcessOutcome {
 /// Runs `binary args…` to its end with stdout and stderr in `dir`/stdout and `dir`/stderr.
 ProcessOutcome RunToEnd(const std::string& binary, const std::vector<std::string>& args,
                         const std::filesystem::path& dir);
-
-/// A free UDP port on 127.0.0.1 (bound, read, released: the emulator or the master binds it
-/// next).
-std::uint16_t FreeUdpPort();
 
 /// Reads a whole file ("" if it cannot be read).
 std::string ReadWholeFile(const std::filesystem::path& path);

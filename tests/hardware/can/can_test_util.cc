@@ -73,18 +73,6 @@ std::string ReadAvailable(int fd, std::chrono::milliseconds quiet,
   return got;
 }
 
-std::uint16_t FreeUdpPort() {
-  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in address{};
-  address.sin_family = AF_INET;
-  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ::bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof address);
-  socklen_t length = sizeof address;
-  ::getsockname(fd, reinterpret_cast<sockaddr*>(&address), &length);
-  ::close(fd);
-  return ntohs(address.sin_port);
-}
-
 ScriptedAdapter::ScriptedAdapter(int fd, std::vector<Step> steps)
     : fd_(fd), steps_(std::move(steps)) {
   thread_ = std::thread([this] {

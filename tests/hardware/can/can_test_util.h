@@ -26,9 +26,6 @@ std::string ReadUntil(int fd, const std::string& text,
 std::string ReadAvailable(int fd, std::chrono::milliseconds quiet = std::chrono::milliseconds(50),
                           std::chrono::milliseconds limit = std::chrono::milliseconds(5000));
 
-/// A UDP port on 127.0.0.1 that was free a moment ago (bind to port 0, read it, close).
-std::uint16_t FreeUdpPort();
-
 /// Plays the adapter end of an slcan link on `fd` in a thread: for each step, reads until the
 /// expected command has arrived, then writes the reply. Stops after the last step, or when a step
 /// does not see its command within 5 s. received() is every byte read.

@@ -12,6 +12,7 @@
 #include "hardware/can/slcan_adapter_transport.h"
 #include "hardware/can/slcan_transport.h"
 #include "tests/hardware/can/can_test_util.h"
+#include "tests/support/free_udp_port.h"
 
 namespace forcesync::hardware::can {
 namespace {
@@ -49,7 +50,7 @@ TEST(OpenCanTransportTest, SlcanUriOpensTheHostSideAtTheBitrateGiven) {
 }
 
 TEST(OpenCanTransportTest, CannelloniUri) {
-  const std::uint16_t port = test::FreeUdpPort();
+  const std::uint16_t port = forcesync::test::FreeUdpPort();
   const std::string uri = "cannelloni:127.0.0.1:" + std::to_string(port) + "?local=0&batch=on";
   auto t = OpenCanTransport(uri);
   auto* c = dynamic_cast<CannelloniTransport*>(t.get());

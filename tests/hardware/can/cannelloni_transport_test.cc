@@ -16,6 +16,7 @@
 
 #include "hardware/can/unique_fd.h"
 #include "tests/hardware/can/can_test_util.h"
+#include "tests/support/free_udp_port.h"
 
 namespace forcesync::hardware::can {
 namespace {
@@ -197,7 +198,7 @@ TEST(CannelloniTransportTest, TwoTransportsTalkBothWays) {
   // a binds any free port; b takes a port that was free a moment ago (retried if it is taken).
   std::unique_ptr<CannelloniTransport> a, b;
   for (int attempt = 0; attempt < 5 && !b; ++attempt) {
-    const std::uint16_t b_port = test::FreeUdpPort();
+    const std::uint16_t b_port = forcesync::test::FreeUdpPort();
     CannelloniTransport::Options ao;
     ao.host = "127.0.0.1";
     ao.port = b_port;

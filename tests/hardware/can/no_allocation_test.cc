@@ -10,6 +10,7 @@
 #include "hardware/can/slcan_transport.h"
 #include "tests/hardware/can/can_test_util.h"
 #include "tests/support/counting_allocator.h"
+#include "tests/support/free_udp_port.h"
 
 namespace forcesync::hardware::can {
 namespace {
@@ -65,7 +66,7 @@ TEST(NoAllocationTest, SlcanHostAndAdapter) {
 TEST(NoAllocationTest, CannelloniPair) {
   std::unique_ptr<CannelloniTransport> a, b;
   for (int attempt = 0; attempt < 5 && !b; ++attempt) {
-    const std::uint16_t b_port = test::FreeUdpPort();
+    const std::uint16_t b_port = forcesync::test::FreeUdpPort();
     CannelloniTransport::Options ao;
     ao.host = "127.0.0.1";
     ao.port = b_port;
