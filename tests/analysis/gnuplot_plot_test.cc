@@ -65,12 +65,6 @@ PngSize ReadPngSize(const fs::path& path) {
   return {be32(16), be32(20)};
 }
 
-std::vector<fs::path> Entries(const fs::path& dir) {
-  std::vector<fs::path> out;
-  for (const auto& e : fs::directory_iterator(dir)) out.push_back(e.path().filename());
-  return out;
-}
-
 TEST_F(GnuplotPlotTest, WritesAPngOfTheRequestedSize) {
   GnuplotPlot plot = ForcePlot();
   plot.SetSize(640, 480);
@@ -80,7 +74,7 @@ TEST_F(GnuplotPlotTest, WritesAPngOfTheRequestedSize) {
   EXPECT_EQ(size.width, 640u);
   EXPECT_EQ(size.height, 480u);
   // Only the PNG is left: no temporary file beside it.
-  EXPECT_THAT(Entries(dir_), ::testing::ElementsAre(fs::path("fig5.png")));
+  EXPECT_THAT(forcesync::test::EntryNames(dir_), ::testing::ElementsAre(fs::path("fig5.png")));
 }
 
 TEST_F(GnuplotPlotTest, TwoPanelsWithLogYAndDefaultSize) {
@@ -152,7 +146,7 @@ TEST_F(GnuplotPlotTest, MissingGnuplotSaysHowToInstallIt) {
     EXPECT_THAT(e.what(), HasSubstr("gnuplot is not installed"));
     EXPECT_THAT(e.what(), HasSubstr("apt-get install gnuplot-nox"));
   }
-  EXPECT_TRUE(Entries(dir_).empty());
+  EXPECT_TRUE(forcesync::test::EntryNames(dir_).empty());
 }
 
 TEST_F(GnuplotPlotTest, UnwritablePathIsNamed) {
@@ -191,7 +185,7 @@ TEST_F(GnuplotPlotTest, GnuplotErrorsLeaveNoHalfPng) {
   std::string content;
   std::getline(in, content);
   EXPECT_EQ(content, "old content");
-  EXPECT_THAT(Entries(dir_), ::testing::ElementsAre(fs::path("bad.png")));
+  EXPECT_THAT(forcesync::test::EntryNames(dir_), ::testing::ElementsAre(fs::path("bad.png")));
 }
 
 TEST_F(GnuplotPlotTest, SeveralFiguresInOneGnuplotRun) {
@@ -201,7 +195,7 @@ TEST_F(GnuplotPlotTest, SeveralFiguresInOneGnuplotRun) {
   EXPECT_EQ(ReadPngSize(dir_ / "a.png").width, 1000u);
   EXPECT_EQ(ReadPngSize(dir_ / "b.png").width, 320u);
   EXPECT_EQ(ReadPngSize(dir_ / "c.png").height, 600u);
-  EXPECT_EQ(Entries(dir_).size(), 3u);
+  EXPECT_EQ(forcesync::test::EntryNames(dir_).size(), 3u);
 }
 
 TEST_F(GnuplotPlotTest, AFailedBatchCommitsNoFigure) {
@@ -210,7 +204,7 @@ TEST_F(GnuplotPlotTest, AFailedBatchCommitsNoFigure) {
   a.SetGnuplotExecutable("forcesync-no-such-gnuplot");
   EXPECT_THROW(GnuplotPlot::WritePngs({{&a, dir_ / "a.png"}, {&b, dir_ / "b.png"}}),
                std::runtime_error);
-  EXPECT_TRUE(Entries(dir_).empty());
+  EXPECT_TRUE(forcesync::test::EntryNames(dir_).empty());
 }
 
 TEST_F(GnuplotPlotTest, LongSeriesAreDecimatedToTheFigureKeepingTheirEnvelope) {
@@ -262,7 +256,7 @@ TEST_F(GnuplotPlotTest, RefusesBadInput) {
   } catch (const std::invalid_argument& e) {
     EXPECT_THAT(e.what(), HasSubstr("panel 1 has no data series"));
   }
-  EXPECT_TRUE(Entries(dir_).empty());
+  EXPECT_TRUE(forcesync::test::EntryNames(dir_).empty());
 }
 
 }  // namespace

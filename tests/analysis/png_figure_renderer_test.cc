@@ -137,12 +137,6 @@ class PngFigureRendererTest : public ::testing::Test {
   fs::path dir_;
 };
 
-std::vector<fs::path> Entries(const fs::path& dir) {
-  std::vector<fs::path> out;
-  for (const auto& e : fs::directory_iterator(dir)) out.push_back(e.path().filename());
-  return out;
-}
-
 TEST_F(PngFigureRendererTest, WritesThePlotsSizeOnAWhiteBackground) {
   GnuplotPlot plot = Bare();
   plot.panel().AddSeries("a", X(), Constant(2.5));
@@ -325,7 +319,7 @@ TEST_F(PngFigureRendererTest, ReplacesAnExistingPngAndLeavesNoTemporary) {
   GnuplotPlot plot = Bare();
   plot.panel().AddSeries("a", X(), Constant(2.5));
   EXPECT_EQ(Draw(plot).width, 640);
-  EXPECT_EQ(Entries(dir_), std::vector<fs::path>{"fig.png"});
+  EXPECT_EQ(forcesync::test::EntryNames(dir_), std::vector<fs::path>{"fig.png"});
 }
 
 TEST_F(PngFigureRendererTest, AnUnwritableDirectoryIsNamedAndNothingIsLeft) {
@@ -339,7 +333,7 @@ TEST_F(PngFigureRendererTest, AnUnwritableDirectoryIsNamedAndNothingIsLeft) {
     EXPECT_THAT(e.what(), HasSubstr(missing.string()));
   }
   // All or nothing: the figure that could be written is not committed either.
-  EXPECT_TRUE(Entries(dir_).empty());
+  EXPECT_TRUE(forcesync::test::EntryNames(dir_).empty());
 }
 
 TEST_F(PngFigureRendererTest, WhatGnuplotPlotRefusesIsRefused) {
@@ -353,7 +347,7 @@ TEST_F(PngFigureRendererTest, WhatGnuplotPlotRefusesIsRefused) {
   } catch (const std::invalid_argument& e) {
     EXPECT_THAT(e.what(), HasSubstr("nothing here"));
   }
-  EXPECT_TRUE(Entries(dir_).empty());
+  EXPECT_TRUE(forcesync::test::EntryNames(dir_).empty());
 }
 
 TEST_F(PngFigureRendererTest, AFontThatCannotBeLoadedIsNamedWithItsPackage) {

@@ -7,6 +7,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -78,6 +79,22 @@ TEST_F(SweepStudyTest, OneAndTwoThreadsGiveTheSameTableAndADivergingRunIsARow) {
   EXPECT_THAT(csv, HasSubstr("\n8,5,"));
   EXPECT_THAT(csv, HasSubstr(",diverged,non_finite at t = "));
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 10);
+}
+
+// docs/stability_analysis.md's verdicts of the 200-run human Monte Carlo, from the example file
+// a user runs (15 s each on the default path: ≈ 40 s on two threads).
+TEST_F(SweepStudyTest, TheHumanMonteCarloExampleGivesTheDocumentedVerdicts) {
+  const char* source = std::getenv("FORCESYNC_SOURCE_DIR");
+  ASSERT_NE(source, nullptr) << "run through ctest (it sets FORCESYNC_SOURCE_DIR)";
+  SweepRequest r = Request("human", 2);
+  r.sweep_file = (fs::path(source) / "examples/sweeps/human_monte_carlo.yaml").string();
+  const SweepOutcome o = ExecuteSweep(r, mpi_);
+  ASSERT_TRUE(o.complete);
+  EXPECT_EQ(o.total, 200);
+  EXPECT_EQ(o.verdicts[static_cast<size_t>(Verdict::kConverged)], 155);
+  EXPECT_EQ(o.verdicts[static_cast<size_t>(Verdict::kLyapunovBroken)], 45);
+  EXPECT_EQ(o.verdicts[static_cast<size_t>(Verdict::kDiverged)], 0);
+  EXPECT_EQ(o.verdicts[static_cast<size_t>(Verdict::kFailed)], 0);
 }
 
 TEST_F(SweepStudyTest, ShardsAndAnInterruptedRunResumedGiveTheSameTable) {

@@ -30,4 +30,10 @@ TestDirectory::~TestDirectory() {
   fs::remove_all(path_, ignored);
 }
 
+std::vector<fs::path> EntryNames(const fs::path& dir) {
+  std::vector<fs::path> out;
+  for (const auto& e : fs::directory_iterator(dir)) out.push_back(e.path().filename());
+  return out;
+}
+
 }  // namespace forcesync::test

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <string_view>
+#include <vector>
 
 namespace forcesync::test {
 
@@ -26,5 +27,9 @@ class TestDirectory {
  private:
   std::filesystem::path path_;
 };
+
+/// The names of what `dir` holds (not recursive), in directory order: for checking that a write
+/// left exactly its files and no temporary.
+std::vector<std::filesystem::path> EntryNames(const std::filesystem::path& dir);
 
 }  // namespace forcesync::test
