@@ -81,4 +81,22 @@ void AtomicFile::Commit(const std::filesystem::path& temporary, const std::files
   }
 }
 
+void AtomicFile::WriteAll(
+    const std::vector<std::filesystem::path>& paths,
+    const std::function<void(const std::vector<std::filesystem::path>& temporaries)>& write,
+    std::string_view what) {
+  std::vector<std::filesystem::path> temporaries;
+  temporaries.reserve(paths.size());
+  try {
+    for (const std::filesystem::path& p : paths)
+      temporaries.push_back(CreateTemporaryBeside(p, what));
+    write(temporaries);
+  } catch (...) {
+    std::error_code ec;
+    for (const std::filesystem::path& t : temporaries) std::filesystem::remove(t, ec);
+    throw;
+  }
+  for (size_t i = 0; i < paths.size(); ++i) Commit(temporaries[i], paths[i], what);
+}
+
 }  // namespace forcesync::analysis

@@ -1,8 +1,10 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace forcesync::analysis {
 
@@ -27,6 +29,16 @@ class AtomicFile {
   /// Renames `temporary` over `path`; on failure removes `temporary` and throws naming `path`.
   static void Commit(const std::filesystem::path& temporary, const std::filesystem::path& path,
                      std::string_view what = "AtomicFile");
+
+  /// Writes several files all or nothing: a temporary beside each of `paths` first (so that an
+  /// unwritable one fails before any work, named), then `write(temporaries)` fills them (same
+  /// order as `paths`), then each is renamed over its path. If `write` throws, every temporary
+  /// is removed, no path changes, and the exception propagates. For batches of figures whose
+  /// writer makes them together (one gnuplot run, one raster reused).
+  static void WriteAll(
+      const std::vector<std::filesystem::path>& paths,
+      const std::function<void(const std::vector<std::filesystem::path>& temporaries)>& write,
+      std::string_view what = "AtomicFile");
 };
 
 }  // namespace forcesync::analysis

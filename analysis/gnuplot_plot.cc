@@ -305,50 +305,45 @@ void GnuplotPlot::CheckDrawable() const {
 void GnuplotPlot::WritePngs(const std::vector<Figure>& figures) {
   if (figures.empty()) return;
   for (const Figure& f : figures) f.plot->CheckDrawable();
-  // Temporary names beside each PNG first: fails early, naming the path, if it is unwritable.
-  std::vector<std::filesystem::path> temporaries;
-  auto remove_temporaries = [&] {
-    std::error_code ec;
-    for (const auto& t : temporaries) std::filesystem::remove(t, ec);
-  };
-  try {
-    for (const Figure& f : figures)
-      temporaries.push_back(AtomicFile::CreateTemporaryBeside(f.png, kWhat));
-    ScratchDirectory scratch(kWhat, "forcesync-plot");
-    std::string script =
-        "# Made by forcesync::analysis::GnuplotPlot: " + std::to_string(figures.size()) +
-        " figures, one gnuplot run\n";
-    for (size_t i = 0; i < figures.size(); ++i) {
-      const std::filesystem::path data = scratch.path() / ("plot" + std::to_string(i) + ".dat");
-      AtomicFile::Write(data, figures[i].plot->DataText(), kWhat);
-      script += "\nreset\n" + figures[i].plot->ScriptText(data.string(), temporaries[i].string());
-    }
-    const std::filesystem::path script_file = scratch.path() / "plots.gp";
-    const std::filesystem::path log = scratch.path() / "gnuplot.log";
-    AtomicFile::Write(script_file, script, kWhat);
-    const int status = RunGnuplot(kWhat, figures.front().plot->executable_, script_file, log);
-    std::string names;
-    for (const Figure& f : figures) names += (names.empty() ? "'" : ", '") + f.png.string() + "'";
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-      std::string output = ReadFile(log);
-      while (!output.empty() && (output.back() == '\n' || output.back() == ' ')) output.pop_back();
-      const std::string how = WIFEXITED(status)
-                                  ? "exit status " + std::to_string(WEXITSTATUS(status))
-                                  : "killed by signal " + std::to_string(WTERMSIG(status));
-      throw std::runtime_error(std::string(kWhat) + ": gnuplot failed (" + how + ") making " +
-                               names + ": " + output);
-    }
-    for (size_t i = 0; i < figures.size(); ++i)
-      if (!LooksLikePng(temporaries[i]))
-        throw std::runtime_error(std::string(kWhat) + ": gnuplot wrote no PNG for '" +
-                                 figures[i].png.string() +
-                                 "' (is its pngcairo terminal available?)");
-  } catch (...) {
-    remove_temporaries();
-    throw;
-  }
-  for (size_t i = 0; i < figures.size(); ++i)
-    AtomicFile::Commit(temporaries[i], figures[i].png, kWhat);
+  std::vector<std::filesystem::path> pngs;
+  for (const Figure& f : figures) pngs.push_back(f.png);
+  AtomicFile::WriteAll(
+      pngs,
+      [&](const std::vector<std::filesystem::path>& temporaries) {
+        ScratchDirectory scratch(kWhat, "forcesync-plot");
+        std::string script =
+            "# Made by forcesync::analysis::GnuplotPlot: " + std::to_string(figures.size()) +
+            " figures, one gnuplot run\n";
+        for (size_t i = 0; i < figures.size(); ++i) {
+          const std::filesystem::path data = scratch.path() / ("plot" + std::to_string(i) + ".dat");
+          AtomicFile::Write(data, figures[i].plot->DataText(), kWhat);
+          script +=
+              "\nreset\n" + figures[i].plot->ScriptText(data.string(), temporaries[i].string());
+        }
+        const std::filesystem::path script_file = scratch.path() / "plots.gp";
+        const std::filesystem::path log = scratch.path() / "gnuplot.log";
+        AtomicFile::Write(script_file, script, kWhat);
+        const int status = RunGnuplot(kWhat, figures.front().plot->executable_, script_file, log);
+        std::string names;
+        for (const Figure& f : figures)
+          names += (names.empty() ? "'" : ", '") + f.png.string() + "'";
+        if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+          std::string output = ReadFile(log);
+          while (!output.empty() && (output.back() == '\n' || output.back() == ' '))
+            output.pop_back();
+          const std::string how = WIFEXITED(status)
+                                      ? "exit status " + std::to_string(WEXITSTATUS(status))
+                                      : "killed by signal " + std::to_string(WTERMSIG(status));
+          throw std::runtime_error(std::string(kWhat) + ": gnuplot failed (" + how + ") making " +
+                                   names + ": " + output);
+        }
+        for (size_t i = 0; i < figures.size(); ++i)
+          if (!LooksLikePng(temporaries[i]))
+            throw std::runtime_error(std::string(kWhat) + ": gnuplot wrote no PNG for '" +
+                                     figures[i].png.string() +
+                                     "' (is its pngcairo terminal available?)");
+      },
+      kWhat);
 }
 
 void GnuplotPlot::WritePng(const std::filesystem::path& png, bool keep_sources) const {

@@ -1014,22 +1014,17 @@ void PngFigureRenderer::WritePng(const GnuplotPlot& plot, const fs::path& png) {
 void PngFigureRenderer::WritePngs(const std::vector<GnuplotPlot::Figure>& figures) {
   if (figures.empty()) return;
   for (const GnuplotPlot::Figure& f : figures) f.plot->CheckDrawable();
-  // Temporary names beside each PNG first: fails early, naming the path, if it is unwritable.
-  std::vector<fs::path> temporaries;
-  try {
-    for (const GnuplotPlot::Figure& f : figures)
-      temporaries.push_back(AtomicFile::CreateTemporaryBeside(f.png, kWhat));
-    for (size_t i = 0; i < figures.size(); ++i) {
-      Draw(*figures[i].plot);
-      EncodePng(resources_->canvas, temporaries[i], figures[i].png);
-    }
-  } catch (...) {
-    std::error_code ec;
-    for (const fs::path& t : temporaries) fs::remove(t, ec);
-    throw;
-  }
-  for (size_t i = 0; i < figures.size(); ++i)
-    AtomicFile::Commit(temporaries[i], figures[i].png, kWhat);
+  std::vector<fs::path> pngs;
+  for (const GnuplotPlot::Figure& f : figures) pngs.push_back(f.png);
+  AtomicFile::WriteAll(
+      pngs,
+      [&](const std::vector<fs::path>& temporaries) {
+        for (size_t i = 0; i < figures.size(); ++i) {
+          Draw(*figures[i].plot);
+          EncodePng(resources_->canvas, temporaries[i], figures[i].png);
+        }
+      },
+      kWhat);
 }
 
 }  // namespace forcesync::analysis
