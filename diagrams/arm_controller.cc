@@ -2,12 +2,12 @@
 
 #include "diagrams/outer_loop.h"
 #include "plants/two_link_arm_model.h"
-#include "systems/control/adaptive_inner_loop.h"
-#include "systems/control/integrated_inverse_kinematics.h"
-#include "systems/control/inverse_kinematics.h"
-#include "systems/control/measurement_sampler.h"
-#include "systems/control/reference_shaper.h"
-#include "systems/control/two_link_regressor.h"
+#include "control/adaptive_inner_loop.h"
+#include "control/integrated_inverse_kinematics.h"
+#include "control/inverse_kinematics.h"
+#include "control/measurement_sampler.h"
+#include "control/reference_shaper.h"
+#include "control/two_link_regressor.h"
 #include "systems/framework/diagram_builder.h"
 
 namespace forcesync::diagrams {

@@ -14,7 +14,7 @@
 #include "analysis/plot_renderer.h"
 #include "diagrams/force_sensor_chain.h"
 #include "diagrams/study_cases.h"
-#include "systems/control/learning_estimator.h"
+#include "control/learning_estimator.h"
 #include "systems/simulation/integrator.h"
 
 /// What the config structs of the loops (PaperLoopConfig, WristLoopConfig) share: a table of

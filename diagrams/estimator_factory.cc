@@ -1,6 +1,6 @@
 #include "diagrams/estimator_factory.h"
 
-#include "systems/control/adaptive_estimator.h"
+#include "control/adaptive_estimator.h"
 #include "systems/framework/diagram_builder.h"
 
 namespace forcesync::diagrams {

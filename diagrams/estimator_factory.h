@@ -2,10 +2,10 @@
 
 #include <functional>
 
-#include "systems/control/intention_estimate.h"
-#include "systems/control/intention_law_options.h"
-#include "systems/control/learning_estimator.h"
-#include "systems/control/rbf_estimator.h"
+#include "control/intention_estimate.h"
+#include "control/intention_law_options.h"
+#include "control/learning_estimator.h"
+#include "control/rbf_estimator.h"
 #include "systems/framework/input_port.h"
 #include "systems/framework/output_port.h"
 

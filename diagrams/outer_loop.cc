@@ -2,9 +2,9 @@
 
 #include <stdexcept>
 
-#include "systems/control/fixed_rest_position.h"
-#include "systems/control/impedance_filter.h"
-#include "systems/control/rest_position.h"
+#include "control/fixed_rest_position.h"
+#include "control/impedance_filter.h"
+#include "control/rest_position.h"
 #include "systems/framework/diagram_builder.h"
 
 namespace forcesync::diagrams {

@@ -13,7 +13,7 @@
 #include "diagrams/outer_loop.h"
 #include "plants/human_limb.h"
 #include "plants/two_link_arm_model.h"
-#include "systems/control/measurement_sampler.h"
+#include "control/measurement_sampler.h"
 #include "systems/framework/diagram_builder.h"
 #include "systems/framework/event_executor.h"
 #include "systems/primitives/constant_source.h"

@@ -8,9 +8,9 @@
 
 #include "analysis/least_squares_accumulator.h"
 #include "diagrams/paper_loop.h"
-#include "systems/control/learning_estimator.h"
-#include "systems/control/measurement_sampler.h"
-#include "systems/control/rbf_estimator.h"
+#include "control/learning_estimator.h"
+#include "control/measurement_sampler.h"
+#include "control/rbf_estimator.h"
 #include "systems/framework/context.h"
 #include "systems/framework/flat_system.h"
 #include "systems/simulation/simulator.h"

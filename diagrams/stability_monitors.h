@@ -12,7 +12,7 @@
 #include "analysis/port_reader.h"
 #include "diagrams/paper_loop_config.h"
 #include "diagrams/stability_report.h"
-#include "systems/control/intention_estimate.h"
+#include "control/intention_estimate.h"
 #include "systems/framework/diagram.h"
 #include "systems/simulation/monitor.h"
 

@@ -5,8 +5,8 @@
 #include <vector>
 
 #include "diagrams/config_keys.h"
-#include "systems/control/adaptive_inner_loop.h"
-#include "systems/control/intention_law_options.h"
+#include "control/adaptive_inner_loop.h"
+#include "control/intention_law_options.h"
 
 namespace forcesync::diagrams {
 

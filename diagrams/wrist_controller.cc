@@ -1,10 +1,10 @@
 #include "diagrams/wrist_controller.h"
 
 #include "diagrams/outer_loop.h"
-#include "systems/control/joint_computed_torque_current.h"
-#include "systems/control/joint_measurement_sampler.h"
-#include "systems/control/joint_velocity_setpoint.h"
-#include "systems/control/reference_shaper.h"
+#include "control/joint_computed_torque_current.h"
+#include "control/joint_measurement_sampler.h"
+#include "control/joint_velocity_setpoint.h"
+#include "control/reference_shaper.h"
 #include "systems/framework/diagram_builder.h"
 
 namespace forcesync::diagrams {

@@ -4,7 +4,7 @@
 
 #include "diagrams/wrist_loop_config.h"
 #include "diagrams/wrist_world.h"
-#include "systems/control/intention_estimate.h"
+#include "control/intention_estimate.h"
 #include "systems/framework/diagram.h"
 #include "systems/simulation/logger.h"
 

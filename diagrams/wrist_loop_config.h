@@ -13,9 +13,9 @@
 #include "plants/epos2_current_regulator.h"
 #include "plants/epos2_motion_regulator.h"
 #include "plants/geared_motor.h"
-#include "systems/control/joint_computed_torque_current.h"
-#include "systems/control/learning_estimator.h"
-#include "systems/control/rbf_estimator.h"
+#include "control/joint_computed_torque_current.h"
+#include "control/learning_estimator.h"
+#include "control/rbf_estimator.h"
 #include "systems/simulation/integrator.h"
 
 namespace forcesync::diagrams {

@@ -14,7 +14,7 @@
 #include <string>
 
 #include "diagrams/paper_case.h"
-#include "systems/control/intention_estimate.h"
+#include "control/intention_estimate.h"
 #include "systems/framework/diagram_builder.h"
 #include "systems/framework/leaf_system.h"
 

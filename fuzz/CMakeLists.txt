@@ -48,7 +48,7 @@ set(fuzz_sources_config_loader
     study/config_loader.cc study/known_instabilities.cc study/run_budget.cc
     study/yaml_config_reader.cc analysis/plot_renderer.cc diagrams/config_keys.cc diagrams/paper_loop_config.cc
     diagrams/stability_settings.cc diagrams/study_cases.cc diagrams/wrist_loop_config.cc
-    systems/control/intention_law_options.cc systems/control/rbf_estimator.cc
+    control/intention_law_options.cc control/rbf_estimator.cc
     plants/epos2_current_regulator.cc plants/epos2_motion_regulator.cc plants/geared_motor.cc
     plants/two_link_arm_parameters.cc systems/framework/context.cc systems/framework/diagram.cc
     systems/framework/flat_system.cc systems/framework/framework_error.cc

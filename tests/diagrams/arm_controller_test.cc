@@ -13,7 +13,7 @@
 
 #include "diagrams/paper_case.h"
 #include "diagrams/paper_loop.h"
-#include "systems/control/two_link_kinematics.h"
+#include "control/two_link_kinematics.h"
 #include "systems/framework/diagram_builder.h"
 #include "systems/framework/event_executor.h"
 #include "systems/framework/leaf_system.h"

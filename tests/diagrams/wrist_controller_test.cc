@@ -7,7 +7,7 @@
 #include <set>
 #include <string>
 
-#include "systems/control/intention_estimate.h"
+#include "control/intention_estimate.h"
 #include "systems/framework/context.h"
 #include "systems/framework/event_executor.h"
 
