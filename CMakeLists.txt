@@ -21,10 +21,16 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 
 # Our own code compiles warning-free; third-party headers come in as SYSTEM so theirs do not count.
+# -Wno-restrict: GCC 12's -Wrestrict misfires inside std::string's operator+ at -O3 (GCC bugs
+# 105329, 105651: "accessing 9223372036854775810 or more bytes"), whatever the code around it.
 set(FORCESYNC_WARNINGS -Wall -Wextra -Werror)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  list(APPEND FORCESYNC_WARNINGS -Wno-restrict)
+endif()
 
 include(cmake/forcesync.cmake)
 
+add_subdirectory(config)
 add_subdirectory(systems/framework)
 add_subdirectory(systems/simulation)
 add_subdirectory(systems/primitives)
@@ -35,6 +41,7 @@ add_subdirectory(analysis)
 add_subdirectory(diagrams)
 add_subdirectory(study)
 add_subdirectory(emulation)
+add_subdirectory(rigs)
 # Optional MPI (OpenMPI from Debian: libopenmpi-dev): `mpirun -np N forcesync sweep …` splits a
 # sweep's runs over the ranks (study/mpi_session.h). Without it the build is the same and sweeps
 # split with --shard instead.

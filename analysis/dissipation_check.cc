@@ -93,7 +93,11 @@ bool DissipationCheck::Add(double t, double v, double supply, double abs_supply)
   }
   Interval in{t_last_, t, v_last_, v, supply, 0.0};
   const double dv = v - v_last_;
-  const double tol = options_.absolute_tolerance +
+  // V is evaluated afresh at each sample, so a V that does not move still differs by its round-off
+  // (a few ulps of |V|): a tolerance relative to the change alone would call that a violation.
+  const double roundoff =
+      kRoundoffUlps * std::numeric_limits<double>::epsilon() * (std::abs(v) + std::abs(v_last_));
+  const double tol = options_.absolute_tolerance + roundoff +
                      options_.relative_tolerance * (std::abs(dv) + std::abs(abs_supply));
   const bool finite = std::isfinite(v) && std::isfinite(supply);
   in.margin = finite ? supply + tol - dv : -std::numeric_limits<double>::infinity();

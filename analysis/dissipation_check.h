@@ -29,6 +29,13 @@ namespace forcesync::analysis {
 /// Add() allocates nothing. Units: those of V (and of S, which must match).
 class DissipationCheck {
  public:
+  /// Every interval also allows this many ulps of |V(t_k)| + |V(t_k+1)|: V's round-off. V is
+  /// recomputed each sample from differences (θ̂ − θ) and sums of squares, so a V that does not
+  /// move changes by tens of ulps (the wrist's V1 at rest: 0.021875 by −4.9e-16, 50 ulps of
+  /// |V(t_k)| + |V(t_k+1)|); 256 is 5× that and still 6e-14 relative, far below any change the
+  /// monitors judge.
+  static constexpr double kRoundoffUlps = 256.0;
+
   struct Options {
     std::string name = "dissipation";                              ///< used in messages
     double absolute_tolerance = 1e-15;                             ///< atol ≥ 0 [units of V]

@@ -4,7 +4,7 @@ if(app_sources)
   add_executable(forcesync ${app_sources})
   target_compile_options(forcesync PRIVATE ${FORCESYNC_WARNINGS})
   target_compile_definitions(forcesync PRIVATE FORCESYNC_VERSION="${PROJECT_VERSION}")
-  target_link_libraries(forcesync PRIVATE forcesync_study forcesync_emulation CLI11::CLI11)
+  target_link_libraries(forcesync PRIVATE forcesync_rigs CLI11::CLI11)
 endif()
 # docs/cli.md's key tables come from `forcesync keys --markdown` (a test checks they agree):
 # `cmake --build build --target update_cli_docs` regenerates them.

@@ -3,7 +3,8 @@
 // - FusedReference/periodic_learning: RunFused of reference::PaperCase (closed-form arm, RK4
 //   h = 1e-4 s, 20 s), recording its 22 signals at every tick and computing its metrics.
 // - Framework/periodic_learning_closed_form_rk4: the same case through the block diagram
-//   (RunPaperCase: PaperLoop + Simulator), closed-form arm, rk4 with the same step, logging its
+//   (study::RunLoop of the arm's rig: its loop + Simulator), closed-form arm, rk4 with the same
+//   step, logging its
 //   trajectory columns at every tick (log.period = 1 ms) and computing its metrics: the same
 //   work as the fused loop (no monitor runs: monitor.lyapunov is off by default, and Theorem 1 is
 //   watched only on adaptive point-to-point runs).
@@ -16,8 +17,9 @@
 #include <benchmark/benchmark.h>
 
 #include "bench/reference/fused_reference.h"
-#include "diagrams/paper_case.h"
-#include "diagrams/paper_loop.h"
+#include "diagrams/arm_config.h"
+#include "rigs/arm_rig.h"
+#include "study/loop_run.h"
 #include "systems/framework/flat_system.h"
 #include "systems/framework/leaf_system.h"
 
@@ -36,16 +38,23 @@ void FusedReference(benchmark::State& state) {
 }
 BENCHMARK(FusedReference)->Name("FusedReference/periodic_learning")->Unit(benchmark::kMillisecond);
 
-void Framework(benchmark::State& state, plants::ArmBackend backend, const char* integrator) {
-  diagrams::PaperLoopConfig config;
-  config.scenario = diagrams::Scenario::kPeriodic;
-  config.controller = diagrams::Controller::kLearning;
+const rigs::ArmRig kArm;
+
+diagrams::ArmConfig PeriodicLearning(plants::ArmBackend backend) {
+  diagrams::ArmConfig config;
+  config.loop.scenario = diagrams::Scenario::kPeriodic;
+  config.loop.law = "learning";
   config.arm.backend = backend;
-  config.integrator = systems::ParseIntegratorKind(integrator);
-  config.settings.fixed_step = 1e-4;
+  return config;
+}
+
+void Framework(benchmark::State& state, plants::ArmBackend backend, const char* integrator) {
+  diagrams::ArmConfig config = PeriodicLearning(backend);
+  config.loop.integrator = systems::ParseIntegratorKind(integrator);
+  config.loop.settings.fixed_step = 1e-4;
   long rhs = 0, steps = 0;
   for (auto _ : state) {
-    diagrams::PaperCaseResult r = diagrams::RunPaperCase(config);
+    study::RunResult r = study::RunLoop(kArm, config);
     benchmark::DoNotOptimize(r.force.rms);
     rhs = r.stats.rhs_evaluations;
     steps = r.stats.steps;
@@ -69,11 +78,8 @@ BENCHMARK_CAPTURE(Framework, periodic_learning_simbody_cvode_bdf, plants::ArmBac
 // (t, t + h/2 twice, t + h) with a new state each time. Its time against FusedReference's is the
 // floor the in-process ratio cannot go below while events, integrator and logging are on top.
 void FrameworkRightHandSides(benchmark::State& state) {
-  diagrams::PaperLoopConfig config;
-  config.scenario = diagrams::Scenario::kPeriodic;
-  config.controller = diagrams::Controller::kLearning;
-  config.arm.backend = plants::ArmBackend::kClosedForm;
-  const diagrams::PaperLoop loop = diagrams::BuildPaperLoop(config);
+  const diagrams::ArmConfig config = PeriodicLearning(plants::ArmBackend::kClosedForm);
+  const diagrams::ClosedLoop loop = kArm.BuildLoop(config);
   const std::unique_ptr<systems::Context> context = loop.diagram->CreateDefaultContext();
   const systems::FlatSystem& flat = context->flat();
   const systems::LeafSystem& arm = *flat.leaves()[flat.continuous_leaves().at(0)].system;
@@ -102,26 +108,22 @@ BENCHMARK(FrameworkRightHandSides)
     ->Unit(benchmark::kMillisecond);
 
 // Building the loop and its context, as a sweep does for every run.
-void BuildLoopAndContext(benchmark::State& state, plants::ArmBackend backend,
-                         diagrams::Controller controller) {
-  diagrams::PaperLoopConfig config;
-  config.scenario = diagrams::Scenario::kPeriodic;
-  config.controller = controller;
-  config.arm.backend = backend;
+void BuildLoopAndContext(benchmark::State& state, plants::ArmBackend backend, const char* law) {
+  diagrams::ArmConfig config = PeriodicLearning(backend);
+  config.loop.law = law;
   for (auto _ : state) {
-    diagrams::PaperLoop loop = diagrams::BuildPaperLoop(config);
+    diagrams::ClosedLoop loop = kArm.BuildLoop(config);
     auto context = loop.diagram->CreateDefaultContext();
     benchmark::DoNotOptimize(context->num_dynamic_states());
   }
 }
 BENCHMARK_CAPTURE(BuildLoopAndContext, adaptive_closed_form, plants::ArmBackend::kClosedForm,
-                  diagrams::Controller::kAdaptive)
+                  "adaptive")
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BuildLoopAndContext, learning_closed_form, plants::ArmBackend::kClosedForm,
-                  diagrams::Controller::kLearning)
+                  "learning")
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BuildLoopAndContext, adaptive_simbody, plants::ArmBackend::kSimbody,
-                  diagrams::Controller::kAdaptive)
+BENCHMARK_CAPTURE(BuildLoopAndContext, adaptive_simbody, plants::ArmBackend::kSimbody, "adaptive")
     ->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -1,1 +1,1 @@
-forcesync_library(forcesync_control DEPS forcesync_framework forcesync_primitives)
+forcesync_library(forcesync_control DEPS forcesync_framework forcesync_primitives forcesync_config)

@@ -1,58 +1,30 @@
 #include "diagrams/arm_controller.h"
 
-#include "diagrams/outer_loop.h"
-#include "plants/two_link_arm_model.h"
 #include "control/adaptive_inner_loop.h"
 #include "control/integrated_inverse_kinematics.h"
 #include "control/inverse_kinematics.h"
 #include "control/measurement_sampler.h"
 #include "control/reference_shaper.h"
 #include "control/two_link_regressor.h"
+#include "diagrams/outer_loop.h"
+#include "plants/two_link_arm_model.h"
 #include "systems/framework/diagram_builder.h"
 
 namespace forcesync::diagrams {
 
-OuterLoopSettings ArmOuterLoopSettings(const PaperLoopConfig& config) {
+OuterLoopSettings ArmOuterLoopSettings(const ArmConfig& config) {
   const Eigen::Vector2d start =
       plants::TwoLinkArmModel(config.arm.parameters).ForwardKinematics(config.arm.initial_q);
-  OuterLoopSettings outer;
-  outer.m_d = config.m_d;
-  outer.c_d = config.c_d;
-  outer.g_d = config.g_d;
-  outer.period = config.controller_period;
+  OuterLoopSettings outer = OuterLoopSettingsOf(config);
   outer.x_start = start.x();
   outer.axis = 0;
   outer.other_axis_value = start.y();
-  outer.estimator = EstimatorOf(config);
-  outer.boundary_layer = config.stability.laws.estimator.boundary_layer;
   return outer;
 }
 
-EstimatorFactory EstimatorOf(const PaperLoopConfig& config) {
-  if (config.estimator_factory) return config.estimator_factory;
-  EstimatorSettings s;
-  s.gamma = config.gamma;
-  s.learning_period = config.EffectiveLearningPeriod();
-  s.learning_seed = config.learning_seed;
-  s.network = config.network;
-  s.network.widths.assign(s.network.widths.empty() ? 1 : s.network.widths.size(), config.nn_width);
-  s.law = config.stability.laws.estimator;  // c_h law and robust variants (stability_settings.h)
-  switch (config.controller) {
-    case Controller::kImpedance:
-      return {};
-    case Controller::kAdaptive:
-      return AdaptiveLaw(s);
-    case Controller::kLearning:
-      return LearningLaw(s);
-    case Controller::kNn:
-      return RbfNetworkLaw(s);
-  }
-  return {};
-}
-
-std::unique_ptr<systems::Diagram> BuildArmController(const PaperLoopConfig& config) {
+std::unique_ptr<systems::Diagram> BuildArmController(const ArmConfig& config) {
   config.Validate();
-  const double dt = config.controller_period;
+  const double dt = config.loop.controller_period;
   systems::DiagramBuilder b("controller");
   auto* sensor = b.AddSystem<control::MeasurementSampler>("sensor", 0, dt);
   b.ExportInput(sensor->get_force_input(), arm_ports::kInteractionForce);
@@ -66,12 +38,11 @@ std::unique_ptr<systems::Diagram> BuildArmController(const PaperLoopConfig& conf
   const OuterLoopPorts law =
       AddOuterLoop(b, ArmOuterLoopSettings(config), sensor->get_force_output(),
                    sensor->get_x_output(), sensor->get_xdot_output());
-  b.ExportOutput(law.f_filtered, "f_filtered");
-  b.ExportOutput(law.x0, "x0");
-  b.ExportOutput(law.x_d, "x_d");
-  if (law.estimate.valid()) b.ExportOutput(law.estimate, "estimate");
+  ExportOuterLoopOutputs(b, law, sensor->get_force_output(), sensor->get_x_output(),
+                         sensor->get_xdot_output());
 
-  auto* shaper = b.AddSystem<control::ReferenceShaper<2>>("shaper", config.shaper_omega, start, dt);
+  auto* shaper =
+      b.AddSystem<control::ReferenceShaper<2>>("shaper", config.loop.shaper_omega, start, dt);
   b.Connect(law.X_d, shaper->get_input());
   const control::TwoLinkGeometry geometry{config.arm.parameters.l1, config.arm.parameters.l2};
   systems::OutputPort<Eigen::Vector2d> q_d, qdot_d, qddot_d;
@@ -103,7 +74,8 @@ std::unique_ptr<systems::Diagram> BuildArmController(const PaperLoopConfig& conf
   inner.K = config.K;
   inner.Gamma = config.Gamma;
   inner.period = dt;
-  config.stability.laws.ApplyTo(&inner);  // σ-modification / projection of (7), off by default
+  inner.sigma = config.inner_sigma;  // σ-modification / projection of (7), off by default
+  inner.upsilon_max = config.inner_upsilon_max;
   auto* inner_loop = b.AddSystem<control::AdaptiveInnerLoop>(
       "inner_loop", std::make_shared<control::TwoLinkRegressor>(), geometry, inner);
   b.Connect(q_d, inner_loop->get_q_desired_input());

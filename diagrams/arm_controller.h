@@ -2,8 +2,8 @@
 
 #include <memory>
 
+#include "diagrams/arm_config.h"
 #include "diagrams/outer_loop.h"
-#include "diagrams/paper_loop_config.h"
 #include "systems/framework/diagram.h"
 
 namespace forcesync::diagrams {
@@ -29,20 +29,19 @@ inline constexpr const char* kJointTorque = "joint_torque";  ///< Vector2d [N m]
 ///
 /// Inputs (arm_ports): interaction_force double [N] (the paper's sign: f < 0 when the robot lags
 /// the intention), tip_position Vector2d [m], tip_velocity Vector2d [m/s], joint_state Vector4d.
-/// Output: joint_torque Vector2d [N m]. Further outputs, for loggers and monitors: f_filtered [m],
-/// x0 [m], x_d [m], estimate (IntentionEstimate; only with an estimator), upsilon_hat
-/// (Eigen::VectorXd, 3), joint_error Vector2d [rad] (q_d − q), q_d Vector2d [rad].
-/// The law comes from config.controller (or config.estimator_factory); the inverse kinematics is
-/// closed-form (InverseKinematics) or integrated (IntegratedInverseKinematics), config.ik_kind.
+/// Output: joint_torque Vector2d [N m]. Further outputs, for loggers and monitors: the outer loop's
+/// (controller_ports: f_filtered [m], x0 [m], x_d [m], estimate with a law, sampled_force [N],
+/// sampled_x [m], sampled_xdot [m/s]), upsilon_hat (Eigen::VectorXd, 3), joint_error Vector2d
+/// [rad] (q_d − q), q_d Vector2d [rad]. The law is the one config.loop.law names (the intention
+/// law registry); the inverse kinematics is closed-form (InverseKinematics) or integrated
+/// (IntegratedInverseKinematics), config.ik_kind.
 /// Nothing here knows which world it runs against. Throws std::invalid_argument /
 /// systems::ParameterError naming the key or block and the value.
-std::unique_ptr<systems::Diagram> BuildArmController(const PaperLoopConfig& config);
-
-/// The law config.controller names, as the outer loop's estimator (empty for impedance).
-EstimatorFactory EstimatorOf(const PaperLoopConfig& config);
+std::unique_ptr<systems::Diagram> BuildArmController(const ArmConfig& config);
 
 /// The arm controller's outer loop (impedance filter, estimator, rest position) along x, started
-/// at the tip position of config's start pose (the controller's own model of the arm).
-OuterLoopSettings ArmOuterLoopSettings(const PaperLoopConfig& config);
+/// at the tip position of config's start pose (the controller's own model of the arm), the
+/// command's y held at the start's.
+OuterLoopSettings ArmOuterLoopSettings(const ArmConfig& config);
 
 }  // namespace forcesync::diagrams

@@ -1,9 +1,8 @@
 #pragma once
 
-#include <functional>
 #include <memory>
 
-#include "diagrams/paper_loop_config.h"
+#include "diagrams/arm_config.h"
 #include "systems/framework/diagram.h"
 
 namespace forcesync::diagrams {
@@ -23,10 +22,8 @@ namespace forcesync::diagrams {
 /// joint_state Vector4d; for loggers and monitors: true_force double [N] (the limb's f), intention
 /// double [m] (x_h). The sensor model (bias, seeded noise, delay; config.sensor) is only inserted
 /// when one of them is set: by default interaction_force is the true force (the paper's ideal
-/// sensor, sampled by the controller).
-std::unique_ptr<systems::Diagram> BuildArmWorld(const PaperLoopConfig& config);
-
-/// How a paper loop gets its world: BuildArmWorld, or anything with the same boundary.
-using ArmWorldFactory = std::function<std::unique_ptr<systems::Diagram>(const PaperLoopConfig&)>;
+/// sensor, sampled by the controller). With human.adaptation_rate > 0 the intention adapts towards
+/// the tip's x (AddAdaptingHuman).
+std::unique_ptr<systems::Diagram> BuildArmWorld(const ArmConfig& config);
 
 }  // namespace forcesync::diagrams

@@ -2,7 +2,7 @@
 
 #include <Eigen/Core>
 
-#include "diagrams/estimator_factory.h"
+#include "control/intention_law.h"
 #include "systems/framework/output_port.h"
 
 namespace forcesync::systems {
@@ -11,7 +11,9 @@ class DiagramBuilder;
 
 namespace forcesync::diagrams {
 
-/// The settings of the outer loop, per rig (the arm's Cartesian axis or the wrist's joint).
+class RigConfig;
+
+/// The settings of the outer loop, per rig (the arm's Cartesian axis or a joint).
 struct OuterLoopSettings {
   double m_d = 1.5, c_d = 150.0, g_d = 0.0;  ///< impedance model (10)/(12), SI of the rig's axis
   double period = 1e-3;                      ///< controller period dt [s]
@@ -20,9 +22,16 @@ struct OuterLoopSettings {
   double other_axis_value = 0.0;             ///< the command on the other axis (arm only) [m]
   /// φ [N] of the rest position's sat(f/φ) in (16) (control::RestPosition); 0 = the paper's sgn.
   double boundary_layer = 0.0;
-  /// The law that moves the rest position; empty: the impedance (damping) baseline, x0 = x_start.
-  EstimatorFactory estimator;
+  /// The law that moves the rest position and what it is built from; a law without an estimator
+  /// (or null): the impedance (damping) baseline, x0 = x_start.
+  const control::IntentionLaw* law = nullptr;
+  control::LawContext law_context;
 };
+
+/// The outer loop of `config`: its impedance model, period, start, law and the law's variants
+/// (the arm sets `axis` and `other_axis_value` itself). The law context points into `config`,
+/// which must outlive the building.
+OuterLoopSettings OuterLoopSettingsOf(const RigConfig& config);
 
 /// The ports of the outer loop, for the stages after it and for logging.
 struct OuterLoopPorts {
@@ -41,10 +50,18 @@ struct OuterLoopPorts {
 ///   x, ẋ ──▶ estimator, RestPosition                       "rest_position"
 ///
 /// or, for the baseline (no estimator), FixedRestPosition "rest_position" (x0 = x_start,
-/// x_d = x_start − f'). Each law brings its own wiring: the factory says which inputs its block has
-/// and only those are connected. Throws std::invalid_argument if a factory returns no estimate
-/// port.
+/// x_d = x_start − f'). Each law brings its own wiring: its build function says which inputs its
+/// block has and only those are connected. Throws std::invalid_argument if a law returns no
+/// estimate port.
 OuterLoopPorts AddOuterLoop(systems::DiagramBuilder& builder, const OuterLoopSettings& settings,
+                            const systems::OutputPort<double>& f,
+                            const systems::OutputPort<double>& x,
+                            const systems::OutputPort<double>& xdot);
+
+/// Exports what every rig's controller exports of its outer loop (diagrams/closed_loop.h,
+/// controller_ports): f_filtered, x0, x_d, the estimate (with a law) and the sampled f, x, ẋ the
+/// laws read.
+void ExportOuterLoopOutputs(systems::DiagramBuilder& builder, const OuterLoopPorts& outer,
                             const systems::OutputPort<double>& f,
                             const systems::OutputPort<double>& x,
                             const systems::OutputPort<double>& xdot);

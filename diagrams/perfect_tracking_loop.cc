@@ -7,39 +7,39 @@
 #include <string>
 #include <utility>
 
+#include "control/measurement_sampler.h"
 #include "diagrams/adapting_human.h"
 #include "diagrams/arm_controller.h"
 #include "diagrams/intention_source.h"
 #include "diagrams/outer_loop.h"
 #include "plants/human_limb.h"
 #include "plants/two_link_arm_model.h"
-#include "control/measurement_sampler.h"
 #include "systems/framework/diagram_builder.h"
 #include "systems/framework/event_executor.h"
 #include "systems/primitives/constant_source.h"
 
 namespace forcesync::diagrams {
 
-PerfectTrackingLoop BuildPerfectTrackingLoop(const PaperLoopConfig& config) {
+PerfectTrackingLoop BuildPerfectTrackingLoop(const ArmConfig& config) {
   config.Validate();
   PerfectTrackingLoop loop;
   loop.config = config;
-  const double dt = config.controller_period;
+  const double dt = config.loop.controller_period;
   const Eigen::Vector2d start =
       plants::TwoLinkArmModel(config.arm.parameters).ForwardKinematics(config.arm.initial_q);
-  systems::DiagramBuilder b("perfect_tracking_" + std::string(ToString(config.controller)));
+  systems::DiagramBuilder b("perfect_tracking_" + config.loop.law);
 
   auto* servo = b.AddSystem<plants::PerfectTrackingAxis>("servo", start.x(), 0, start.y());
   loop.axis = servo;
   plants::HumanLimbParameters limb;
-  limb.c_h = config.c_h;
-  limb.k_h = config.k_h;
-  limb.k1 = config.k1;
-  limb.k2 = config.k2;
+  limb.c_h = config.loop.human.c_h;
+  limb.k_h = config.loop.human.k_h;
+  limb.k1 = config.loop.human.k1;
+  limb.k2 = config.loop.human.k2;
   auto* human = b.AddSystem<plants::HumanLimb>("human", limb);
-  const systems::OutputPort<double> intention =
-      AddAdaptingHuman(b, config.stability.adapting_human,
-                       AddIntentionSource(b, config.Intention()), servo->get_tip_position_output());
+  const systems::OutputPort<double> intention = AddAdaptingHuman(
+      b, config.loop.human.adaptation_rate, AddIntentionSource(b, config.Intention()),
+      ScalarSignal::Of(servo->get_tip_position_output(), 0));
   b.Connect(intention, human->get_intention_input());
   b.Connect(servo->get_tip_position_output(), human->get_tip_position_input());
   b.Connect(servo->get_tip_velocity_output(), human->get_tip_velocity_input());
@@ -67,15 +67,17 @@ PerfectTrackingLoop BuildPerfectTrackingLoop(const PaperLoopConfig& config) {
     try {
       estimator = &loop.diagram->GetSubsystemByName("estimator");
     } catch (const systems::DiagramError&) {
-      estimator = nullptr;  // a user's factory named its block otherwise: V1 only
+      estimator = nullptr;  // a user's law named its block otherwise: V1 only
     }
   }
 
-  StabilitySignals& s = loop.signals;
+  LoopSignals& s = loop.signals;
   s.force = loop.force;
-  s.tip_position = loop.tip_position;
-  s.axis = 0;
+  s.measured_force = loop.force;
+  s.position = ScalarSignal::Of(loop.tip_position, 0);
   s.command = loop.command;
+  s.rest_position = law.x0;
+  s.filtered_force = law.f_filtered;
   s.intention = loop.intention;
   s.estimate = loop.estimate;
   s.estimator = estimator;
@@ -93,16 +95,16 @@ constexpr double kTrackingTolerance = 1e-12;  // [m]
 
 }  // namespace
 
-PerfectTrackingResult RunPerfectTrackingCase(const PaperLoopConfig& config) {
-  if (config.stability.adapting_human.rate > 0.0)
+PerfectTrackingResult RunPerfectTrackingCase(const ArmConfig& config) {
+  if (config.loop.human.adaptation_rate > 0.0)
     throw std::invalid_argument(
         "RunPerfectTrackingCase: human.adaptation_rate = " +
-        std::to_string(config.stability.adapting_human.rate) +
+        std::to_string(config.loop.human.adaptation_rate) +
         " is not supported by the idealised loop (an adapting human has continuous state, which "
         "its tick-by-tick driver does not integrate); allowed: 0");
   PerfectTrackingLoop loop = BuildPerfectTrackingLoop(config);
   StabilityMonitors monitors(*loop.diagram, loop.signals, config);
-  const double dt = config.controller_period;
+  const double dt = config.loop.controller_period;
   const double t_final = config.EffectiveDuration();
   const long ticks = std::lround(std::floor(t_final / dt + 1e-9));
   PerfectTrackingResult result;

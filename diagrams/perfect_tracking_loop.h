@@ -2,7 +2,8 @@
 
 #include <memory>
 
-#include "diagrams/paper_loop_config.h"
+#include "diagrams/arm_config.h"
+#include "diagrams/closed_loop.h"
 #include "diagrams/stability_monitors.h"
 #include "diagrams/stability_report.h"
 #include "plants/perfect_tracking_axis.h"
@@ -12,8 +13,8 @@
 namespace forcesync::diagrams {
 
 /// The paper's outer loop with perfect tracking (x = x_d, the assumption of Theorems 1–3): the
-/// same sampler, impedance filter, estimator block (EstimatorOf(config): the law, its ĉ_h sign and
-/// robust variants) and rest position as the arm controller, but instead of the shaper, the
+/// same sampler, impedance filter, estimator block (the law config.loop.law names, its ĉ_h sign
+/// and robust variants) and rest position as the arm controller, but instead of the shaper, the
 /// inverse kinematics, the inner loop and the arm, an axis without dynamics
 /// (plants::PerfectTrackingAxis) that the driver (RunPerfectTrackingCase) places, at every tick,
 /// where that tick's own command puts it:
@@ -26,7 +27,7 @@ namespace forcesync::diagrams {
 /// This is the implicit (backward-Euler-consistent) discretisation of x(t) ≡ x_d(t); the only
 /// errors left against the continuous-time proofs are those of sampling f and of the laws'
 /// forward-Euler updates, both O(dt). Signals are piecewise constant between ticks, so the
-/// monitors integrate them as held (StabilitySignals::held_signals). Here the corrected reading of
+/// monitors integrate them as held (LoopSignals::held_signals). Here the corrected reading of
 /// (28)/(36)/(40) must hold up to O(dt), while the paper's reading must not
 /// (docs/stability_analysis.md, "Lyapunov monitors"). Uses config's human, intention, impedance,
 /// estimator and controller-period keys; the arm (except its start pose), shaper, inner loop and
@@ -34,8 +35,8 @@ namespace forcesync::diagrams {
 /// continuous state, which the tick-by-tick driver does not integrate).
 struct PerfectTrackingLoop {
   std::unique_ptr<systems::Diagram> diagram;
-  PaperLoopConfig config;
-  StabilitySignals signals;
+  ArmConfig config;
+  LoopSignals signals;
   const plants::PerfectTrackingAxis* axis = nullptr;  ///< the block the driver places
   systems::OutputPort<double> force;                  ///< the limb's f [N]
   systems::OutputPort<double> intention;              ///< x_h [m]
@@ -45,8 +46,8 @@ struct PerfectTrackingLoop {
 };
 
 /// Builds the idealised loop of `config` (std::invalid_argument / systems::ParameterError for bad
-/// values, as BuildPaperLoop).
-PerfectTrackingLoop BuildPerfectTrackingLoop(const PaperLoopConfig& config);
+/// values, as the arm's loop).
+PerfectTrackingLoop BuildPerfectTrackingLoop(const ArmConfig& config);
 
 /// A run of the idealised loop with the Lyapunov monitors on (whatever monitor.lyapunov says).
 struct PerfectTrackingResult {
@@ -65,6 +66,6 @@ struct PerfectTrackingResult {
 /// axis position x by secant iterations on a scratch copy of the context (each trial runs the
 /// tick's events from the state before it), places the axis there, runs the tick and calls the
 /// monitors. Throws std::invalid_argument for an adapting human (see PerfectTrackingLoop).
-PerfectTrackingResult RunPerfectTrackingCase(const PaperLoopConfig& config);
+PerfectTrackingResult RunPerfectTrackingCase(const ArmConfig& config);
 
 }  // namespace forcesync::diagrams

@@ -46,7 +46,7 @@ void CollectEventGrids(const systems::System& system, std::vector<Grid>* grids) 
 
 }  // namespace
 
-SimulatedWristPhysics::SimulatedWristPhysics(const WristLoopConfig& config)
+SimulatedWristPhysics::SimulatedWristPhysics(const WristConfig& config)
     : config_(config), world_(BuildWristWorldWithDemandKind(config)) {
   setpoint_ = world_->GetInputPort<double>(joint_ports::kDriveSetpoint);
   kind_ = world_->GetInputPort<plants::Epos2DemandKind>(kDriveDemandKind);
@@ -65,8 +65,8 @@ SimulatedWristPhysics::SimulatedWristPhysics(const WristLoopConfig& config)
   context->FixInputPort(kind_, plants::Epos2DemandKind::kPowerOff);
   context->FixInputPort(setpoint_, 0.0);
   systems::SimulatorConfig sim;
-  sim.integrator = config_.integrator;
-  sim.settings = config_.settings;
+  sim.integrator = config_.loop.integrator;
+  sim.settings = config_.loop.settings;
   simulator_ = std::make_unique<systems::Simulator>(*world_, std::move(context), sim);
   simulator_->Initialize();
   simulator_->context().EvalOutputs();

@@ -3,7 +3,7 @@
 #include <memory>
 #include <vector>
 
-#include "diagrams/wrist_loop_config.h"
+#include "diagrams/wrist_config.h"
 #include "hardware/epos2/drive_physics.h"
 #include "systems/framework/diagram.h"
 #include "systems/simulation/simulation_status.h"
@@ -40,7 +40,7 @@ namespace forcesync::diagrams {
 /// wrist` run tick by tick (dt = the controller period, demand kind = drive.mode), the world
 /// therefore moves exactly as in that run.
 ///
-/// Clock: the world's time starts at 0 (the joint at rest at config.StartAngle(), the intention
+/// Clock: the world's time starts at 0 (the joint at rest at config.StartPosition(), the intention
 /// at θ_h(0)) and advances only by Step() once Start() was called; before, Step() only records the
 /// demand (the hand waits, the joint is held where it is). The emulator calls Start() when its
 /// drive is first enabled (or at once), so that the run and the intention share their t = 0.
@@ -69,7 +69,7 @@ class SimulatedWristPhysics final : public hardware::epos2::DrivePhysics {
 
   /// Validates `config` (std::invalid_argument / systems::ParameterError naming the key) and
   /// builds the world. config.drive_mode and the controller's keys are not used.
-  explicit SimulatedWristPhysics(const WristLoopConfig& config);
+  explicit SimulatedWristPhysics(const WristConfig& config);
   ~SimulatedWristPhysics() override;
   SimulatedWristPhysics(const SimulatedWristPhysics&) = delete;
   SimulatedWristPhysics& operator=(const SimulatedWristPhysics&) = delete;
@@ -85,7 +85,7 @@ class SimulatedWristPhysics final : public hardware::epos2::DrivePhysics {
   const State& state() const { return state_; }
   /// ok() unless a step failed (then the world is frozen at status().time).
   const systems::SimulationStatus& status() const { return status_; }
-  const WristLoopConfig& config() const { return config_; }
+  const WristConfig& config() const { return config_; }
   const systems::Diagram& world() const { return *world_; }
 
  private:
@@ -98,7 +98,7 @@ class SimulatedWristPhysics final : public hardware::epos2::DrivePhysics {
     double period, offset;
   };
 
-  WristLoopConfig config_;
+  WristConfig config_;
   std::unique_ptr<systems::Diagram> world_;
   std::unique_ptr<systems::Simulator> simulator_;
   systems::InputPort<double> setpoint_;

@@ -7,10 +7,11 @@
 #include <stdexcept>
 
 #include "analysis/least_squares_accumulator.h"
-#include "diagrams/paper_loop.h"
+#include "control/intention_law_registry.h"
 #include "control/learning_estimator.h"
-#include "control/measurement_sampler.h"
 #include "control/rbf_estimator.h"
+#include "diagrams/intention_source.h"
+#include "diagrams/rig_config.h"
 #include "systems/framework/context.h"
 #include "systems/framework/flat_system.h"
 #include "systems/simulation/simulator.h"
@@ -35,45 +36,37 @@ std::string Num(double v) {
 
 }  // namespace
 
-StabilitySignals StabilitySignalsOf(const PaperLoop& loop) {
-  StabilitySignals s;
-  s.force = loop.true_force;
-  s.tip_position = loop.tip_position;
-  s.axis = 0;
-  s.command = loop.command;
-  s.intention = loop.intention;
-  s.estimate = loop.estimate;
-  const systems::Diagram& controller = *loop.controller;
-  for (int i = 0; i < controller.num_subsystems(); ++i) {
-    const systems::System& sub = controller.subsystem(i);
-    if (sub.name() == "estimator" && loop.estimate.valid()) s.estimator = &sub;
-    if (const auto* sensor = dynamic_cast<const control::MeasurementSampler*>(&sub)) {
-      s.sampled_force = sensor->get_force_output();
-      s.sampled_x = sensor->get_x_output();
-      s.sampled_xdot = sensor->get_xdot_output();
-    }
-  }
-  return s;
-}
-
-StabilityMonitors::StabilityMonitors(const systems::Diagram& diagram, StabilitySignals signals,
-                                     const PaperLoopConfig& config)
+StabilityMonitors::StabilityMonitors(const systems::Diagram& diagram, LoopSignals signals,
+                                     const RigConfig& config)
     : diagram_(&diagram),
       signals_(std::move(signals)),
-      config_(config),
-      dt_(config.controller_period),
-      gamma_(config.gamma),
-      k_h_(config.k_h) {
-  if (!signals_.force.valid() || !signals_.tip_position.valid() || !signals_.command.valid() ||
+      settings_(config.loop.monitors),
+      integrator_(config.loop.integrator),
+      integrator_settings_(config.loop.settings),
+      c_h_law_(control::CHatLawName(config.loop.law_options.c_h_law)),
+      dt_(config.loop.controller_period),
+      gamma_(0.0),
+      k_h_(config.loop.human.k_h) {
+  if (!signals_.force.valid() || !signals_.position.valid() || !signals_.command.valid() ||
       !signals_.intention.valid())
     throw std::invalid_argument(
-        "StabilityMonitors: the force, tip position, command and intention ports are required");
+        "StabilityMonitors: the force, position, command and intention signals are required");
+  // The c_h law is a reading, not a variant: the report names the variants besides it.
+  {
+    std::unique_ptr<RigConfig> paper_sign = config.Clone();
+    paper_sign->loop.law_options.c_h_law = control::CHatLaw::kPaper;
+    robust_variants_ = paper_sign->ModifiedLaws();
+  }
+  const control::IntentionLaw& law = config.law();
+  if (!law.gamma_key.empty()) gamma_ = config.loop.laws.Number(law.gamma_key);
+  const control::LawContext law_context = config.LawContextOf();
   force_ = analysis::PortReader<double>(signals_.force);
-  tip_ = analysis::PortReader<Eigen::Vector2d>(signals_.tip_position);
+  position_ = ScalarSignalReader(signals_.position);
   command_ = analysis::PortReader<double>(signals_.command);
   intention_ = analysis::PortReader<double>(signals_.intention);
-  xi_[kPaper] = Eigen::Vector3d(config.c_h / k_h_, config.k1 / k_h_, config.k2 / k_h_);
-  xi_[kCorrected] = Eigen::Vector3d(config.c_h / k_h_, -config.k1 / k_h_, -config.k2 / k_h_);
+  const HumanSettings& h = config.loop.human;
+  xi_[kPaper] = Eigen::Vector3d(h.c_h / k_h_, h.k1 / k_h_, h.k2 / k_h_);
+  xi_[kCorrected] = Eigen::Vector3d(h.c_h / k_h_, -h.k1 / k_h_, -h.k2 / k_h_);
   c_ = 1.0 / k_h_;
 
   if (!signals_.estimate.valid()) {
@@ -82,24 +75,24 @@ StabilityMonitors::StabilityMonitors(const systems::Diagram& diagram, StabilityS
         "docs/equations.md §5";
   } else {
     estimate_ = analysis::PortReader<control::IntentionEstimate>(signals_.estimate);
-    switch (config.controller) {
-      case Controller::kImpedance:
-        not_checked_ = "impedance control has no estimator";
+    switch (law.theorem) {
+      case control::LyapunovTheorem::kNone:
+        not_checked_ = "the law '" + law.name + "' claims no Lyapunov function";
         break;
-      case Controller::kAdaptive:
+      case control::LyapunovTheorem::kTheorem1:
         law_ = Law::kAdaptive;
         break;
-      case Controller::kLearning:
+      case control::LyapunovTheorem::kTheorem2:
         law_ = Law::kLearning;
         learning_ = dynamic_cast<const control::LearningEstimator*>(signals_.estimator);
-        memory_length_ =
-            learning_ != nullptr
-                ? learning_->memory_length()
-                : static_cast<int>(std::lround(config.EffectiveLearningPeriod() / dt_));
+        learning_period_ = control::EffectiveLearningPeriod(law_context);
+        memory_length_ = learning_ != nullptr
+                             ? learning_->memory_length()
+                             : static_cast<int>(std::lround(learning_period_ / dt_));
         window_ = std::make_unique<analysis::MovingWindowSum>(std::max(1, memory_length_));
         c_ = 1.0 / k_h_ + gamma_ / 2.0;
         break;
-      case Controller::kNn:
+      case control::LyapunovTheorem::kTheorem3:
         network_ = dynamic_cast<const control::RbfEstimator*>(signals_.estimator);
         if (network_ == nullptr || !signals_.sampled_force.valid()) {
           not_checked_ =
@@ -117,6 +110,15 @@ StabilityMonitors::StabilityMonitors(const systems::Diagram& diagram, StabilityS
         break;
     }
   }
+  // Theorem 1 is stated for a constant intention (θ̇ = 0 in the derivative of V1): a
+  // point-to-point intention that moves to its target (the wrist's minimum-jerk move) is judged
+  // once it has arrived. During the move dV1/dt has the extra term −θ̃ᵀθ̇/γ, which no
+  // inequality of (28) bounds (docs/stability_analysis.md, "The wrist in joint space").
+  double intention_settles_at = 0.0;
+  if (law_ == Law::kAdaptive) {
+    const IntentionSpec spec = config.Intention();
+    if (spec.kind == IntentionSpec::Kind::kMinimumJerk) intention_settles_at = spec.t1;
+  }
   const char* equation =
       law_ == Law::kLearning ? "(36)" : (law_ == Law::kNetwork ? "(40)" : "(28)");
   const char* theorem =
@@ -126,9 +128,11 @@ StabilityMonitors::StabilityMonitors(const systems::Diagram& diagram, StabilityS
       analysis::DissipationCheck::Options o;
       o.name = std::string(theorem) + " " + equation + ", " + kReadingName[r] + " reading" +
                (f == kLemma2 ? ", Lemma 2 form" : "");
-      o.relative_tolerance = config.stability.monitors.tolerance;
+      o.relative_tolerance = settings_.tolerance;
       o.absolute_tolerance = 1e-15;
-      if (law_ == Law::kLearning) o.start_time = config.EffectiveLearningPeriod() - 0.5 * dt_;
+      if (law_ == Law::kLearning) o.start_time = learning_period_ - 0.5 * dt_;
+      if (law_ == Law::kAdaptive && intention_settles_at > 0.0)
+        o.start_time = intention_settles_at - 0.5 * dt_;
       checks_.emplace_back(o);
     }
 }
@@ -147,7 +151,7 @@ void StabilityMonitors::Bind(const systems::Context& context) {
 
 StabilityMonitors::Integrals StabilityMonitors::Sample(const systems::Context& context) {
   const double f = force_.Read(context);
-  const double e = tip_.Read(context)[signals_.axis] - command_.Read(context);
+  const double e = position_.Read(context) - command_.Read(context);
   return {f * f, e * f, std::abs(e * f), e * e};
 }
 
@@ -182,7 +186,7 @@ void StabilityMonitors::FirstPassSample(const systems::Context& c) {
 void StabilityMonitors::FinishFirstPass() {
   // The readers were bound to the first pass's context: rebind on the next call.
   for (auto* reader : {&force_, &command_, &intention_, &sf_, &sx_, &sxd_}) reader->Unbind();
-  tip_.Unbind();
+  position_.Unbind();
   estimate_.Unbind();
   weights_.Unbind();
   if (law_ != Law::kNetwork) return;
@@ -208,8 +212,8 @@ void StabilityMonitors::AttachTo(systems::Simulator& simulator, double t_final) 
     // The same run from the same initial context: deterministic, so the fit is over exactly the
     // network inputs the monitored run will see.
     systems::SimulatorConfig sim_config;
-    sim_config.integrator = config_.integrator;
-    sim_config.settings = config_.settings;
+    sim_config.integrator = integrator_;
+    sim_config.settings = integrator_settings_;
     systems::Simulator pass(*diagram_, simulator.context().Clone(), sim_config);
     pass.AddMonitor([this](const systems::Context& c) {
       FirstPassSample(c);
@@ -262,8 +266,7 @@ void StabilityMonitors::Tick(const systems::Context& context, long k) {
         const double supply = -c_ * d.f2 + (f == kLemma2 ? d.ef : 0.0);
         const double abs_supply = c_ * d.f2 + (f == kLemma2 ? d.abs_ef : 0.0);
         const bool ok = check.Add(t, v, supply, abs_supply);
-        if (!ok && r == kCorrected && f == kLemma2 && config_.stability.monitors.stop &&
-            !stopped_) {
+        if (!ok && r == kCorrected && f == kLemma2 && settings_.stop && !stopped_) {
           stopped_ = true;
           const auto& in = check.first_violation();
           stop_reason_ = "Lyapunov monitor '" + check.options().name + "' broken on [" +
@@ -295,7 +298,7 @@ void StabilityMonitors::Tick(const systems::Context& context, long k) {
     tail_e2_ += d.e2;
     tail_time_ += t - t_before;
   }
-  e_max_ = std::max(e_max_, std::abs(tip_.Read(context)[signals_.axis] - command_.Read(context)));
+  e_max_ = std::max(e_max_, std::abs(position_.Read(context) - command_.Read(context)));
   if (k % kStateScanTicks == 0) {
     const Eigen::VectorXd& xc = context.continuous_state();
     const Eigen::VectorXd& xd = context.discrete_state();
@@ -352,11 +355,8 @@ StabilityReport StabilityMonitors::Report() const {
   r.checked = true;
   r.tick = dt_;
   r.ticks = ticks_;
-  r.c_h_law = std::string(control::CHatLawName(config_.stability.laws.estimator.c_h_law));
-  control::IntentionLawOptions variants = config_.stability.laws.estimator;
-  variants.c_h_law = control::CHatLaw::kPaper;  // the c_h law is a reading, not a variant
-  r.robust_variants = !variants.IsPaper() || config_.stability.laws.inner_sigma != 0 ||
-                      !std::isinf(config_.stability.laws.inner_upsilon_max);
+  r.c_h_law = c_h_law_;
+  r.robust_variants = robust_variants_;
   r.signals = signals_.held_signals ? "sampled" : "continuous";
   r.not_checked = not_checked_;
   switch (law_) {
@@ -448,9 +448,9 @@ StabilityReport StabilityMonitors::Report() const {
     r.f_tail_start = tail_start_;
   }
   r.e_decays = r.e_tail_rms < 1e-6 || r.e_tail_rms < 0.1 * r.e_rms;
-  r.converged_rms = config_.stability.monitors.converged_rms;
+  r.converged_rms = settings_.converged_rms;
   r.f_converges = r.f_tail_rms < r.converged_rms;
-  r.state_bound = config_.stability.monitors.state_bound;
+  r.state_bound = settings_.state_bound;
   r.max_abs_state = max_abs_state_;
   r.states_bounded = max_abs_state_ < r.state_bound;
   if (max_state_index_ >= 0) {
@@ -468,9 +468,10 @@ StabilityReport StabilityMonitors::Report() const {
   return r;
 }
 
-std::unique_ptr<StabilityMonitors> MakeStabilityMonitors(const PaperLoop& loop) {
-  if (!loop.config.stability.monitors.lyapunov) return nullptr;
-  return std::make_unique<StabilityMonitors>(*loop.diagram, StabilitySignalsOf(loop), loop.config);
+std::unique_ptr<StabilityMonitors> MakeStabilityMonitors(const ClosedLoop& loop,
+                                                         const RigConfig& config) {
+  if (!config.loop.monitors.lyapunov) return nullptr;
+  return std::make_unique<StabilityMonitors>(*loop.diagram, loop.signals, config);
 }
 
 }  // namespace forcesync::diagrams

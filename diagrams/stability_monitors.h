@@ -10,10 +10,12 @@
 #include "analysis/dissipation_check.h"
 #include "analysis/moving_window_sum.h"
 #include "analysis/port_reader.h"
-#include "diagrams/paper_loop_config.h"
-#include "diagrams/stability_report.h"
 #include "control/intention_estimate.h"
+#include "diagrams/closed_loop.h"
+#include "diagrams/monitor_settings.h"
+#include "diagrams/stability_report.h"
 #include "systems/framework/diagram.h"
+#include "systems/simulation/integrator.h"
 #include "systems/simulation/monitor.h"
 
 namespace forcesync::systems {
@@ -31,35 +33,14 @@ class RbfEstimator;
 
 namespace forcesync::diagrams {
 
-struct PaperLoop;
-
-/// The signals of a closed loop that StabilityMonitors read: ports of the simulated diagram (any
-/// depth) and the estimator block.
-struct StabilitySignals {
-  systems::OutputPort<double> force;                  ///< f [N], the theorems' (true) force
-  systems::OutputPort<Eigen::Vector2d> tip_position;  ///< x [m] on `axis`
-  int axis = 0;
-  systems::OutputPort<double> command;    ///< x_d [m], the held command of (11)
-  systems::OutputPort<double> intention;  ///< x_h [m]
-  /// The estimator's estimate (invalid: no estimator, e.g. the impedance baseline).
-  systems::OutputPort<control::IntentionEstimate> estimate;
-  /// The estimator block: a LearningEstimator (V2 reads its memory) or an RbfEstimator (V3 reads
-  /// its weights and basis); another block only gives V1.
-  const systems::System* estimator = nullptr;
-  /// The controller's samples f_k, x_k, ẋ_k (the network's input z_k for Theorem 3's fit).
-  systems::OutputPort<double> sampled_force, sampled_x, sampled_xdot;
-  /// f, x and x_d are piecewise constant between ticks (the idealised loop): integrate the supply
-  /// rate as held over each interval instead of by the trapezoid rule.
-  bool held_signals = false;
-};
-
-/// The signals of the paper's arm loop: the world's true force and tip, the controller's command,
-/// estimate, estimator and sampler ("sensor").
-StabilitySignals StabilitySignalsOf(const PaperLoop& loop);
+class RigConfig;
+struct ClosedLoop;
 
 /// Every statement of docs/equations.md §5 watched along a run, from the estimator's state and the
-/// true human parameters of the config (known in simulation): docs/stability_analysis.md,
-/// "Lyapunov monitors". The law of config.controller chooses the theorem:
+/// true human parameters of the config (known in simulation), on any rig: in its interaction space
+/// (the arm's x [m] and f [N]; a joint's θ [rad] and τ [N m]; docs/stability_analysis.md,
+/// "Lyapunov monitors", and "The wrist in joint space"). The theorem the law of config.loop.law is
+/// registered with (control::LyapunovTheorem) chooses the function:
 ///
 ///   adaptive (18): Theorem 1, V1 = |θ̂ − θ|²/(2γ), θ = [x_h, c_h/k_h, ±k1/k_h, ±k2/k_h], (28) with
 ///                  c = 1/k_h;
@@ -83,8 +64,7 @@ StabilitySignals StabilitySignalsOf(const PaperLoop& loop);
 class StabilityMonitors {
  public:
   /// Throws std::invalid_argument if a port the law needs is missing.
-  StabilityMonitors(const systems::Diagram& diagram, StabilitySignals signals,
-                    const PaperLoopConfig& config);
+  StabilityMonitors(const systems::Diagram& diagram, LoopSignals signals, const RigConfig& config);
   ~StabilityMonitors();
   StabilityMonitors(const StabilityMonitors&) = delete;
   StabilityMonitors& operator=(const StabilityMonitors&) = delete;
@@ -121,8 +101,13 @@ class StabilityMonitors {
   int BasisValues(const systems::Context& context, double* s);
 
   const systems::Diagram* diagram_;
-  StabilitySignals signals_;
-  PaperLoopConfig config_;
+  LoopSignals signals_;
+  MonitorSettings settings_;
+  systems::IntegratorKind integrator_;
+  systems::IntegratorSettings integrator_settings_;
+  std::string c_h_law_;
+  bool robust_variants_ = false;
+  double learning_period_ = 0.0;
   Law law_ = Law::kNone;
   std::string not_checked_;
   double dt_, gamma_, k_h_, t_final_ = 0.0, tail_start_ = 0.0;
@@ -141,7 +126,7 @@ class StabilityMonitors {
   systems::OutputPort<Eigen::VectorXd> weights_port_;
 
   analysis::PortReader<double> force_, command_, intention_, sf_, sx_, sxd_;
-  analysis::PortReader<Eigen::Vector2d> tip_;
+  ScalarSignalReader position_;
   analysis::PortReader<control::IntentionEstimate> estimate_;
   analysis::PortReader<Eigen::VectorXd> weights_;
 
@@ -161,7 +146,8 @@ class StabilityMonitors {
   std::string stop_reason_;
 };
 
-/// The monitors of a paper loop when config.stability.monitors.lyapunov is set, else null.
-std::unique_ptr<StabilityMonitors> MakeStabilityMonitors(const PaperLoop& loop);
+/// The monitors of a rig's loop when config.loop.monitors.lyapunov is set, else null.
+std::unique_ptr<StabilityMonitors> MakeStabilityMonitors(const ClosedLoop& loop,
+                                                         const RigConfig& config);
 
 }  // namespace forcesync::diagrams

@@ -2,8 +2,7 @@
 
 #include <memory>
 
-#include "diagrams/estimator_factory.h"
-#include "diagrams/wrist_loop_config.h"
+#include "diagrams/wrist_config.h"
 #include "systems/framework/diagram.h"
 
 namespace forcesync::diagrams {
@@ -37,15 +36,13 @@ inline constexpr const char* kDriveSetpoint = "drive_setpoint";
 ///
 /// Inputs (joint_ports): external_torque τ double [N m] (the paper's sign: τ < 0 when the joint
 /// lags the intention), angle θ double [rad], angular_velocity θ̇ double [rad/s]. Output:
-/// drive_setpoint double (rad, rad/s or A). Further outputs, for loggers and monitors: f_filtered
-/// [rad] (τ' of (12)), x0 [rad], x_d [rad], theta_r [rad], estimate (IntentionEstimate; only with
-/// an estimator). Nothing here knows which world it runs against: the same diagram runs against the
-/// simulated wrist and against the hardware. Throws std::invalid_argument / systems::ParameterError
-/// naming the key or block and the value.
-std::unique_ptr<systems::Diagram> BuildWristController(const WristLoopConfig& config);
-
-/// The law config.controller names, with its γ (config.Gamma()), as the outer loop's estimator
-/// (empty for impedance); config.estimator_factory if set.
-EstimatorFactory WristEstimatorOf(const WristLoopConfig& config);
+/// drive_setpoint double (rad, rad/s or A). Further outputs, for loggers and monitors: the outer
+/// loop's (controller_ports: f_filtered [rad] (τ' of (12)), x0 [rad], x_d [rad], estimate with a
+/// law, sampled_force [N m], sampled_x [rad], sampled_xdot [rad/s]) and theta_r [rad]. The law is
+/// the one config.loop.law names, with its keys, the ĉ_h law and the robust variants. Nothing here
+/// knows which world it runs against: the same diagram runs against the simulated wrist and against
+/// the hardware. Throws std::invalid_argument / systems::ParameterError naming the key or block and
+/// the value.
+std::unique_ptr<systems::Diagram> BuildWristController(const WristConfig& config);
 
 }  // namespace forcesync::diagrams

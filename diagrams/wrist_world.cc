@@ -1,5 +1,6 @@
 #include "diagrams/wrist_world.h"
 
+#include "diagrams/adapting_human.h"
 #include "diagrams/force_sensor_chain.h"
 #include "diagrams/intention_source.h"
 #include "diagrams/wrist_controller.h"
@@ -15,8 +16,7 @@ namespace forcesync::diagrams {
 namespace {
 
 // The one wiring of the world; `demand_kind_input` adds the regulator's run-time kind input.
-std::unique_ptr<systems::Diagram> BuildWorld(const WristLoopConfig& config,
-                                             bool demand_kind_input) {
+std::unique_ptr<systems::Diagram> BuildWorld(const WristConfig& config, bool demand_kind_input) {
   config.Validate();
   systems::DiagramBuilder b("world");
   plants::Epos2MotionRegulatorSettings motion = config.motion_regulator;
@@ -26,15 +26,18 @@ std::unique_ptr<systems::Diagram> BuildWorld(const WristLoopConfig& config,
   auto* current =
       b.AddSystem<plants::Epos2CurrentRegulator>("current_regulator", config.current_regulator);
   auto* motor = b.AddSystem<plants::GearedMotor>("motor", config.motor);
-  auto* joint = b.AddSystem<plants::SingleJointPlant>("joint", config.TotalJointInertia(),
-                                                      config.joint_friction, config.StartAngle());
+  auto* joint = b.AddSystem<plants::SingleJointPlant>(
+      "joint", config.TotalJointInertia(), config.joint_friction, config.StartPosition());
   plants::JointHumanLimbParameters limb;
-  limb.c_h = config.c_h;
-  limb.k_h = config.k_h;
-  limb.k1 = config.k1;
-  limb.k2 = config.k2;
+  limb.c_h = config.loop.human.c_h;
+  limb.k_h = config.loop.human.k_h;
+  limb.k1 = config.loop.human.k1;
+  limb.k2 = config.loop.human.k2;
   auto* human = b.AddSystem<plants::JointHumanLimb>("human", limb);
-  const systems::OutputPort<double> intention = AddIntentionSource(b, config.Intention());
+  // The scenario's intention, or a human who adapts it towards the joint (human.adaptation_rate).
+  const systems::OutputPort<double> intention = AddAdaptingHuman(
+      b, config.loop.human.adaptation_rate, AddIntentionSource(b, config.Intention()),
+      ScalarSignal::Of(joint->get_angle_output()));
 
   b.ExportInput(regulator->get_setpoint_input(), joint_ports::kDriveSetpoint);
   if (demand_kind_input) b.ExportInput(regulator->get_demand_kind_input(), kDriveDemandKind);
@@ -50,9 +53,9 @@ std::unique_ptr<systems::Diagram> BuildWorld(const WristLoopConfig& config,
   b.Connect(joint->get_angle_output(), human->get_angle_input());
   b.Connect(joint->get_angular_velocity_output(), human->get_angular_velocity_input());
 
-  b.ExportOutput(
-      AddSensorModel(b, config.sensor, config.controller_period, human->get_torque_output()),
-      joint_ports::kExternalTorque);
+  b.ExportOutput(AddSensorModel(b, config.loop.sensor, config.loop.controller_period,
+                                human->get_torque_output()),
+                 joint_ports::kExternalTorque);
   b.ExportOutput(joint->get_angle_output(), joint_ports::kAngle);
   b.ExportOutput(joint->get_angular_velocity_output(), joint_ports::kAngularVelocity);
   b.ExportOutput(human->get_torque_output(), "true_torque");
@@ -65,11 +68,11 @@ std::unique_ptr<systems::Diagram> BuildWorld(const WristLoopConfig& config,
 
 }  // namespace
 
-std::unique_ptr<systems::Diagram> BuildWristWorld(const WristLoopConfig& config) {
+std::unique_ptr<systems::Diagram> BuildWristWorld(const WristConfig& config) {
   return BuildWorld(config, false);
 }
 
-std::unique_ptr<systems::Diagram> BuildWristWorldWithDemandKind(const WristLoopConfig& config) {
+std::unique_ptr<systems::Diagram> BuildWristWorldWithDemandKind(const WristConfig& config) {
   return BuildWorld(config, true);
 }
 

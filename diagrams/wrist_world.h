@@ -1,9 +1,8 @@
 #pragma once
 
-#include <functional>
 #include <memory>
 
-#include "diagrams/wrist_loop_config.h"
+#include "diagrams/wrist_config.h"
 #include "systems/framework/diagram.h"
 
 namespace forcesync::diagrams {
@@ -26,9 +25,10 @@ namespace forcesync::diagrams {
 /// [rad], angular_velocity θ̇ [rad/s] (the drive's encoder, exact); for loggers and monitors:
 /// true_torque τ [N m] (the limb's), intention θ_h [rad], motor_current i [A], motor_voltage u
 /// [V], current_demand i_d [A]. The intention is AddIntentionSource's: minimum-jerk point to point,
-/// forward and back between two angles (periodic, arbitrary), or a recording. The joint starts at
-/// rest at config.StartAngle(); no gravity acts about its axis.
-std::unique_ptr<systems::Diagram> BuildWristWorld(const WristLoopConfig& config);
+/// forward and back between two angles (periodic, arbitrary), or a recording; with
+/// human.adaptation_rate > 0 it adapts towards the joint's angle (AddAdaptingHuman). The joint
+/// starts at rest at config.StartPosition(); no gravity acts about its axis.
+std::unique_ptr<systems::Diagram> BuildWristWorld(const WristConfig& config);
 
 /// The name of BuildWristWorldWithDemandKind's second input.
 inline constexpr char kDriveDemandKind[] = "drive_demand_kind";
@@ -40,9 +40,6 @@ inline constexpr char kDriveDemandKind[] = "drive_demand_kind";
 /// regulator restarts from zero when the kind changes, power off demands no current at once, and
 /// a current demand goes straight to the current regulator (Epos2MotionRegulator with
 /// demand_kind_input). For the rig emulator (diagrams/simulated_wrist_physics.h).
-std::unique_ptr<systems::Diagram> BuildWristWorldWithDemandKind(const WristLoopConfig& config);
-
-/// How a wrist loop gets its world: BuildWristWorld, or anything with the same boundary.
-using WristWorldFactory = std::function<std::unique_ptr<systems::Diagram>(const WristLoopConfig&)>;
+std::unique_ptr<systems::Diagram> BuildWristWorldWithDemandKind(const WristConfig& config);
 
 }  // namespace forcesync::diagrams

@@ -11,17 +11,17 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "config/usage_error.h"
 #include "hardware/can/can_uri.h"
 #include "hardware/can/cannelloni_transport.h"
 #include "hardware/epos2/cia402.h"
 #include "hardware/netft/netft_error.h"
 #include "hardware/netft/udp_endpoint.h"
-#include "study/usage_error.h"
 
 namespace forcesync::emulation {
 
+using config::UsageError;
 using hardware::epos2::DriveDemand;
-using study::UsageError;
 using Clock = RigEmulator::Clock;
 
 namespace {

@@ -105,7 +105,7 @@ class RigEmulator {
  public:
   using Clock = std::chrono::steady_clock;
 
-  /// Opens the devices and builds the world. Throws study::UsageError, one line, for anything that
+  /// Opens the devices and builds the world. Throws config::UsageError, one line, for anything that
   /// stops it from starting: a bad URI or endpoint, a device that cannot be opened, a UDP port in
   /// use, an invalid config. `log` must outlive the emulator; its origin is set by Run().
   RigEmulator(const RigEmulatorOptions& options, EmulatorEventLog& log);
@@ -130,6 +130,7 @@ class RigEmulator {
   void RequestStop();
 
   const RigEmulatorStats& stats() const { return stats_; }
+  const RigEmulatorOptions& options() const { return options_; }
   const diagrams::SimulatedWristPhysics& physics() const { return *physics_; }
 
  private:

@@ -6,11 +6,12 @@
 #include <string_view>
 #include <vector>
 
-#include "diagrams/wrist_loop_config.h"
+#include "config/config_request.h"
+#include "config/key_table.h"
+#include "diagrams/wrist_config.h"
 #include "emulation/netft_axis_mapping.h"
 #include "hardware/epos2/epos2_units.h"
 #include "hardware/netft/netft_box_emulator.h"
-#include "study/config_loader.h"
 
 namespace forcesync::emulation {
 
@@ -21,7 +22,7 @@ enum class WorldStart {
 };
 
 /// Everything `forcesync emulate --rig wrist` plays, as config keys:
-/// - `wrist`: every key of `forcesync simulate --rig wrist` (WristLoopConfig: human.*, intention.*,
+/// - `wrist`: every key of `forcesync simulate --rig wrist` (WristConfig: human.*, intention.*,
 ///   joint.*, motor.*, drive.*, sensor.*, integrator.*, the scenario …), so that one YAML file
 ///   serves both; the world's keys act here, the controller's (impedance.*, adaptive.*, …, the
 ///   run's duration) are accepted, validated and not used, and drive.mode is not used either (the
@@ -36,7 +37,7 @@ enum class WorldStart {
 /// The drive's units are the physics': gear ratio motor.N, torque constant motor.k_t, efficiency
 /// motor.efficiency, with epos2.encoder_lines and epos2.invert_direction.
 struct RigEmulatorConfig {
-  diagrams::WristLoopConfig wrist;
+  diagrams::WristConfig wrist;
 
   std::uint8_t node_id = 1;
   std::int64_t encoder_lines = 500;
@@ -56,22 +57,19 @@ struct RigEmulatorConfig {
   double world_start_delay_s = 0.0;
   double world_log_period_s = 0.01;
 
-  /// Sets one key: an emulator key here, any other key through WristLoopConfig::SetValue.
+  /// The emulator's own keys (the key system's table: config/key_table.h).
+  static const config::KeyTable<RigEmulatorConfig>& EmulatorKeyTable();
+  /// Sets one key: an emulator key here, any other key through the wrist's table.
   /// std::invalid_argument naming the key and what is allowed (an unknown key lists the
   /// emulator's keys and says where the wrist's are listed). Unchanged on error.
-  void SetValue(std::string_view key, std::string_view value);
-  struct KeyInfo {
-    std::string key;
-    std::string value;
-    std::string help;
-  };
+  config::KeyAssignment SetValue(std::string_view key, std::string_view value);
   /// The emulator's own keys, with their current values and meanings.
-  std::vector<KeyInfo> EmulatorKeys() const;
+  std::vector<config::KeyInfo> EmulatorKeys() const;
   /// Every key: the emulator's, then the wrist's.
-  std::vector<KeyInfo> Keys() const;
-  /// The wrist's Validate() and every emulator key's range and the rules between them (a force
-  /// axis needs a lever arm; the units must make a valid Epos2UnitConfig); std::invalid_argument
-  /// naming the key, the value and the range.
+  std::vector<config::KeyInfo> Keys() const;
+  /// The wrist's Validate() and every emulator key's range and the rules between them (the units
+  /// must make a valid Epos2UnitConfig); std::invalid_argument naming the key, the value and the
+  /// range.
   void Validate() const;
 
   hardware::epos2::Epos2UnitConfig UnitConfig() const;
@@ -86,8 +84,9 @@ struct ResolvedRigEmulatorConfig {
   std::map<std::string, std::string> origin;
 };
 
-/// Applies `request` (defaults < YAML file < explicit flags < --set, in order) and validates.
-/// Throws study::UsageError with one line naming the key, where it was set and what is allowed.
-ResolvedRigEmulatorConfig ResolveRigEmulatorConfig(const study::ConfigRequest& request);
+/// Applies `request` (defaults < YAML file < explicit flags < --set, in order:
+/// config::ApplyConfigRequest) and validates. Throws config::UsageError with one line naming the
+/// key, where it was set and what is allowed.
+ResolvedRigEmulatorConfig ResolveRigEmulatorConfig(const config::ConfigRequest& request);
 
 }  // namespace forcesync::emulation

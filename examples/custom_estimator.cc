@@ -1,8 +1,9 @@
-// Swapping in a different intention estimator: the adaptive law (18) with σ-modification
-// (leakage towards the start position), a textbook robustness fix, written as a block here and
-// plugged into the paper's loop through PaperLoopConfig::estimator_factory. It runs the
-// point-to-point and periodic cases with the paper's law and with this one and prints the force
-// metrics side by side.
+// A user's intention law: the adaptive law (18) with σ-modification (leakage towards the start
+// position), a textbook robustness fix, written as a block here and registered by name with the
+// keys it brings (control::IntentionLawRegistry), so that a config selects it like a built-in
+// law: `run.controller=leaky`, `leaky.gamma`, `leaky.sigma` — from --set, a YAML file or a sweep.
+// It runs the arm's point-to-point and periodic cases with the paper's law and with this one and
+// prints the force metrics side by side.
 //
 //   ./build/examples/custom_estimator [sigma]        (default σ = 0.05 1/s)
 //
@@ -13,8 +14,11 @@
 #include <cstdlib>
 #include <string>
 
-#include "diagrams/paper_case.h"
 #include "control/intention_estimate.h"
+#include "control/intention_law_registry.h"
+#include "rigs/builtin_rigs.h"
+#include "study/config_loader.h"
+#include "study/loop_run.h"
 #include "systems/framework/diagram_builder.h"
 #include "systems/framework/leaf_system.h"
 
@@ -76,38 +80,54 @@ class LeakyAdaptiveEstimator final : public systems::LeafSystem {
   int gamma_, sigma_;
 };
 
-void Compare(diagrams::Scenario scenario, double sigma) {
-  diagrams::PaperLoopConfig config;
-  config.scenario = scenario;
-  config.controller = diagrams::Controller::kAdaptive;
-  config.arm.backend = plants::ArmBackend::kClosedForm;  // fast; Simbody gives the same to 1e-9
-  const diagrams::PaperCaseResult paper = diagrams::RunPaperCase(config);
-
-  config.estimator_factory = [sigma](systems::DiagramBuilder& b,
-                                     const control::IntentionEstimate& initial, double period) {
-    auto* e = b.AddSystem<LeakyAdaptiveEstimator>("estimator", 0.01, sigma, initial, period);
-    diagrams::EstimatorPorts ports;
-    ports.force = &e->get_force_input();
-    ports.x = &e->get_x_input();
-    ports.xdot = &e->get_xdot_input();
-    ports.estimate = &e->get_estimate_output();
-    return ports;
+/// The law as the registry knows it: its name, its keys (with their defaults and ranges) and how
+/// it builds its block from a config.
+control::IntentionLaw LeakyAdaptiveLaw() {
+  control::IntentionLaw law;
+  law.name = "leaky";
+  law.help = "the adaptive law (18) with sigma-modification towards the start position";
+  // Its V1 is the adaptive law's, but the leak adds −σ θ̃ᵀ(θ̂ − θ̂(0))/γ to V̇1: no theorem is
+  // claimed for it (the monitors say so).
+  law.keys = {
+      control::LawKey::Number("leaky.gamma", "adaptation gain gamma", 0.01, config::Positive()),
+      control::LawKey::Number("leaky.sigma", "leak rate sigma [1/s]", 0.05,
+                              config::NonNegative("1/s"))};
+  law.build = [](systems::DiagramBuilder& b, const control::LawContext& c) {
+    auto* e = b.AddSystem<LeakyAdaptiveEstimator>("estimator", c.parameters->Number("leaky.gamma"),
+                                                  c.parameters->Number("leaky.sigma"), c.initial,
+                                                  c.period);
+    return control::PortsOf(*e);
   };
-  const diagrams::PaperCaseResult leaky = diagrams::RunPaperCase(config);
+  return law;
+}
 
-  std::printf("%s (%.0f s)\n", std::string(diagrams::ToString(scenario)).c_str(),
-              config.EffectiveDuration());
+void Compare(const std::string& scenario, double sigma) {
+  const study::RigDefinition& arm = study::RigRegistry::Global().Get("arm");
+  auto run = [&](std::vector<std::string> sets) {
+    study::ConfigRequest request;
+    request.sets = {"run.scenario=" + scenario, "arm.backend=analytic"};  // Simbody: the same
+    request.sets.insert(request.sets.end(), sets.begin(), sets.end());
+    const study::ResolvedConfig resolved = study::ResolveConfig(arm, request);
+    return study::RunLoop(arm, *resolved.config);
+  };
+  const study::RunResult paper = run({"run.controller=adaptive"});
+  const study::RunResult leaky =
+      run({"run.controller=leaky", "leaky.sigma=" + std::to_string(sigma)});
+  std::printf("%s (%.0f s)\n", scenario.c_str(), paper.config->EffectiveDuration());
   for (const auto* r : {&paper, &leaky}) {
     std::printf("  %-22s RMS |f| %.3f N, final |f| %.5f N, max joint error %.2e rad%s\n",
                 r == &paper ? "adaptive law (18)" : "with sigma-modification", r->force.rms,
-                r->force.final_abs, r->max_joint_error, r->status.ok() ? "" : "  (run failed)");
+                r->force.final_abs, r->Metric("max_joint_error"),
+                r->status.ok() ? "" : "  (run failed)");
   }
 }
 
 int main(int argc, char** argv) {
   const double sigma = argc > 1 ? std::atof(argv[1]) : 0.05;
+  rigs::RegisterBuiltInRigs();
+  control::IntentionLawRegistry::Global().Register(LeakyAdaptiveLaw());
   std::printf("sigma = %g 1/s\n", sigma);
-  Compare(diagrams::Scenario::kPointToPoint, sigma);
-  Compare(diagrams::Scenario::kPeriodic, sigma);
+  Compare("point-to-point", sigma);
+  Compare("periodic", sigma);
   return 0;
 }

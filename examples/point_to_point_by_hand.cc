@@ -1,6 +1,7 @@
 // The paper's point-to-point case (Section 5.1, Figs. 4-8) built by hand from the blocks, without
-// diagrams::BuildPaperLoop: a human limb pulls a two-link Simbody arm towards x_h = 0.25 m; the
-// adaptive law (18) moves the impedance model's rest position so that the force goes to zero.
+// a rig's loop builder (rigs/arm_rig.h): a human limb pulls a two-link Simbody arm towards
+// x_h = 0.25 m; the adaptive law (18) moves the impedance model's rest position so that the force
+// goes to zero.
 //
 //   ./build/examples/point_to_point_by_hand [out.csv]
 //
@@ -11,8 +12,6 @@
 #include <memory>
 #include <numbers>
 
-#include "plants/human_limb.h"
-#include "plants/two_link_arm_plant.h"
 #include "control/adaptive_estimator.h"
 #include "control/adaptive_inner_loop.h"
 #include "control/impedance_filter.h"
@@ -21,6 +20,8 @@
 #include "control/reference_shaper.h"
 #include "control/rest_position.h"
 #include "control/two_link_regressor.h"
+#include "plants/human_limb.h"
+#include "plants/two_link_arm_plant.h"
 #include "systems/framework/diagram_builder.h"
 #include "systems/primitives/constant_source.h"
 #include "systems/simulation/simulator.h"

@@ -45,16 +45,19 @@ set(fuzz_libraries_config_loader forcesync_study forcesync_diagrams)
 # simbody/simbody#766; gcc accepts it). The list is what the replay executable pulls from the
 # libraries (ld --print-map); a missing source is an undefined symbol at link time.
 set(fuzz_sources_config_loader
-    study/config_loader.cc study/known_instabilities.cc study/run_budget.cc
-    study/yaml_config_reader.cc analysis/plot_renderer.cc diagrams/config_keys.cc diagrams/paper_loop_config.cc
-    diagrams/stability_settings.cc diagrams/study_cases.cc diagrams/wrist_loop_config.cc
-    control/intention_law_options.cc control/rbf_estimator.cc
-    plants/epos2_current_regulator.cc plants/epos2_motion_regulator.cc plants/geared_motor.cc
-    plants/two_link_arm_parameters.cc systems/framework/context.cc systems/framework/diagram.cc
+    config/config_request.cc config/interval.cc config/renamed_keys.cc config/value_text.cc
+    config/yaml_config_reader.cc control/adaptive_estimator.cc control/built_in_laws.cc
+    control/intention_law_options.cc control/intention_law_registry.cc control/law_parameters.cc
+    control/learning_estimator.cc control/rbf_estimator.cc control/two_link_geometry.cc
+    control/two_link_kinematics.cc diagrams/arm_config.cc diagrams/loop_keys.cc
+    diagrams/loop_settings.cc diagrams/rig_config.cc diagrams/scenario.cc diagrams/wrist_config.cc
+    systems/framework/context.cc systems/framework/diagram.cc systems/framework/diagram_builder.cc
     systems/framework/flat_system.cc systems/framework/framework_error.cc
     systems/framework/leaf_system.cc systems/framework/state_names.cc systems/framework/system.cc
     systems/simulation/cvode_integrator.cc systems/simulation/dopri5_integrator.cc
-    systems/simulation/integrator.cc systems/simulation/rk4_integrator.cc)
+    systems/simulation/integrator.cc systems/simulation/rk4_integrator.cc
+    plants/epos2_current_regulator.cc plants/epos2_motion_regulator.cc plants/geared_motor.cc
+    plants/two_link_arm_parameters.cc study/config_loader.cc study/run_budget.cc)
 set(fuzz_packages_config_loader Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
     SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
     SUNDIALS::sunlinsoldense_shared SUNDIALS::sunnonlinsolfixedpoint_shared)

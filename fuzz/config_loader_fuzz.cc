@@ -1,6 +1,8 @@
 // Fuzz target for the YAML config loader and the --set parser (study::ResolveConfig and what a
-// run plans before it starts: ValidateConfig, RunBudget::Check, UnusedKeys, KnownInstabilitiesOf),
-// for both rigs. The input is read twice: as the text of a YAML config file, and line by line as
+// run plans before it starts from its config: ValidateConfig, RunBudget::Check, UnusedKeys), for
+// the arm's and the wrist's configs. (The rigs' documented instability regions are read from the
+// same configs by rigs/; their tests are tests/rigs/known_instabilities_test.cc.) The input is read
+// twice: as the text of a YAML config file, and line by line as
 // --set assignments. Whatever the input, the only way out is a result or a study::UsageError (a
 // one-line refusal): any other exception, a crash, a hang or an unbounded allocation is a bug
 // (the fuzzer's -rss_limit_mb and -timeout catch the last two). The corpus holds the inputs of
@@ -9,12 +11,14 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "diagrams/arm_config.h"
+#include "diagrams/wrist_config.h"
 #include "study/config_loader.h"
-#include "study/known_instabilities.h"
 #include "study/run_budget.h"
 #include "study/usage_error.h"
 
@@ -23,15 +27,15 @@ namespace {
 using forcesync::study::ConfigRequest;
 using forcesync::study::UsageError;
 
-template <class Resolve>
-void Plan(const ConfigRequest& request, const Resolve& resolve) {
+template <class Config>
+void Plan(const ConfigRequest& request) {
   try {
-    auto resolved = resolve(request);
-    forcesync::study::ValidateConfig(resolved.config, resolved.origin);
-    const auto budget = forcesync::study::RunBudget::Of(resolved.config);
+    const auto resolved = forcesync::study::ResolveConfig(std::make_unique<Config>(), request);
+    const forcesync::diagrams::RigConfig& config = *resolved.config;
+    forcesync::study::ValidateConfig(config, resolved.origin);
+    const auto budget = forcesync::study::RunBudget::Of(config, config.Clocks(), 24);
     budget.Check(forcesync::study::ResourceLimits{}, resolved.origin);
-    (void)forcesync::study::UnusedKeys(resolved.config, resolved.origin);
-    (void)forcesync::study::KnownInstabilitiesOf(resolved.config);
+    (void)forcesync::study::UnusedKeys(config, resolved.origin);
     if (!(budget.rows <= 1e6)) __builtin_trap();  // Check let an unbounded run through
   } catch (const UsageError&) {
     // The expected refusal.
@@ -41,8 +45,8 @@ void Plan(const ConfigRequest& request, const Resolve& resolve) {
 }
 
 void PlanBothRigs(const ConfigRequest& request) {
-  Plan(request, [](const ConfigRequest& r) { return forcesync::study::ResolveConfig(r); });
-  Plan(request, [](const ConfigRequest& r) { return forcesync::study::ResolveWristConfig(r); });
+  Plan<forcesync::diagrams::ArmConfig>(request);
+  Plan<forcesync::diagrams::WristConfig>(request);
 }
 
 }  // namespace

@@ -5,14 +5,12 @@ namespace forcesync::plants {
 using systems::Context;
 using systems::Feedthrough;
 
-AdaptingIntention::AdaptingIntention(std::string name, double rate, int axis)
-    : LeafSystem(std::move(name)), axis_(axis) {
+AdaptingIntention::AdaptingIntention(std::string name, double rate) : LeafSystem(std::move(name)) {
   const std::string who = "AdaptingIntention '" + this->name() + "': ";
   systems::CheckParameterRange(who + "rate [1/s]", rate, 0.0, 1e12);
-  systems::CheckParameterRange(who + "axis", axis, 0, 1);
   rate_ = DeclareNumericParameter("rate", rate, 0.0, 1e12);
   nominal_ = DeclareInputPort<double>("nominal");
-  tip_ = DeclareInputPort<Eigen::Vector2d>("tip_position");
+  position_ = DeclareInputPort<double>("position");
   DeclareContinuousState(Eigen::VectorXd::Zero(1), {"a"});
   x_h_ = DeclareOutputPort<double>("x_h", &AdaptingIntention::CalcIntention,
                                    Feedthrough::On({nominal_.index()}));
@@ -24,7 +22,7 @@ void AdaptingIntention::CalcIntention(const Context& c, double* x_h) const {
 
 void AdaptingIntention::DoCalcTimeDerivatives(const Context& c, std::span<double> d) const {
   const double x_h = EvalInput(c, nominal_) + continuous_state(c)[0];
-  d[0] = parameter(c, rate_) * (EvalInput(c, tip_)[axis_] - x_h);
+  d[0] = parameter(c, rate_) * (EvalInput(c, position_) - x_h);
 }
 
 }  // namespace forcesync::plants

@@ -1,6 +1,5 @@
 #pragma once
 
-#include <Eigen/Core>
 #include <string>
 
 #include "systems/framework/leaf_system.h"
@@ -20,22 +19,22 @@ namespace forcesync::plants {
 /// run settles where the robot stops, not at the nominal target, and a periodic intention is no
 /// longer exactly periodic (the learning law's assumption).
 ///
-///                  ┌────────────────────┐
-///   nominal ──────▶│ AdaptingIntention  │──▶ x_h   double [m]
-///   tip_position ─▶│                    │
-///                  └────────────────────┘
+///              ┌────────────────────┐
+///   nominal ──▶│ AdaptingIntention  │──▶ x_h   double [m or rad]
+///   position ─▶│                    │
+///              └────────────────────┘
 ///
-/// Inputs: nominal double [m] (x_h0(t), an intention source), tip_position Vector2d [m] (the
-/// robot's tip; the human acts along `axis`). Output x_h: direct feedthrough from `nominal`, reads
-/// the continuous state (not from tip_position: no algebraic loop through the limb).
-/// State: a [m] (continuous, initially 0). Parameters: numeric "rate" [1/s] in [0, 1e12];
-/// structural axis ∈ {0, 1}.
+/// Inputs: nominal double (x_h0(t), an intention source), position double (the robot's position
+/// along the axis the human acts on: the arm's tip x, a joint's angle), both in the rig's unit.
+/// Output x_h: direct feedthrough from `nominal`, reads the continuous state (not from `position`:
+/// no algebraic loop through the limb). State: a (continuous, initially 0). Parameters: numeric
+/// "rate" [1/s] in [0, 1e12].
 class AdaptingIntention final : public systems::LeafSystem {
  public:
-  AdaptingIntention(std::string name, double rate, int axis = 0);
+  AdaptingIntention(std::string name, double rate);
 
   const systems::InputPort<double>& get_nominal_input() const { return nominal_; }
-  const systems::InputPort<Eigen::Vector2d>& get_tip_position_input() const { return tip_; }
+  const systems::InputPort<double>& get_position_input() const { return position_; }
   const systems::OutputPort<double>& get_intention_output() const { return x_h_; }
 
   void DoCalcTimeDerivatives(const systems::Context& context,
@@ -44,10 +43,9 @@ class AdaptingIntention final : public systems::LeafSystem {
  private:
   void CalcIntention(const systems::Context& context, double* x_h) const;
 
-  int axis_;
   int rate_;
   systems::InputPort<double> nominal_;
-  systems::InputPort<Eigen::Vector2d> tip_;
+  systems::InputPort<double> position_;
   systems::OutputPort<double> x_h_;
 };
 

@@ -2,7 +2,7 @@
 # Regenerates the key tables of docs/cli.md from the program: the text between
 #   <!-- generated: forcesync keys --markdown --rig R -->   and   <!-- end generated -->
 # becomes the output of `forcesync keys --markdown --rig R` (R = arm, wrist). The table is the
-# config structs' own key table (diagrams/paper_loop_config.cc, diagrams/wrist_loop_config.cc), so
+# rigs' key tables (diagrams/loop_keys.cc and each rig's config: diagrams/arm_config.cc, diagrams/wrist_config.cc), so
 # the docs cannot drift from the code: tests/apps (DocsCliMdIsTheKeysMarkdownOfBothRigs) fails
 # when they differ. The build target `update_cli_docs` runs this script.
 #

@@ -1,4 +1,6 @@
-# The paper's study as a library: run plans, acceptance bounds, metrics, figures, the report, JSON
-# summaries and YAML config loading. apps/forcesync only parses arguments and prints.
+# study/: every command written once over the rig interface (study::RigDefinition and its
+# registry): run plans and the checks before a run, the generic run and its metrics, outputs and
+# summaries, the studies of `paper`, sweeps and Monte Carlo, linearisation, the hardware run.
+# apps/forcesync only parses arguments and prints; rigs/ registers the robots.
 forcesync_library(forcesync_study DEPS forcesync_diagrams forcesync_analysis forcesync_hardware_rig
-  nlohmann_json::nlohmann_json PRIVATE_DEPS yaml-cpp)
+  forcesync_emulation forcesync_config nlohmann_json::nlohmann_json PRIVATE_DEPS yaml-cpp)

@@ -6,19 +6,18 @@
 #include <deque>
 #include <fstream>
 #include <limits>
+#include <set>
 
 #include "analysis/force_metrics.h"
 #include "analysis/gnuplot_plot.h"
 #include "analysis/json_summary.h"
 #include "analysis/write_plots.h"
-#include "diagrams/wrist_controller.h"
-#include "diagrams/wrist_loop.h"
 #include "hardware/realtime/stop_request.h"
 #include "hardware/rig/joint_rig.h"
 #include "hardware/safety/safety_fault.h"
+#include "study/loop_run.h"
 #include "study/run_output.h"
 #include "study/usage_error.h"
-#include "study/wrist_study.h"
 #include "systems/simulation/logger.h"
 
 namespace forcesync::study {
@@ -26,64 +25,18 @@ namespace forcesync::study {
 namespace {
 
 namespace fs = std::filesystem;
-using hardware::rig::JointRigConfig;
 using hardware::rig::RigRunOutcome;
 using hardware::rig::RigRunReport;
-
-nlohmann::json Finite(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
-
-bool IsRigKey(const std::string& key) {
-  const size_t dot = key.find('.');
-  const std::string section = key.substr(0, dot);
-  for (const std::string& s : JointRigConfig::Sections())
-    if (section == s) return true;
-  return false;
-}
-
-// Controller keys that describe only the simulated world: the robot has its own.
-bool IsWorldKey(const std::string& key) {
-  for (const char* prefix : {"human.", "joint.", "motor.", "sensor.", "integrator"})
-    if (key.rfind(prefix, 0) == 0) return true;
-  return key.rfind("drive.", 0) == 0 && key != "drive.mode";
-}
-
-hardware::epos2::Epos2Mode DriveModeOf(plants::Epos2OperatingMode m) {
-  switch (m) {
-    case plants::Epos2OperatingMode::kVelocity:
-      return hardware::epos2::Epos2Mode::kVelocity;
-    case plants::Epos2OperatingMode::kCurrent:
-      return hardware::epos2::Epos2Mode::kCurrent;
-    case plants::Epos2OperatingMode::kPosition:
-      break;
-  }
-  return hardware::epos2::Epos2Mode::kPosition;
-}
-
-// Appends where each rig key a problem names was set.
-std::string WithOrigin(const std::string& problem,
-                       const std::map<std::string, std::string>& origin) {
-  std::string where;
-  for (const auto& [key, at] : origin) {
-    const size_t p = problem.find(key);
-    if (p == std::string::npos) continue;
-    const size_t end = p + key.size();
-    if (end < problem.size() &&
-        (std::isalnum(static_cast<unsigned char>(problem[end])) || problem[end] == '_'))
-      continue;
-    where += (where.empty() ? "" : ", ") + key + " set by " + at;
-  }
-  return where.empty() ? problem : problem + " (" + where + ")";
-}
 
 // Records the loop's trajectory at its log period from the rig's ticks.
 class LoggerObserver final : public hardware::rig::RigTickObserver {
  public:
-  explicit LoggerObserver(systems::Logger* log) : log_(log) {}
+  LoggerObserver(systems::Logger* log, double period) : log_(log), period_(period) {}
   void Begin(const systems::Context& loop, long expected_ticks) override {
     log_->Bind(loop);
     const double T = log_->period();
-    log_->Reserve(static_cast<int>(std::ceil(static_cast<double>(expected_ticks) * 1e-3 / T)) +
-                  static_cast<int>(expected_ticks) + 2);
+    log_->Reserve(static_cast<int>(std::ceil(static_cast<double>(expected_ticks) * period_ / T)) +
+                  2);
     next_ = 0;
   }
   void OnTick(const systems::Context& loop) override {
@@ -98,59 +51,9 @@ class LoggerObserver final : public hardware::rig::RigTickObserver {
 
  private:
   systems::Logger* log_;
+  double period_;
   long next_ = 0;
 };
-
-double MaxAbsColumn(const systems::Logger& log, const std::string& name) {
-  const auto& names = log.column_names();
-  if (std::find(names.begin(), names.end(), name) == names.end()) return 0.0;
-  const int c = log.ColumnIndex(name);
-  double worst = 0.0;
-  for (int r = 0; r < log.num_rows(); ++r) {
-    const double v = std::abs(log.at(r, c));
-    if (!(v <= worst)) worst = v;
-  }
-  return worst;
-}
-
-// The metrics of diagrams::RunWristCase, over the hardware's trajectory ("tau" = the measured
-// torque: a robot knows no other).
-void ComputeMetrics(diagrams::WristCaseResult* r) {
-  const systems::Logger& log = *r->trajectory;
-  if (log.num_rows() == 0) return;
-  const std::vector<double> t = log.Column("t"), tau = log.Column("tau");
-  analysis::MetricsOptions options;
-  options.threshold = r->config.torque_threshold;
-  const bool periodic = r->config.scenario == diagrams::Scenario::kPeriodic;
-  if (periodic) options.period = r->config.EffectiveLearningPeriod();
-  if (log.num_rows() >= 2) {
-    r->torque = analysis::ComputeForceMetrics(t, tau, options);
-  } else {
-    r->torque.initial_value = r->torque.final_value = tau.front();
-    r->torque.final_abs = r->torque.peak_abs = r->torque.rms = std::abs(tau.front());
-  }
-  if (periodic) {
-    const double T = r->config.EffectiveLearningPeriod();
-    const int windows = static_cast<int>(std::floor((t.back() - t.front()) / T + 1e-9));
-    r->peak_torque_per_period.assign(static_cast<size_t>(std::max(windows, 0)), 0.0);
-    for (size_t i = 0; i < t.size(); ++i) {
-      const int k = static_cast<int>(std::floor((t[i] - t.front()) / T + 1e-9));
-      if (k < windows)
-        r->peak_torque_per_period[k] = std::max(r->peak_torque_per_period[k], std::abs(tau[i]));
-    }
-  }
-  const std::vector<double> theta = log.Column("theta"), theta_r = log.Column("theta_r");
-  for (size_t i = 0; i < theta.size(); ++i) {
-    const double e = std::abs(theta_r[i] - theta[i]);
-    if (!(e <= r->max_tracking_error)) r->max_tracking_error = e;
-  }
-  r->max_abs_current = MaxAbsColumn(log, "current");
-  for (const char* name : {"xh_hat", "ch_hat", "k1_hat", "k2_hat"}) {
-    const double v = MaxAbsColumn(log, name);
-    if (!(v <= r->max_abs_estimate)) r->max_abs_estimate = v;
-  }
-  r->final_angle = theta.back();
-}
 
 systems::SimulationStatus StatusOf(const RigRunReport& report, double time) {
   systems::SimulationStatus s;
@@ -178,10 +81,10 @@ systems::SimulationStatus StatusOf(const RigRunReport& report, double time) {
 
 nlohmann::json StatisticsJson(const hardware::realtime::LatencyStatistics& s) {
   return {{"count", s.count},
-          {"p50", Finite(s.p50_us)},
-          {"p99", Finite(s.p99_us)},
-          {"max", Finite(s.max_us)},
-          {"mean", Finite(s.mean_us)}};
+          {"p50", FiniteJson(s.p50_us)},
+          {"p99", FiniteJson(s.p99_us)},
+          {"max", FiniteJson(s.max_us)},
+          {"mean", FiniteJson(s.mean_us)}};
 }
 
 nlohmann::json PrivilegeJson(const hardware::realtime::PrivilegeOutcome& p) {
@@ -198,66 +101,73 @@ std::vector<double> Microseconds(const std::vector<std::int32_t>& ns) {
 
 // ----------------------------------------------------------------------------- planning
 
-HardwarePlan PlanHardwareRun(const HardwareRequest& request) {
+HardwarePlan PlanHardwareRun(const RigDefinition& rig, const HardwareRequest& request) {
+  const RigHardware* hardware = rig.hardware();
+  if (hardware == nullptr)
+    throw UsageError("--rig " + std::string(rig.name()) +
+                     ": this rig has no robot to run on (its "
+                     "registration declares no hardware); simulate it instead");
   if (request.config_file.empty())
     throw UsageError(
-        "--config RIG.yaml is required: the rig file names the CAN bus, the drive, "
-        "the sensor and the limits (examples/rigs/)");
+        "--config RIG.yaml is required: the rig file names the CAN bus, the drives, the sensor "
+        "and the limits (examples/rigs/)");
   if (request.out.empty()) throw UsageError("--out DIR is required");
   HardwarePlan plan;
+  plan.rig = &rig;
   plan.out = request.out;
   plan.dry_run = request.dry_run;
   plan.reset_fault = request.reset_fault;
   plan.plots = request.plots;
   plan.command_line = request.command_line;
-  diagrams::WristLoopConfig& c = plan.controller.config;
-  JointRigConfig& rig = plan.rig;
+  plan.setup = hardware->NewSetup();
+  plan.controller.config = rig.NewConfig();
+  HardwareSetup& setup = *plan.setup;
+  diagrams::RigConfig& c = *plan.controller.config;
 
-  auto apply = [&](const std::string& key, const std::string& value, const std::string& where,
-                   bool from_file) {
-    try {
-      if (IsRigKey(key)) {
-        rig.SetValue(key, value);
-        plan.rig_origin[key] = where;
-      } else {
-        c.SetValue(key, value);
-        plan.controller.origin[key] = where;
-        if (from_file && IsWorldKey(key)) plan.unused_world_keys.push_back(key);
-      }
-    } catch (const std::exception& e) {
-      throw UsageError(where + ": " + e.what());
+  // One request, two tables: a robot key goes to the setup, any other to the controller.
+  config::ConfigRequest both;
+  both.config_file = request.config_file;
+  both.flags = request.flags;
+  both.sets = request.sets;
+  std::set<std::string> robot_keys;
+  config::KeyOrigins origins =
+      config::ApplyConfigRequest(both, [&](std::string_view key, std::string_view value) {
+        if (setup.HasKey(key)) {
+          config::KeyAssignment a = setup.SetValue(key, value);
+          robot_keys.insert(a.key);
+          return a;
+        }
+        return c.SetValue(key, value);
+      });
+  const std::string in_file = request.config_file + ":";
+  for (const auto& [key, at] : origins.where) {
+    if (robot_keys.count(key)) {
+      plan.setup_origin[key] = at;
+      continue;
     }
-  };
-  for (const YamlItem& item : ReadYamlConfig(request.config_file))
-    apply(item.key, item.value, request.config_file + ":" + std::to_string(item.line), true);
-  for (const FlagValue& f : request.flags) apply(f.key, f.value, f.flag + " " + f.value, false);
-  for (const std::string& set : request.sets) {
-    const size_t eq = set.find('=');
-    if (eq == std::string::npos || eq == 0)
-      throw UsageError("--set '" + set + "': expected KEY=VALUE (e.g. --set limits.velocity=1.5)");
-    apply(set.substr(0, eq), set.substr(eq + 1), "--set " + set, false);
+    plan.controller.origin[key] = at;
+    if (at.rfind(in_file, 0) == 0 && hardware->IsWorldKey(key))
+      plan.unused_world_keys.push_back(key);
   }
-
+  plan.controller.warnings = origins.warnings;
   ValidateConfig(c, plan.controller.origin);
-  rig.SetDriveMode(DriveModeOf(c.drive_mode));
-  rig.period_s = c.controller_period;
-  const std::vector<std::string> problems = rig.Problems();
+  const std::vector<std::string> problems = setup.Problems(c);
   if (!problems.empty()) {
     std::string text = request.config_file + ": the rig is not ready: ";
     for (size_t i = 0; i < problems.size(); ++i)
-      text += (i ? "; " : "") + WithOrigin(problems[i], plan.rig_origin);
+      text += (i ? "; " : "") + config::WithOrigins(problems[i], plan.setup_origin);
     throw UsageError(text);
   }
   try {
-    diagrams::BuildWristController(c);  // what Validate() cannot see is refused too
+    rig.BuildController(c);  // what Validate() cannot see is refused too
   } catch (const std::exception& e) {
     throw UsageError(std::string("the controller: ") + e.what());
   }
-  const std::vector<std::string> unreachable = hardware::rig::ReachabilityProblems(rig);
+  const std::vector<std::string> unreachable = setup.ReachabilityProblems();
   if (!unreachable.empty()) {
     std::string text;
     for (size_t i = 0; i < unreachable.size(); ++i)
-      text += (i ? "; " : "") + WithOrigin(unreachable[i], plan.rig_origin);
+      text += (i ? "; " : "") + config::WithOrigins(unreachable[i], plan.setup_origin);
     throw UsageError(text);
   }
   PrepareOutputDirectory(plan.out);
@@ -266,41 +176,36 @@ HardwarePlan PlanHardwareRun(const HardwareRequest& request) {
 
 // ----------------------------------------------------------------------------- running
 
-diagrams::WristLoop BuildHardwareWristLoop(const diagrams::WristLoopConfig& config,
-                                           hardware::rig::JointRig& rig) {
-  // The same loop as `simulate --rig wrist`: BuildWristController against a world — here the
-  // robot's (hardware/world), there the simulated wrist (diagrams/wrist_world).
-  return diagrams::BuildWristLoop(
-      config, [&](const diagrams::WristLoopConfig&) { return rig.BuildWorld(); });
+diagrams::ClosedLoop BuildHardwareLoop(const HardwarePlan& plan) {
+  // The same loop as `simulate --rig NAME`: the rig's controller against a world — here the
+  // robot's (hardware/world), there the simulated one.
+  return plan.rig->BuildLoopWith(*plan.controller.config, plan.setup->BuildWorld());
 }
 
-HardwareRunResult RunHardware(const HardwarePlan& plan) {
+HardwareRunResult RunHardware(HardwarePlan& plan) {
   const auto start = std::chrono::steady_clock::now();
   HardwareRunResult result;
-  const diagrams::WristLoopConfig& config = plan.controller.config;
-  result.run.config = config;
-  result.run.trajectory = std::make_unique<systems::Logger>(config.log_period);
-  hardware::rig::JointRig rig(plan.rig);
+  const diagrams::RigConfig& config = *plan.controller.config;
+  result.run.config = config.Clone();
+  result.run.trajectory = std::make_unique<systems::Logger>(config.loop.log_period);
   try {
-    rig.Open();
+    plan.setup->Open();
   } catch (const std::exception& e) {
     result.report.outcome = RigRunOutcome::kError;
     result.report.message = std::string("the rig could not be opened: ") + e.what();
     result.run.status = StatusOf(result.report, 0.0);
     return result;
   }
-  diagrams::WristLoop loop = BuildHardwareWristLoop(config, rig);
+  diagrams::ClosedLoop loop = BuildHardwareLoop(plan);
   systems::Logger& log = *result.run.trajectory;
-  loop.AddTrajectoryColumns(&log);
-  for (const char* name : {"drive_state", "sensor_age", "contact_force"})
-    log.AddPort(loop.world->GetOutputPort<double>(name), name);
-  LoggerObserver observer(&log);
+  plan.rig->AddTrajectoryColumns(loop, config, &log);
+  plan.setup->AddTrajectoryColumns(loop, &log);
+  LoggerObserver observer(&log, plan.setup->period());
   hardware::realtime::StopRequest stop;
-  result.report = rig.Run(*loop.diagram, config.StartAngle(), config.EffectiveDuration(),
-                          plan.reset_fault, &observer, &stop);
-  rig.Close();
+  result.report = plan.setup->Run(loop, config, plan.reset_fault, &observer, &stop);
+  plan.setup->Close();
   result.run.status = StatusOf(result.report, result.report.controller_time_s);
-  ComputeMetrics(&result.run);
+  ComputeRunMetrics(*plan.rig, &result.run);  // the simulated run's metrics, one path
   result.wake_up_us = Microseconds(result.report.wake_up_ns);
   result.compute_us = Microseconds(result.report.compute_ns);
   result.command_us = Microseconds(result.report.command_ns);
@@ -310,17 +215,16 @@ HardwareRunResult RunHardware(const HardwarePlan& plan) {
   return result;
 }
 
-hardware::rig::PreflightReport DryRunHardware(const HardwarePlan& plan, std::string* error) {
-  hardware::rig::JointRig rig(plan.rig);
+hardware::rig::PreflightReport DryRunHardware(HardwarePlan& plan, std::string* error) {
   try {
-    rig.Open();
+    plan.setup->Open();
   } catch (const std::exception& e) {
     if (error) *error = std::string("the rig could not be opened: ") + e.what();
     return {};
   }
   hardware::rig::PreflightReport report =
-      rig.Preflight(plan.controller.config.StartAngle(), plan.reset_fault);
-  rig.Close();
+      plan.setup->Preflight(*plan.controller.config, plan.reset_fault);
+  plan.setup->Close();
   return report;
 }
 
@@ -331,18 +235,6 @@ nlohmann::json PreflightJson(const hardware::rig::PreflightReport& report) {
   for (const auto& i : report.items)
     items.push_back({{"name", i.name}, {"ok", i.ok}, {"detail", i.detail}});
   return {{"ok", report.ok()}, {"items", items}, {"first_failure", report.FirstFailure()}};
-}
-
-nlohmann::json RigKeysJson(const JointRigConfig& rig) {
-  nlohmann::json j = nlohmann::json::object();
-  for (const auto& k : rig.Keys()) {
-    char* end = nullptr;
-    const double v = std::strtod(k.value.c_str(), &end);
-    const bool number = !k.value.empty() && end == k.value.c_str() + k.value.size();
-    j[k.key] = number ? nlohmann::json(v) : nlohmann::json(k.value);
-  }
-  j["epos2.mode"] = std::string(hardware::epos2::Epos2ModeName(rig.drive.mode));
-  return j;
 }
 
 nlohmann::json HardwareReportJson(const RigRunReport& r) {
@@ -356,9 +248,9 @@ nlohmann::json HardwareReportJson(const RigRunReport& r) {
                   {"meaning", hardware::safety::SafetyFaultCauseMeaning(r.fault.cause)},
                   {"phase", r.fault_phase},
                   {"tick", r.fault.tick},
-                  {"time", Finite(r.fault.time_s)},
-                  {"value", Finite(r.fault.value)},
-                  {"limit", Finite(r.fault.limit)},
+                  {"time", FiniteJson(r.fault.time_s)},
+                  {"value", FiniteJson(r.fault.value)},
+                  {"limit", FiniteJson(r.fault.limit)},
                   {"message", std::string(r.fault.message)},
                   {"reaction",
                    "quick stop sent in the tick of detection; fault latched; log "
@@ -388,7 +280,7 @@ nlohmann::json HardwareReportJson(const RigRunReport& r) {
                   {"overruns", l.overruns},
                   {"missed_deadlines", l.missed_deadlines},
                   {"max_consecutive_misses", l.max_consecutive_misses},
-                  {"miss_rate", Finite(l.miss_rate)},
+                  {"miss_rate", FiniteJson(l.miss_rate)},
                   {"unrecorded", l.unrecorded},
                   {"targets", {{"wake_up_p99", 200.0}, {"miss_rate", 0.001}}},
                   {"targets_met",
@@ -406,10 +298,10 @@ nlohmann::json HardwareReportJson(const RigRunReport& r) {
                    {"sensor_status_flagged_records", r.sensor.status_flagged_records},
                    {"sensor_malformed_datagrams", r.sensor.malformed_datagrams},
                    {"sensor_socket_errors", r.sensor.socket_errors},
-                   {"max_sensor_age", Finite(r.max_sensor_age_s)},
-                   {"max_drive_feedback_age", Finite(r.max_drive_feedback_age_s)}};
+                   {"max_sensor_age", FiniteJson(r.max_sensor_age_s)},
+                   {"max_drive_feedback_age", FiniteJson(r.max_drive_feedback_age_s)}};
   nlohmann::json events = nlohmann::json::array();
-  for (const auto& e : r.events) events.push_back({{"t", Finite(e.time_s)}, {"what", e.what}});
+  for (const auto& e : r.events) events.push_back({{"t", FiniteJson(e.time_s)}, {"what", e.what}});
   j["events"] = events;
   return j;
 }
@@ -422,16 +314,17 @@ void WritePreflight(const HardwarePlan& plan, const hardware::rig::PreflightRepo
   j["dry_run"] = true;
   j["error"] = error;
   j["preflight"] = PreflightJson(report);
-  j["rig"] = RigKeysJson(plan.rig);
+  j["rig"] = std::string(plan.rig->name());
+  j["robot"] = plan.setup->KeysJson();
   analysis::JsonSummary::WriteTo(j, plan.out / "preflight.json");
 }
 
 std::vector<std::string> WriteHardwareRun(const HardwarePlan& plan,
                                           const HardwareRunResult& result) {
   std::vector<std::string> files;
-  const diagrams::WristCaseResult& run = result.run;
+  const RunResult& run = result.run;
   try {
-    run.trajectory->WriteCsv((plan.out / "trajectory.csv").string());
+    WriteLoggerCsv(*run.trajectory, plan.out / "trajectory.csv");
   } catch (const std::exception& e) {
     throw std::runtime_error(std::string("trajectory: ") + e.what());
   }
@@ -448,11 +341,11 @@ std::vector<std::string> WriteHardwareRun(const HardwarePlan& plan,
   }
   std::vector<std::string> plots;
   if (plan.plots && run.trajectory->num_rows() >= 2) {
-    plots = WriteWristRunPlots(run, plan.out);
+    plots = plan.rig->WriteRunPlots(run, plan.out);
     if (result.wake_up_us.size() >= 2) {
       std::vector<double> k(result.wake_up_us.size());
-      for (size_t i = 0; i < k.size(); ++i) k[i] = static_cast<double>(i) * plan.rig.period_s;
-      analysis::GnuplotPlot latency(WristRunLabel(run.config) + ": real-time loop");
+      for (size_t i = 0; i < k.size(); ++i) k[i] = static_cast<double>(i) * plan.setup->period();
+      analysis::GnuplotPlot latency(RunLabel(*run.config) + ": real-time loop");
       latency.panel()
           .SetXLabel("t [s]")
           .SetYLabel("latency [us]")
@@ -461,18 +354,18 @@ std::vector<std::string> WriteHardwareRun(const HardwarePlan& plan,
           .AddSeries("compute", k, result.compute_us)
           .AddSeries("command sent", k, result.command_us)
           .AddHorizontalLine(200.0, "200 us");
-      analysis::WritePlots({{&latency, plan.out / "latency.png"}}, run.config.plots_renderer);
+      analysis::WritePlots({{&latency, plan.out / "latency.png"}}, run.config->loop.plots_renderer);
       plots.push_back("latency.png");
     }
   }
-  nlohmann::json summary = WristRunSummaryJson(run, result.wall_time, plan.command_line);
+  nlohmann::json summary = RunSummaryJson(*plan.rig, run, result.wall_time, plan.command_line);
   summary["world"] = "hardware";
   summary["statistics"] = {{"control_ticks", result.report.control_ticks},
-                           {"controller_time", Finite(result.report.controller_time_s)},
+                           {"controller_time", FiniteJson(result.report.controller_time_s)},
                            {"logged_rows", run.trajectory->num_rows()},
-                           {"total_wall_time", Finite(result.wall_time)}};
+                           {"total_wall_time", FiniteJson(result.wall_time)}};
   summary["hardware"] = HardwareReportJson(result.report);
-  summary["hardware"]["rig"] = RigKeysJson(plan.rig);
+  summary["hardware"]["rig"] = plan.setup->KeysJson();
   summary["hardware"]["unused_world_keys"] = plan.unused_world_keys;
   for (const std::string& p : plots) files.push_back(p);
   files.push_back("summary.json");

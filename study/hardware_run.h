@@ -1,28 +1,27 @@
 #pragma once
 
 #include <filesystem>
-#include <functional>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
-#include "diagrams/wrist_case.h"
-#include "diagrams/wrist_loop.h"
-#include "hardware/rig/joint_rig.h"
-#include "hardware/rig/joint_rig_config.h"
 #include "hardware/rig/joint_rig_report.h"
 #include "study/config_loader.h"
+#include "study/rig_definition.h"
+#include "study/rig_hardware.h"
+#include "study/run_result.h"
 
 namespace forcesync::study {
 
-/// One `forcesync hardware` run as it is asked for: the rig file (hardware keys and the
-/// controller keys of `simulate --rig wrist`), the explicit flags, the --set assignments
-/// (either kind of key), where the files go, and what to do.
+/// One `forcesync hardware` run as it is asked for: the rig file (the robot's keys and the
+/// controller keys of `simulate --rig NAME`), the explicit flags, the --set assignments (either
+/// kind of key), where the files go, and what to do.
 struct HardwareRequest {
   std::string config_file;        ///< the rig YAML; required
   std::vector<FlagValue> flags;   ///< --scenario, --controller, --duration (controller keys)
-  std::vector<std::string> sets;  ///< "key=value", rig or controller keys
+  std::vector<std::string> sets;  ///< "key=value", robot or controller keys
   std::filesystem::path out;      ///< the output directory; required
   bool dry_run = false;           ///< the pre-flight check only
   bool reset_fault = false;       ///< a drive found in fault may be reset (an explicit act)
@@ -31,12 +30,13 @@ struct HardwareRequest {
 };
 
 /// A request checked as a whole, before anything is opened: the controller's config (validated,
-/// the controller built once), the rig's (complete and consistent, its addresses reachable),
-/// the output directory prepared. The rig's drive mode and period follow the controller's.
+/// the controller built once), the robot's (complete and consistent, its addresses reachable),
+/// the output directory prepared.
 struct HardwarePlan {
-  ResolvedWristConfig controller;
-  hardware::rig::JointRigConfig rig;
-  std::map<std::string, std::string> rig_origin;  ///< rig key → "FILE:LINE" / "--set …"
+  const RigDefinition* rig = nullptr;
+  ResolvedConfig controller;
+  std::unique_ptr<HardwareSetup> setup;
+  std::map<std::string, std::string> setup_origin;  ///< robot key → "FILE:LINE" / "--set …"
   /// Controller keys set in the file that describe the simulated world (human.*, joint.*, …):
   /// the robot does not use them (said, not refused: the same file can serve the emulator).
   std::vector<std::string> unused_world_keys;
@@ -47,40 +47,40 @@ struct HardwarePlan {
   std::vector<std::string> command_line;
 };
 
-/// Resolves and checks `request` (precedence: defaults < the rig file < flags < --set). Every
-/// problem is a UsageError with one sentence naming the key, the value, what is allowed and
-/// where it was set: a missing file, an unknown key, a missing or wrong limit, an address this
-/// machine cannot reach. Nothing is opened or sent; the output directory is created last.
-HardwarePlan PlanHardwareRun(const HardwareRequest& request);
+/// Resolves and checks `request` for `rig` (precedence: defaults < the rig file < flags < --set).
+/// Every problem is a UsageError with one sentence naming the key, the value, what is allowed and
+/// where it was set: a rig without a robot, a missing file, an unknown key, a missing or wrong
+/// limit, an address this machine cannot reach. Nothing is opened or sent; the output directory
+/// is created last.
+HardwarePlan PlanHardwareRun(const RigDefinition& rig, const HardwareRequest& request);
 
-/// The outcome of a hardware run: the trajectory and the metrics in the shape of a simulated
-/// wrist run (so the same summary and plots apply), the rig's report, the wall time.
+/// The outcome of a hardware run: the run in the shape of a simulated one (its trajectory and
+/// the same metrics, computed by the same function: ComputeRunMetrics), the robot's report, the
+/// wall time and the per-tick latencies.
 struct HardwareRunResult {
-  diagrams::WristCaseResult run;
+  RunResult run;
   hardware::rig::RigRunReport report;
   double wall_time = 0.0;  ///< [s], the whole run including start-up and stop
   /// Per control tick [µs]: wake-up jitter, compute time, time to command sent.
   std::vector<double> wake_up_us, compute_us, command_us;
 };
 
-/// The loop a hardware run ticks: diagrams::BuildWristLoop(config) — the very function and
-/// controller `simulate --rig wrist` runs — with the robot's world (rig.BuildWorld(), the rig
-/// opened) in place of the simulated wrist. Throws what BuildWristLoop throws.
-diagrams::WristLoop BuildHardwareWristLoop(const diagrams::WristLoopConfig& config,
-                                           hardware::rig::JointRig& rig);
+/// The loop a hardware run ticks: the very controller `simulate --rig NAME` runs
+/// (RigDefinition::BuildLoopWith) with the robot's world (the setup opened) in place of the
+/// simulated one.
+diagrams::ClosedLoop BuildHardwareLoop(const HardwarePlan& plan);
 
-/// Opens the rig, builds the wrist loop with the SAME controller as `simulate --rig wrist`
-/// (diagrams::BuildWristLoop with the hardware world in place of the simulated one), and runs it
-/// (hardware::rig::JointRig::Run), Ctrl-C being a controlled stop. A failure to open a device is
-/// an outcome (kError) with its message, not an exception.
-HardwareRunResult RunHardware(const HardwarePlan& plan);
+/// Opens the robot, builds the loop (BuildHardwareLoop) and runs it (HardwareSetup::Run), Ctrl-C
+/// being a controlled stop. A failure to open a device is an outcome (kError) with its message,
+/// not an exception.
+HardwareRunResult RunHardware(HardwarePlan& plan);
 
-/// `--dry-run`: opens the rig and runs the pre-flight check only.
-hardware::rig::PreflightReport DryRunHardware(const HardwarePlan& plan, std::string* error);
+/// `--dry-run`: opens the robot and runs the pre-flight check only.
+hardware::rig::PreflightReport DryRunHardware(HardwarePlan& plan, std::string* error);
 
-/// Writes DIR/trajectory.csv, DIR/latency.csv, DIR/summary.json and the plots (as
-/// `simulate --rig wrist`: angle.png, torque.png, estimates.png, drive.png; plus latency.png);
-/// returns the file names. Throws std::runtime_error naming the file.
+/// Writes DIR/trajectory.csv, DIR/latency.csv, DIR/summary.json and the plots (the rig's, as
+/// `simulate` draws them, plus latency.png), through the output directory's rule (the previous
+/// run's stale files removed); returns the file names. Throws std::runtime_error naming the file.
 std::vector<std::string> WriteHardwareRun(const HardwarePlan& plan,
                                           const HardwareRunResult& result);
 /// DIR/preflight.json of a dry run.
@@ -92,7 +92,5 @@ void WritePreflight(const HardwarePlan& plan, const hardware::rig::PreflightRepo
 /// (with the targets p99 ≤ 200 µs and misses < 0.1 %), the counters, the supervisor's record.
 nlohmann::json HardwareReportJson(const hardware::rig::RigRunReport& report);
 nlohmann::json PreflightJson(const hardware::rig::PreflightReport& report);
-/// Every rig key with its value.
-nlohmann::json RigKeysJson(const hardware::rig::JointRigConfig& rig);
 
 }  // namespace forcesync::study

@@ -2,14 +2,12 @@
 
 #include <algorithm>
 #include <ostream>
-#include <set>
 #include <string>
+#include <vector>
 
-#include "diagrams/paper_loop_config.h"
-#include "diagrams/wrist_loop_config.h"
+#include "study/rig_definition.h"
 
 namespace forcesync::study {
-
 namespace {
 
 /// One row of the table: the key's info and the rigs whose config has it.
@@ -21,19 +19,6 @@ std::string Escape(const std::string& text) {
   std::string escaped;
   for (char c : text) escaped += c == '|' ? std::string("\\|") : std::string(1, c);
   return escaped;
-}
-
-template <class Key>
-std::vector<Row> Rows(const std::vector<Key>& keys, const std::set<std::string>& other_rig_keys,
-                      const std::string& rig, const std::string& other_rig) {
-  std::vector<Row> rows;
-  for (const auto& k : keys)
-    rows.push_back({k.key, k.value, k.allowed, k.used_by,
-                    other_rig_keys.count(k.key)
-                        ? (rig < other_rig ? rig + ", " + other_rig : other_rig + ", " + rig)
-                        : rig,
-                    k.help});
-  return rows;
 }
 
 void Print(std::ostream& out, KeysFormat format, const std::vector<Row>& rows) {
@@ -62,22 +47,25 @@ void Print(std::ostream& out, KeysFormat format, const std::vector<Row>& rows) {
         << pad(r.used_by, widths[3]) << pad(r.rigs, widths[4]) << r.help << '\n';
 }
 
-template <class Key>
-std::set<std::string> Names(const std::vector<Key>& keys) {
-  std::set<std::string> names;
-  for (const auto& k : keys) names.insert(k.key);
-  return names;
-}
-
 }  // namespace
 
-void PrintKeys(std::ostream& out, KeysFormat format, Rig rig) {
-  const auto arm = diagrams::PaperLoopConfig().Keys();
-  const auto wrist = diagrams::WristLoopConfig().Keys();
-  if (rig == Rig::kArm)
-    Print(out, format, Rows(arm, Names(wrist), "arm", "wrist"));
-  else
-    Print(out, format, Rows(wrist, Names(arm), "wrist", "arm"));
+void PrintKeys(std::ostream& out, KeysFormat format, const RigDefinition& rig) {
+  // The registered rigs' configs, to say which of them have each key.
+  std::vector<std::unique_ptr<diagrams::RigConfig>> all;
+  for (const std::string& name : RigRegistry::Global().Names())
+    all.push_back(RigRegistry::Global().Get(name).NewConfig());
+  const std::unique_ptr<diagrams::RigConfig> config = rig.NewConfig();
+  std::vector<Row> rows;
+  for (const config::KeyInfo& k : config->KeyInfos()) {
+    std::string rigs;
+    for (const auto& other : all)
+      if (other->Keys().Has(k.key))
+        rigs += (rigs.empty() ? "" : ", ") + std::string(other->rig_name());
+    if (rigs.empty()) rigs = std::string(rig.name());  // a rig that is not registered
+    rows.push_back(
+        {k.key, k.required ? "(required)" : k.value, k.allowed, k.used_by, rigs, k.help});
+  }
+  Print(out, format, rows);
 }
 
 }  // namespace forcesync::study

@@ -2,9 +2,8 @@
 
 #include <Eigen/SVD>
 #include <cmath>
-#include <numbers>
 
-#include "diagrams/paper_loop.h"
+#include "study/rig_definition.h"
 #include "study/run_output.h"
 #include "study/usage_error.h"
 #include "systems/simulation/simulator.h"
@@ -56,45 +55,46 @@ OperatingPointKind ParseOperatingPointKind(const std::string& text) {
   throw UsageError("--about '" + text + "' is unknown; allowed: auto, equilibrium, periodic-orbit");
 }
 
-LoopLinearization LinearizePaperLoop(const diagrams::PaperLoopConfig& given,
-                                     const LinearizationOptions& options,
-                                     const Eigen::VectorXd* operating_state) {
+LoopLinearization LinearizeLoop(const RigDefinition& rig, const diagrams::RigConfig& given,
+                                const LinearizationOptions& options,
+                                const Eigen::VectorXd* operating_state) {
   LoopLinearization out;
-  out.config = given;
-  diagrams::PaperLoopConfig& config = out.config;
+  out.config = given.Clone();
+  diagrams::RigConfig& config = *out.config;
+  diagrams::LoopSettings& l = config.loop;
   try {
     config.Validate();
   } catch (const std::exception& e) {
     throw UsageError(e.what());
   }
-  if (config.sensor.noise_stddev != 0.0)
+  if (l.sensor.noise_stddev != 0.0)
     throw UsageError(
-        Printf("sensor noise (%g N) makes the loop random: linearisation needs "
+        Printf("sensor noise (%g %s) makes the loop random: linearisation needs "
                "sensor.noise = 0",
-               config.sensor.noise_stddev));
+               l.sensor.noise_stddev, config.units().force.c_str()));
   if (!(options.settle_time >= 0) || options.max_states < 1 || !(options.fixed_point_tolerance > 0))
     throw UsageError("linearisation: settle time must be >= 0, max states >= 1, tolerance > 0");
-  if (config.integrator != systems::IntegratorKind::kRk4) {
-    out.notes.push_back("integrator: rk4 with step " + Printf("%g s", config.settings.fixed_step) +
-                        " (the config's " +
-                        std::string(systems::IntegratorKindName(config.integrator)) +
+  if (l.integrator != systems::IntegratorKind::kRk4) {
+    out.notes.push_back("integrator: rk4 with step " + Printf("%g s", l.settings.fixed_step) +
+                        " (the config's " + std::string(systems::IntegratorKindName(l.integrator)) +
                         " is error-controlled: its tick map is not smooth in the state)");
-    config.integrator = systems::IntegratorKind::kRk4;
+    l.integrator = systems::IntegratorKind::kRk4;
   }
   out.kind = options.kind;
   if (out.kind == OperatingPointKind::kAuto)
-    out.kind = config.scenario == diagrams::Scenario::kPointToPoint && config.intention_csv.empty()
+    out.kind = l.scenario == diagrams::Scenario::kPointToPoint && l.intention_csv.empty()
                    ? OperatingPointKind::kEquilibrium
                    : OperatingPointKind::kPeriodicOrbit;
   if (out.kind == OperatingPointKind::kEquilibrium &&
-      config.scenario != diagrams::Scenario::kPointToPoint)
+      l.scenario != diagrams::Scenario::kPointToPoint)
     out.notes.push_back(
         "an equilibrium of a loop driven by a moving intention is not one: the "
         "fixed-point distance below says how far the point is from one");
-  const double dt = config.controller_period;
+  const double dt = l.controller_period;
   if (out.kind == OperatingPointKind::kPeriodicOrbit) {
-    out.span = 2.0 * std::numbers::pi / config.omega;
-    out.ticks = WholeTicks(out.span, dt, "the intention's period 2 pi/omega");
+    out.span = config.IntentionPeriod();
+    out.ticks =
+        WholeTicks(out.span, dt, "the intention's period, " + config.IntentionPeriodSource());
   } else {
     out.span = dt;
     out.ticks = 1;
@@ -104,10 +104,10 @@ LoopLinearization LinearizePaperLoop(const diagrams::PaperLoopConfig& given,
                ? std::ceil(settle / out.span - 1e-9) * out.span
                : std::round(settle / dt) * dt;
 
-  const diagrams::PaperLoop loop = diagrams::BuildPaperLoop(config);
+  const diagrams::ClosedLoop loop = rig.BuildLoop(config);
   systems::SimulatorConfig sim;
-  sim.integrator = config.integrator;
-  sim.settings = config.settings;
+  sim.integrator = l.integrator;
+  sim.settings = l.settings;
   systems::Simulator simulator(*loop.diagram, sim);
   const int n = simulator.context().num_dynamic_states();
   if (n > options.max_states)
@@ -199,7 +199,7 @@ nlohmann::json LinearizationJson(const LoopLinearization& l, int max_modes, bool
        {{"runs", l.map.simulated_spans},
         {"max_column_disagreement",
          l.map.column_disagreement.size() ? l.map.column_disagreement.maxCoeff() : 0.0}}},
-      {"integrator", std::string(systems::IntegratorKindName(l.config.integrator))},
+      {"integrator", std::string(systems::IntegratorKindName(l.config->loop.integrator))},
       {"notes", l.notes}};
   if (with_matrix) {
     j["state_names"] = l.map.names;

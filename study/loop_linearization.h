@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -8,18 +9,22 @@
 
 #include "analysis/modal_analysis.h"
 #include "analysis/tick_map_jacobian.h"
-#include "diagrams/paper_loop_config.h"
+#include "diagrams/rig_config.h"
 
 namespace forcesync::study {
 
-/// Where the paper's loop is linearised.
+class RigDefinition;
+
+/// Where a rig's loop is linearised.
 enum class OperatingPointKind {
   kAuto,           ///< point-to-point: equilibrium; periodic and arbitrary: periodic orbit
   kEquilibrium,    ///< the one-tick map x_k ↦ x_{k+1} about a fixed point
-  kPeriodicOrbit,  ///< the monodromy map x(t0) ↦ x(t0 + T) over one period T = 2π/ω of x_h
+  kPeriodicOrbit,  ///< the monodromy map x(t0) ↦ x(t0 + T) over one period T of x_h (the rig's
+                   ///< RigConfig::IntentionPeriod(): 2π/ω on the arm, intention.period on the
+                   ///< wrist)
 };
 
-/// Settings of LinearizePaperLoop. Units SI.
+/// Settings of LinearizeLoop. Units SI.
 struct LinearizationOptions {
   OperatingPointKind kind = OperatingPointKind::kAuto;
   /// [s] ≥ 0: how long the loop runs before it is linearised (rounded to whole ticks, or up to
@@ -44,7 +49,7 @@ struct LinearizationOptions {
 /// modes. `stable()` is transversal_radius < 1: every mode that leaves the operating point's set
 /// of equilibria (or orbits) shrinks.
 struct LoopLinearization {
-  diagrams::PaperLoopConfig config;  ///< as linearised (the integrator forced to rk4)
+  std::unique_ptr<diagrams::RigConfig> config;  ///< as linearised (the integrator forced to rk4)
   OperatingPointKind kind = OperatingPointKind::kEquilibrium;
   double t0 = 0.0;    ///< [s] the operating point's time (a tick, its events pending)
   double span = 0.0;  ///< [s] one tick, or one period
@@ -56,10 +61,14 @@ struct LoopLinearization {
   std::vector<std::string> notes;  ///< what was chosen or found worth saying, one line each
 
   bool stable() const { return modes.transversal_radius < 1.0; }
+
+  LoopLinearization() = default;
+  LoopLinearization(LoopLinearization&&) = default;
+  LoopLinearization& operator=(LoopLinearization&&) = default;
 };
 
-/// Linearises the loop of `config` (validated here; the deterministic paper loop only: sensor
-/// noise must be 0). The operating point is found by running the loop for settle_time with rk4
+/// Linearises `rig`'s loop of `config` (validated here; a deterministic loop only: sensor noise
+/// must be 0). The operating point is found by running the loop for settle_time with rk4
 /// (fixed step: an error-controlled integrator's map is not smooth in the state) — or, when
 /// `operating_state` is given (a previous linearisation's map.x0, same state layout), taken as
 /// it is at the same time, so that an unstable config can be linearised about the equilibrium of
@@ -68,9 +77,9 @@ struct LoopLinearization {
 /// noisy, too many states, a period that is not a whole number of ticks, a state layout that
 /// differs from operating_state's) and std::runtime_error when the run to the operating point
 /// fails (the loop diverged there).
-LoopLinearization LinearizePaperLoop(const diagrams::PaperLoopConfig& config,
-                                     const LinearizationOptions& options = {},
-                                     const Eigen::VectorXd* operating_state = nullptr);
+LoopLinearization LinearizeLoop(const RigDefinition& rig, const diagrams::RigConfig& config,
+                                const LinearizationOptions& options = {},
+                                const Eigen::VectorXd* operating_state = nullptr);
 
 /// "equilibrium", "periodic-orbit", "auto"; ParseOperatingPointKind throws UsageError.
 std::string OperatingPointName(OperatingPointKind kind);

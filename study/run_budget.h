@@ -2,9 +2,10 @@
 
 #include <map>
 #include <string>
+#include <utility>
+#include <vector>
 
-#include "diagrams/paper_loop_config.h"
-#include "diagrams/wrist_loop_config.h"
+#include "diagrams/rig_config.h"
 
 namespace forcesync::study {
 
@@ -44,8 +45,10 @@ struct RunBudget {
   /// needs more (tolerances the problem cannot meet) fails there instead of running for hours.
   long max_steps_between_events = 0;
 
-  static RunBudget Of(const diagrams::PaperLoopConfig& config);
-  static RunBudget Of(const diagrams::WristLoopConfig& config);
+  /// The budget of `config` run at the rig's `clocks` (its named periods, RigDefinition::Clocks:
+  /// the fastest bounds the ticks) logging about `columns` values per row.
+  static RunBudget Of(const diagrams::RigConfig& config,
+                      const std::vector<std::pair<std::string, double>>& clocks, int columns);
 
   /// Refuses the run with UsageError when it exceeds `limits` or the duration limit, naming the
   /// key and its value (and, with `origin`, where it was set), the estimate, the limit and the

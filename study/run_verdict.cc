@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "analysis/force_metrics.h"
+#include "study/rig_definition.h"
 #include "study/run_output.h"
 
 namespace forcesync::study {
@@ -48,7 +49,10 @@ void VerdictCriteria::Validate() const {
   positive("sync_tolerance", sync_tolerance);
 }
 
-RunAssessment AssessRun(const diagrams::PaperCaseResult& result, const VerdictCriteria& criteria) {
+RunAssessment AssessRun(const RigDefinition& rig, const RunResult& result,
+                        const VerdictCriteria& criteria) {
+  const std::string force = rig.roles().force;
+  const std::string unit = result.config ? result.config->units().force : std::string("N");
   RunAssessment a;
   const systems::SimulationStatus& status = result.status;
   const bool ended_early =
@@ -58,7 +62,8 @@ RunAssessment AssessRun(const diagrams::PaperCaseResult& result, const VerdictCr
   const systems::Logger* log = result.trajectory.get();
   const int rows = log ? log->num_rows() : 0;
   if (rows > 0) {
-    const int t_col = log->ColumnIndex("t"), f_col = log->ColumnIndex("f");
+    const int t_col = log->ColumnIndex("t");
+    const int f_col = result.HasColumn(force) ? log->ColumnIndex(force) : -1;
     for (int c = 0; c < log->num_columns(); ++c) {
       if (c == t_col) continue;
       for (int r = 0; r < rows; ++r) {
@@ -71,12 +76,12 @@ RunAssessment AssessRun(const diagrams::PaperCaseResult& result, const VerdictCr
         }
       }
     }
-    const std::vector<double> t = log->Column("t"), f = log->Column("f");
+    const std::vector<double> t = log->Column("t"), f = result.Column(force);
     const double t_end = t.back();
     const double tail = criteria.tail > 0 ? criteria.tail : 0.25 * (t_end - t.front());
     a.tail_start = std::max(t.front(), t_end - tail);
     std::vector<double> tt, ff;
-    for (size_t i = 0; i < t.size(); ++i)
+    for (size_t i = 0; i < t.size() && i < f.size(); ++i)
       if (t[i] >= a.tail_start) {
         tt.push_back(t[i]);
         ff.push_back(f[i]);
@@ -97,7 +102,8 @@ RunAssessment AssessRun(const diagrams::PaperCaseResult& result, const VerdictCr
   }
   if (!(a.max_abs_force <= criteria.force_bound)) {
     a.verdict = Verdict::kDiverged;
-    a.reason = Printf("max |f| = %.4g N > force_bound %g N", a.max_abs_force, criteria.force_bound);
+    a.reason = Printf("max |f| = %.4g %s > force_bound %g %s", a.max_abs_force, unit.c_str(),
+                      criteria.force_bound, unit.c_str());
     return a;
   }
   if (!(a.max_abs_state <= criteria.state_bound)) {
@@ -119,10 +125,12 @@ RunAssessment AssessRun(const diagrams::PaperCaseResult& result, const VerdictCr
   }
   if (a.tail_rms < criteria.converged_rms) {
     a.verdict = Verdict::kConverged;
-    a.reason = Printf("tail RMS f = %.4g N < %g N", a.tail_rms, criteria.converged_rms);
+    a.reason = Printf("tail RMS f = %.4g %s < %g %s", a.tail_rms, unit.c_str(),
+                      criteria.converged_rms, unit.c_str());
   } else {
     a.verdict = Verdict::kBounded;
-    a.reason = Printf("tail RMS f = %.4g N >= %g N", a.tail_rms, criteria.converged_rms);
+    a.reason = Printf("tail RMS f = %.4g %s >= %g %s", a.tail_rms, unit.c_str(),
+                      criteria.converged_rms, unit.c_str());
   }
   return a;
 }

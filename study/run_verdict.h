@@ -3,9 +3,11 @@
 #include <string>
 #include <string_view>
 
-#include "diagrams/paper_case.h"
+#include "study/run_result.h"
 
 namespace forcesync::study {
+
+class RigDefinition;
 
 /// The verdict on one run of a sweep, in increasing severity (a stability-map cell that holds
 /// several runs shows the most severe).
@@ -60,7 +62,7 @@ struct RunAssessment {
 ///    error (a diverging arm leaves the inverse kinematics' workspace), or |f| > force_bound, or a
 ///    logged signal > state_bound;
 /// 2. lyapunov_broken: a Lyapunov check ran along the run and its integral statement failed —
-///    today Theorem 1's L2 budget ∫ f² dt ≤ k_h V1(0) (PaperCaseResult::theorem1, adaptive
+///    today Theorem 1's L2 budget ∫ f² dt ≤ k_h V1(0) (RunResult::theorem1, adaptive
 ///    point-to-point). The pointwise decrease (28) is not used: on the sampled loop it is broken at
 ///    almost every tick by the tracking-error term of Lemma 2 (docs/equations.md §5), so it would
 ///    flag every run; its violation count and worst margin are in the table instead. A run a
@@ -69,6 +71,8 @@ struct RunAssessment {
 /// 4. bounded otherwise.
 /// A run with fewer than two logged rows is diverged if it ended early, else assessed on what
 /// exists.
-RunAssessment AssessRun(const diagrams::PaperCaseResult& result, const VerdictCriteria& criteria);
+/// The force is the rig's interaction force column (TrajectoryRoles::force), in its unit.
+RunAssessment AssessRun(const RigDefinition& rig, const RunResult& result,
+                        const VerdictCriteria& criteria);
 
 }  // namespace forcesync::study

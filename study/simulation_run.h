@@ -7,33 +7,33 @@
 #include <string>
 #include <vector>
 
-#include "diagrams/paper_case.h"
-#include "diagrams/wrist_case.h"
+#include "diagrams/progress_callback.h"
 #include "study/config_loader.h"
 #include "study/known_instabilities.h"
 #include "study/output_directory.h"
+#include "study/rig_definition.h"
 #include "study/run_budget.h"
+#include "study/run_result.h"
 
 namespace forcesync::study {
 
-/// One run of the paper's loop as `forcesync simulate` makes it: where its config comes from,
-/// what it may cost, how strictly it is checked and where its files go.
+/// One run of a rig's loop as `forcesync simulate` makes it: where its config comes from, what it
+/// may cost, how strictly it is checked and where its files go.
 struct SimulationRequest {
   ConfigRequest config;
   std::filesystem::path out;              ///< the output directory
-  bool plots = true;                      ///< write the PNG plots (gnuplot)
+  bool plots = true;                      ///< write the PNG plots
   std::vector<std::string> command_line;  ///< recorded in summary.json
   ResourceLimits limits;                  ///< --max-rows, --max-steps
   bool strict = false;                    ///< --strict: an unused key is an error, not a warning
 };
 
-/// A request checked as a whole, for either rig (Config: diagrams::PaperLoopConfig or
-/// WristLoopConfig): the resolved config (validated, its cost estimated and within the limits,
-/// built once), the warnings to print before the run (deprecated keys, unused keys, known
-/// instabilities — one line each), and the prepared output directory.
-template <class Config>
-struct SimulationPlanOf {
-  ResolvedConfigOf<Config> resolved;
+/// A request checked as a whole, for any rig: the resolved config (validated, its cost estimated
+/// and within the limits, built once), the warnings to print before the run (deprecated keys,
+/// unused keys, known instabilities — one line each), and the prepared output directory.
+struct SimulationPlan {
+  const RigDefinition* rig = nullptr;
+  ResolvedConfig resolved;
   RunBudget budget;
   std::vector<std::string> warnings;
   std::vector<KnownInstability> instabilities;
@@ -41,27 +41,29 @@ struct SimulationPlanOf {
   bool plots = true;
   std::vector<std::string> command_line;
 };
-using SimulationPlan = SimulationPlanOf<diagrams::PaperLoopConfig>;
-using WristSimulationPlan = SimulationPlanOf<diagrams::WristLoopConfig>;
 
-/// Checks `request` in this order, so that a UsageError (naming the key, the value, where it was
-/// set and what is allowed) leaves nothing written: the YAML file and the assignments
-/// (ResolveConfig: size, depth, aliases and duplicates first), every value and the config as a
-/// whole (ValidateConfig), the run's cost (RunBudget::Check), unused keys (an error with
-/// `strict`), the loop built once (what Validate() cannot see), and last the output directory
-/// (OutputDirectory::Prepare). Sets the integrator's step limit between events from the budget.
-SimulationPlan PlanSimulation(const SimulationRequest& request);
-WristSimulationPlan PlanWristSimulation(const SimulationRequest& request);
+/// Checks a config of `rig` before it runs, in this order, so that a UsageError (naming the key,
+/// the value, where it was set and what is allowed) leaves nothing written: every value and the
+/// config as a whole (ValidateConfig), the run's cost (RunBudget::Check), unused keys (an error
+/// with `strict`), the known instabilities, the loop built once (what Validate() cannot see). Sets
+/// the integrator's step limit between events from the budget. What `simulate`, `paper` and
+/// `sweep` check every run with.
+struct CheckedRun {
+  RunBudget budget;
+  std::vector<std::string> unused;
+  std::vector<KnownInstability> instabilities;
+};
+CheckedRun CheckRun(const RigDefinition& rig, diagrams::RigConfig& config,
+                    const std::map<std::string, std::string>& origin, const ResourceLimits& limits);
 
-/// RunPaperCase / RunWristCase of the plan's config that never throws: an exception while
-/// building or running becomes the result's status (std::bad_alloc: kOutOfMemory, anything else:
-/// kBlockError), with what was logged kept. `stop` ends the run at the next tick (kInterrupted).
-diagrams::PaperCaseResult RunSimulation(const SimulationPlan& plan,
-                                        const diagrams::ProgressCallback& progress = {},
-                                        const std::atomic<bool>* stop = nullptr);
-diagrams::WristCaseResult RunWristSimulation(const WristSimulationPlan& plan,
-                                             const diagrams::ProgressCallback& progress = {},
-                                             const std::atomic<bool>* stop = nullptr);
+/// Plans `simulate`: resolves the request over the rig's defaults (its YAML file first: size,
+/// kind, depth, aliases and duplicates), CheckRun, --strict, and last the output directory
+/// (OutputDirectory::Prepare).
+SimulationPlan PlanSimulation(const RigDefinition& rig, const SimulationRequest& request);
+
+/// RunLoopCatching of the plan's config: never throws; `stop` ends the run at the next tick.
+RunResult RunSimulation(const SimulationPlan& plan, const diagrams::ProgressCallback& progress = {},
+                        const std::atomic<bool>* stop = nullptr);
 
 /// What WriteSimulation wrote into the output directory.
 struct SimulationOutputs {
@@ -80,11 +82,8 @@ struct SimulationOutputs {
 /// recorded in it ("trajectory": {"written", "error"}, "plots": {"requested", "written", "error"})
 /// and in the returned outputs. Throws std::runtime_error only if summary.json itself cannot be
 /// written.
-SimulationOutputs WriteSimulation(SimulationPlan& plan, const diagrams::PaperCaseResult& result,
+SimulationOutputs WriteSimulation(SimulationPlan& plan, const RunResult& result,
                                   double total_wall_time);
-SimulationOutputs WriteWristSimulation(WristSimulationPlan& plan,
-                                       const diagrams::WristCaseResult& result,
-                                       double total_wall_time);
 
 /// What `--json` prints: {"rig", "status", "metrics", "warnings", "files"} of a run's summary.
 nlohmann::json SummaryMetricsJson(const nlohmann::json& summary);

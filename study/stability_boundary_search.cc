@@ -8,7 +8,8 @@
 
 namespace forcesync::study {
 
-BoundarySearchResult FindStabilityBoundary(const diagrams::PaperLoopConfig& base,
+BoundarySearchResult FindStabilityBoundary(const RigDefinition& rig,
+                                           const diagrams::RigConfig& base,
                                            const LinearizationOptions& linearization,
                                            const BoundarySearchOptions& search) {
   if (!(search.low < search.high) || !std::isfinite(search.low) || !std::isfinite(search.high))
@@ -19,9 +20,9 @@ BoundarySearchResult FindStabilityBoundary(const diagrams::PaperLoopConfig& base
   if (!(search.relative_tolerance > 0) || search.max_iterations < 1)
     throw UsageError("the bisection needs a tolerance > 0 and at least one iteration");
   auto config_at = [&](double value) {
-    diagrams::PaperLoopConfig c = base;
+    std::unique_ptr<diagrams::RigConfig> c = base.Clone();
     try {
-      c.SetValue(search.key, NumberText(value));
+      c->SetValue(search.key, NumberText(value));
     } catch (const std::exception& e) {
       throw UsageError(e.what());
     }
@@ -31,13 +32,13 @@ BoundarySearchResult FindStabilityBoundary(const diagrams::PaperLoopConfig& base
 
   BoundarySearchResult result;
   result.key = search.key;
-  const LoopLinearization reference = LinearizePaperLoop(base, linearization);
+  const LoopLinearization reference = LinearizeLoop(rig, base, linearization);
   auto evaluate = [&](double value) {
-    const diagrams::PaperLoopConfig c = config_at(value);
-    LoopLinearization l = LinearizePaperLoop(c, linearization, &reference.map.x0);
+    const std::unique_ptr<diagrams::RigConfig> c = config_at(value);
+    LoopLinearization l = LinearizeLoop(rig, *c, linearization, &reference.map.x0);
     if (!l.at_fixed_point) {
       try {
-        l = LinearizePaperLoop(c, linearization);  // the value's own operating point
+        l = LinearizeLoop(rig, *c, linearization);  // the value's own operating point
       } catch (const std::runtime_error&) {
         // It diverged on the way: keep the linearisation about the reference point.
       }

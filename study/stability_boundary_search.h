@@ -10,7 +10,7 @@ namespace forcesync::study {
 
 /// Settings of FindStabilityBoundary.
 struct BoundarySearchOptions {
-  std::string key;  ///< a numeric config key: shaper.omega, the controller period, estimator.gamma,
+  std::string key;  ///< a numeric config key: shaper.omega, the controller period, adaptive.gamma,
                     ///< inner.K1, …
   double low = 0.0, high = 0.0;  ///< the bracket, low < high
   /// Bisect in log(value) (geometric midpoints; for positive parameters, the default) or linearly.
@@ -44,8 +44,9 @@ struct BoundarySearchResult {
 /// found by running the loop), then linearises the loop with `key` set to each value the
 /// bisection visits about that same operating point (when the point is no longer within the
 /// fixed-point tolerance at a value, the value's own operating point is searched by running
-/// it). Throws UsageError for a bad key, bracket or tolerance, and what LinearizePaperLoop throws.
-BoundarySearchResult FindStabilityBoundary(const diagrams::PaperLoopConfig& base,
+/// it). Throws UsageError for a bad key, bracket or tolerance, and what LinearizeLoop throws.
+BoundarySearchResult FindStabilityBoundary(const RigDefinition& rig,
+                                           const diagrams::RigConfig& base,
                                            const LinearizationOptions& linearization,
                                            const BoundarySearchOptions& search);
 

@@ -4,9 +4,9 @@
 #include <cstdint>
 #include <stdexcept>
 
-#include "diagrams/config_keys.h"
-#include "diagrams/paper_loop.h"
+#include "config/config_request.h"
 #include "study/monte_carlo_sampler.h"
+#include "study/rig_definition.h"
 #include "study/run_output.h"
 #include "study/usage_error.h"
 
@@ -59,10 +59,10 @@ std::vector<std::string> SweepPlan::Values(long index) const {
   return v;
 }
 
-diagrams::PaperLoopConfig SweepPlan::Config(long index) const {
-  diagrams::PaperLoopConfig config = base_;
+std::unique_ptr<diagrams::RigConfig> SweepPlan::Config(long index) const {
+  std::unique_ptr<diagrams::RigConfig> config = base_->Clone();
   const std::vector<std::string> values = Values(index);
-  for (size_t k = 0; k < values.size(); ++k) config.SetValue(varied_keys_[k], values[k]);
+  for (size_t k = 0; k < values.size(); ++k) config->SetValue(varied_keys_[k], values[k]);
   return config;
 }
 
@@ -70,36 +70,33 @@ SweepPlan SweepPlan::Make(SweepSpec spec, const std::vector<std::string>& sets) 
   SweepPlan plan;
   const std::string file = spec.file;  // a copy: spec is moved into the plan below
   auto at = [&](int line) { return file + ":" + std::to_string(line) + ": "; };
-  for (const YamlItem& item : spec.base) {
+  plan.base_ = spec.rig->NewConfig();
+  for (const config::YamlItem& item : spec.base) {
     try {
-      plan.base_.SetValue(item.key, item.value);
+      plan.base_->SetValue(item.key, item.value);
     } catch (const std::exception& e) {
       throw UsageError(at(item.line) + "base: " + e.what());
     }
     plan.base_assignments_.emplace_back(item.key, item.value);
   }
   for (const std::string& set : sets) {
-    const size_t eq = set.find('=');
-    if (eq == std::string::npos || eq == 0)
-      throw UsageError("--set '" + set + "': expected KEY=VALUE (e.g. --set human.k_h=60)");
-    std::string key;
+    const auto [given, value] = config::SplitAssignment(set);
+    config::KeyAssignment done;
     try {
-      key = plan.base_.SetValue(set.substr(0, eq), set.substr(eq + 1));
+      done = plan.base_->SetValue(given, value);
     } catch (const std::exception& e) {
       throw UsageError("--set " + set + ": " + e.what());
     }
-    if (key != set.substr(0, eq))
-      spec.warnings.push_back("--set " + set + ": " +
-                              diagrams::config_keys::DeprecationMessage(set.substr(0, eq), key));
-    plan.base_assignments_.emplace_back(key, set.substr(eq + 1));
+    if (!done.warning.empty()) spec.warnings.push_back("--set " + set + ": " + done.warning);
+    plan.base_assignments_.emplace_back(done.key, value);
   }
   // Each grid value alone, so that a bad value is named with its own line.
   for (const SweepAxis& axis : spec.grid) {
     plan.varied_keys_.push_back(axis.key);
     for (size_t i = 0; i < axis.values.size(); ++i) {
-      diagrams::PaperLoopConfig probe = plan.base_;
+      std::unique_ptr<diagrams::RigConfig> probe = plan.base_->Clone();
       try {
-        probe.SetValue(axis.key, axis.values[i]);
+        probe->SetValue(axis.key, axis.values[i]);
       } catch (const std::exception& e) {
         throw UsageError(at(axis.value_lines[i]) + "grid: " + e.what());
       }
@@ -134,7 +131,7 @@ SweepPlan SweepPlan::Make(SweepSpec spec, const std::vector<std::string>& sets) 
       if (message.rfind(a.key, 0) == 0) return a.line;
     for (const SweepDistribution& d : plan.spec_.monte_carlo.parameters)
       if (message.rfind(d.key, 0) == 0) return d.line;
-    for (const YamlItem& b : plan.spec_.base)
+    for (const config::YamlItem& b : plan.spec_.base)
       if (message.rfind(b.key, 0) == 0) return b.line;
     return fallback;
   };
@@ -148,20 +145,20 @@ SweepPlan SweepPlan::Make(SweepSpec spec, const std::vector<std::string>& sets) 
         s += (k ? ", " : "") + plan.varied_keys_[k] + "=" + v[k];
       return "run " + std::to_string(i) + " (" + s + "): ";
     };
-    diagrams::PaperLoopConfig config;
+    std::unique_ptr<diagrams::RigConfig> config;
     try {
       config = plan.Config(i);
     } catch (const std::exception& e) {
       throw UsageError(at(line_of(e.what(), first_line)) + describe() + e.what());
     }
     try {
-      config.Validate();
+      config->Validate();
     } catch (const std::exception& e) {
       throw UsageError(at(line_of(e.what(), first_line)) + describe() + e.what());
     }
     if (i == 0) {
       try {
-        diagrams::BuildPaperLoop(config);
+        plan.rig().BuildLoop(*config);
       } catch (const std::exception& e) {
         throw UsageError(at(first_line) + describe() + e.what());
       }
@@ -169,7 +166,8 @@ SweepPlan SweepPlan::Make(SweepSpec spec, const std::vector<std::string>& sets) 
   }
 
   Fnv h;
-  h.Add("forcesync sweep plan v1");
+  h.Add("forcesync sweep plan v2");  // v2: the plan names its rig
+  h.Add("rig " + std::string(plan.rig().name()));
   for (const auto& [k, v] : plan.base_assignments_) h.Add(k + "=" + v);
   for (const SweepAxis& a : plan.spec_.grid) {
     h.Add("axis " + a.key);

@@ -1,9 +1,10 @@
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
-#include "diagrams/paper_loop_config.h"
+#include "diagrams/rig_config.h"
 #include "study/sweep_spec.h"
 
 namespace forcesync::study {
@@ -16,7 +17,7 @@ namespace forcesync::study {
 /// index = grid_point · M + sample. The config of run i is the base config (the defaults, then
 /// the file's base: keys, then the --set assignments), then run i's grid values, then its drawn
 /// values (shortest round-trip text, so the table shows exactly the double that ran), each
-/// through PaperLoopConfig::SetValue.
+/// through the rig's key table (diagrams::RigConfig::SetValue).
 ///
 /// fingerprint() identifies the sweep (base, sets, every run's values, criteria): --resume
 /// continues only a directory whose plan has the same fingerprint.
@@ -27,6 +28,10 @@ class SweepPlan {
   /// the key and the value (and the run, for a value that is valid alone but not in its run);
   /// "--set …: …" for a bad --set.
   static SweepPlan Make(SweepSpec spec, const std::vector<std::string>& sets = {});
+
+  SweepPlan() = default;
+  SweepPlan(SweepPlan&&) = default;
+  SweepPlan& operator=(SweepPlan&&) = default;
 
   const SweepSpec& spec() const { return spec_; }
   long size() const { return grid_points_ * samples_; }
@@ -39,9 +44,11 @@ class SweepPlan {
   std::vector<std::string> Values(long index) const;
   /// Run `index`'s position on each grid axis (indices into SweepAxis::values).
   std::vector<long> GridCoordinates(long index) const;
+  /// The rig every run is of (the sweep file's `rig:`).
+  const RigDefinition& rig() const { return *spec_.rig; }
   /// The config of run `index` (valid: checked by Make).
-  diagrams::PaperLoopConfig Config(long index) const;
-  const diagrams::PaperLoopConfig& base() const { return base_; }
+  std::unique_ptr<diagrams::RigConfig> Config(long index) const;
+  const diagrams::RigConfig& base() const { return *base_; }
   /// Where each base key was set ("FILE:LINE" or "--set k=v").
   const std::vector<std::pair<std::string, std::string>>& base_assignments() const {
     return base_assignments_;
@@ -51,7 +58,7 @@ class SweepPlan {
 
  private:
   SweepSpec spec_;
-  diagrams::PaperLoopConfig base_;
+  std::unique_ptr<diagrams::RigConfig> base_;
   std::vector<std::pair<std::string, std::string>> base_assignments_;  // key, value
   std::vector<std::string> varied_keys_;
   std::vector<std::vector<std::string>> samples_values_;  // [sample][parameter]

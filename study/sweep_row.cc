@@ -4,13 +4,14 @@
 #include <cmath>
 
 #include "analysis/human_effort_metrics.h"
-#include "plants/two_link_arm_model.h"
+#include "study/rig_definition.h"
 #include "study/run_output.h"
 #include "study/run_verdict.h"
 
 namespace forcesync::study {
 namespace {
 
+/// The result columns every rig has, before the rig's metrics and the message.
 const std::vector<std::string>& ResultColumns() {
   static const std::vector<std::string> c = {"verdict",
                                              "reason",
@@ -23,10 +24,9 @@ const std::vector<std::string>& ResultColumns() {
                                              "f_tail_rms",
                                              "f_l2",
                                              "time_below",
-                                             "max_joint_error",
                                              "max_abs_estimate",
                                              "max_abs_state",
-                                             "final_x",
+                                             "final_position",
                                              "interaction_work",
                                              "tracking_rms",
                                              "tracking_peak",
@@ -37,8 +37,15 @@ const std::vector<std::string>& ResultColumns() {
                                              "lyapunov_l2",
                                              "lyapunov_l2_bound",
                                              "steps",
-                                             "rhs_evaluations",
-                                             "message"};
+                                             "rhs_evaluations"};
+  return c;
+}
+
+/// Every result column of the plan's rig: ResultColumns(), its metrics, message.
+std::vector<std::string> AllResultColumns(const SweepPlan& plan) {
+  std::vector<std::string> c = ResultColumns();
+  for (const MetricDefinition& m : plan.rig().Metrics()) c.push_back(m.key);
+  c.push_back("message");
   return c;
 }
 
@@ -119,38 +126,37 @@ bool SweepRow::ParseCsvLine(const std::string& line, size_t columns, SweepRow* r
 std::vector<std::string> SweepColumns(const SweepPlan& plan) {
   std::vector<std::string> c = {"index"};
   c.insert(c.end(), plan.varied_keys().begin(), plan.varied_keys().end());
-  c.insert(c.end(), ResultColumns().begin(), ResultColumns().end());
+  const std::vector<std::string> results = AllResultColumns(plan);
+  c.insert(c.end(), results.begin(), results.end());
   return c;
 }
 
 size_t VerdictColumn(const SweepPlan& plan) { return 1 + plan.varied_keys().size(); }
 
-SweepRow MakeSweepRow(const SweepPlan& plan, long index, const diagrams::PaperCaseResult& r) {
+SweepRow MakeSweepRow(const SweepPlan& plan, long index, const RunResult& r) {
   const VerdictCriteria& criteria = plan.spec().criteria;
-  const RunAssessment a = AssessRun(r, criteria);
+  const RigDefinition& rig = plan.rig();
+  const TrajectoryRoles roles = rig.roles();
+  const RunAssessment a = AssessRun(rig, r, criteria);
   analysis::HumanEffortMetrics effort;
   const systems::Logger* log = r.trajectory.get();
   double t_end = r.status.time;
   if (log && log->num_rows() >= 2) {
     t_end = log->at(log->num_rows() - 1, 0);
-    const std::vector<double> t = log->Column("t"), x = log->Column("x"), xh = log->Column("xh"),
-                              f = log->Column("f"), q1 = log->Column("q1"), q2 = log->Column("q2"),
-                              q1d = log->Column("q1dot"), q2d = log->Column("q2dot");
-    // ẋ from the joint state through the arm's kinematics (the trajectory logs q, q̇, not Ẋ).
-    const plants::TwoLinkArmModel arm(r.config.arm.parameters);
-    std::vector<double> xdot(t.size());
-    for (size_t i = 0; i < t.size(); ++i)
-      xdot[i] = arm.TipVelocity(Eigen::Vector2d(q1[i], q2[i]), Eigen::Vector2d(q1d[i], q2d[i]))[0];
+    const std::vector<double> t = r.Column("t"), x = r.Column(roles.position),
+                              xh = r.Column(roles.intention), f = r.Column(roles.force),
+                              xdot = rig.InteractionVelocity(r);
     analysis::HumanEffortOptions options;
     options.sync_tolerance = criteria.sync_tolerance;
-    effort = analysis::ComputeHumanEffortMetrics(t, x, xdot, xh, f, options);
+    if (!xh.empty() && xdot.size() == t.size())
+      effort = analysis::ComputeHumanEffortMetrics(t, x, xdot, xh, f, options);
   }
   SweepRow row;
   row.index = index;
   row.fields.push_back(std::to_string(index));
   for (const std::string& v : plan.Values(index)) row.fields.push_back(v);
   const analysis::ForceMetrics& m = r.force;
-  const diagrams::Theorem1Check& th = r.theorem1;
+  const Theorem1Check& th = r.theorem1;
   for (const std::string& v : {std::string(VerdictName(a.verdict)),
                                OneLine(a.reason),
                                std::string(OutcomeName(r.status.outcome)),
@@ -162,10 +168,9 @@ SweepRow MakeSweepRow(const SweepPlan& plan, long index, const diagrams::PaperCa
                                NumberText(a.tail_rms),
                                NumberText(m.l2_norm),
                                NumberText(m.time_below),
-                               NumberText(r.max_joint_error),
                                NumberText(r.max_abs_estimate),
                                NumberText(a.max_abs_state),
-                               NumberText(r.final_x),
+                               NumberText(r.final_position),
                                NumberText(effort.interaction_work),
                                NumberText(effort.tracking_rms),
                                NumberText(effort.tracking_peak),
@@ -176,9 +181,11 @@ SweepRow MakeSweepRow(const SweepPlan& plan, long index, const diagrams::PaperCa
                                NumberText(th.force_l2_squared),
                                NumberText(th.l2_bound),
                                std::to_string(r.stats.steps),
-                               std::to_string(r.stats.rhs_evaluations),
-                               OneLine(r.status.message)})
+                               std::to_string(r.stats.rhs_evaluations)})
     row.fields.push_back(v);
+  for (const MetricDefinition& metric : rig.Metrics())
+    row.fields.push_back(NumberText(r.Metric(metric.key)));
+  row.fields.push_back(OneLine(r.status.message));
   return row;
 }
 
@@ -187,7 +194,7 @@ SweepRow MakeFailedRow(const SweepPlan& plan, long index, const std::string& mes
   row.index = index;
   row.fields.push_back(std::to_string(index));
   for (const std::string& v : plan.Values(index)) row.fields.push_back(v);
-  const size_t results = ResultColumns().size();
+  const size_t results = AllResultColumns(plan).size();
   for (size_t i = 0; i < results; ++i) row.fields.push_back("");
   const size_t base = 1 + plan.varied_keys().size();
   row.fields[base] = std::string(VerdictName(Verdict::kFailed));

@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "diagrams/paper_case.h"
+#include "study/run_result.h"
 #include "study/sweep_plan.h"
 
 namespace forcesync::study {
@@ -14,11 +14,13 @@ namespace forcesync::study {
 /// re-read from a journal is the table that was computed.
 ///
 /// Columns: index, the varied keys (grid, then Monte Carlo), verdict, reason, outcome, t_end [s],
-/// f_initial, f_final, f_rms, f_peak, f_tail_rms [N], f_l2 [N s^½], time_below [s] (|f| < 0.1 N
-/// for good), max_joint_error [rad], max_abs_estimate, max_abs_state, final_x [m],
-/// interaction_work [J], tracking_rms, tracking_peak [m], time_to_synchronise [s],
-/// lyapunov_checked (0/1), lyapunov_violations, lyapunov_worst_margin, lyapunov_l2 [N² s],
-/// lyapunov_l2_bound [N² s], steps, rhs_evaluations, message (the run's status message).
+/// f_initial, f_final, f_rms, f_peak, f_tail_rms, f_l2 [force unit s^½], time_below [s] (|f| below
+/// metrics.threshold for good), max_abs_estimate, max_abs_state, final_position,
+/// interaction_work [J], tracking_rms, tracking_peak, time_to_synchronise [s], lyapunov_checked
+/// (0/1), lyapunov_violations, lyapunov_worst_margin, lyapunov_l2, lyapunov_l2_bound, steps,
+/// rhs_evaluations, the rig's metrics (RigDefinition::Metrics: the arm's max_joint_error, the
+/// wrist's max_tracking_error, max_abs_current), message (the run's status message). Units are
+/// the rig's (force in N or N m, position in m or rad).
 /// f_rms and f_peak are also the human-effort RMS and peak force. No wall time: it differs
 /// between runs of the same sweep (it is in run_info.json).
 struct SweepRow {
@@ -37,7 +39,7 @@ std::vector<std::string> SweepColumns(const SweepPlan& plan);
 size_t VerdictColumn(const SweepPlan& plan);
 
 /// The row of run `index` from its result.
-SweepRow MakeSweepRow(const SweepPlan& plan, long index, const diagrams::PaperCaseResult& result);
+SweepRow MakeSweepRow(const SweepPlan& plan, long index, const RunResult& result);
 /// The row of a run that could not be carried out (verdict "failed", `message` the exception).
 SweepRow MakeFailedRow(const SweepPlan& plan, long index, const std::string& message);
 

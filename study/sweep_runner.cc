@@ -7,7 +7,7 @@
 #include <thread>
 #include <vector>
 
-#include "diagrams/paper_case.h"
+#include "study/loop_run.h"
 
 namespace forcesync::study {
 
@@ -48,7 +48,7 @@ SweepRunReport RunSweep(const SweepPlan& plan, const std::set<long>& done, Sweep
       const auto run_start = Clock::now();
       SweepRow row;
       try {
-        const diagrams::PaperCaseResult result = diagrams::RunPaperCase(plan.Config(index));
+        const RunResult result = RunLoop(plan.rig(), *plan.Config(index));
         row = MakeSweepRow(plan, index, result);
       } catch (const std::exception& e) {
         row = MakeFailedRow(plan, index, e.what());

@@ -13,8 +13,7 @@
 #include <set>
 #include <sstream>
 
-#include "diagrams/config_keys.h"
-#include "diagrams/paper_loop_config.h"
+#include "config/renamed_keys.h"
 #include "study/run_output.h"
 #include "study/usage_error.h"
 
@@ -25,8 +24,27 @@ int LineOf(const YAML::Node& node) { return node.Mark().line + 1; }
 
 class Parser {
  public:
-  explicit Parser(std::string file) : file_(std::move(file)) {
-    for (const auto& k : diagrams::PaperLoopConfig{}.Keys()) known_.insert(k.key);
+  explicit Parser(std::string file) : file_(std::move(file)) {}
+
+  /// The rig the file's `rig:` names (or `given`, or the arm), whose keys it may set.
+  void ChooseRig(const YAML::Node& root, const std::string& given) {
+    std::string name = given.empty() ? "arm" : given;
+    if (root.IsMap())
+      for (auto it = root.begin(); it != root.end(); ++it)
+        if (it->first.IsScalar() && it->first.Scalar() == "rig") {
+          rig_line_ = LineOf(it->first);
+          const std::string in_file = Scalar(it->second, "rig");
+          if (!given.empty() && in_file != given)
+            Fail(rig_line_,
+                 "rig: '" + in_file + "', but --rig " + given + " (give one, or the same in both)");
+          name = in_file;
+        }
+    try {
+      rig_ = &RigRegistry::Global().Get(name);
+    } catch (const UsageError& e) {
+      Fail(rig_line_ > 0 ? rig_line_ : 1, std::string("rig: ") + e.what());
+    }
+    keys_ = &rig_->NewConfig()->Keys();
   }
 
   [[noreturn]] void Fail(int line, const std::string& what) const {
@@ -68,18 +86,22 @@ class Parser {
   /// The canonical name of `key` (a deprecated spelling is accepted and reported once in
   /// `warnings_`), or a failure naming the line.
   std::string CheckKey(const std::string& key, int line, const std::string& section) {
-    const std::string canonical(diagrams::config_keys::CanonicalKey(key));
-    if (known_.count(canonical) == 0)
-      Fail(line, section + ": unknown config key '" + key +
-                     "' (see 'forcesync keys' for the known keys)");
-    if (canonical != key)
+    const config::KeyEntry<diagrams::RigConfig>* e = keys_->Find(key);
+    if (e == nullptr)
+      Fail(line, section + ": unknown config key '" + key + "' of the rig '" +
+                     std::string(rig_->name()) + "' (see 'forcesync keys --rig " +
+                     std::string(rig_->name()) + "' for the known keys)");
+    if (!e->replaced_by.empty())
       warnings_.push_back(file_ + ":" + std::to_string(line) + ": " +
-                          diagrams::config_keys::DeprecationMessage(key, canonical));
-    return canonical;
+                          config::DeprecationMessage(key, e->replaced_by));
+    else if (e->key != key)
+      warnings_.push_back(file_ + ":" + std::to_string(line) + ": " +
+                          config::DeprecationMessage(key, e->key));
+    return e->key;
   }
 
   void FlattenBase(const YAML::Node& node, const std::string& prefix, int line,
-                   std::vector<YamlItem>* out) {
+                   std::vector<config::YamlItem>* out) {
     switch (node.Type()) {
       case YAML::NodeType::Map:
         for (auto it = node.begin(); it != node.end(); ++it) {
@@ -90,7 +112,7 @@ class Parser {
         return;
       case YAML::NodeType::Scalar: {
         const std::string key = CheckKey(prefix, line, "base");
-        for (const YamlItem& item : *out)
+        for (const config::YamlItem& item : *out)
           if (item.key == key)
             Fail(line, "base: key '" + prefix + "' is given twice (also on line " +
                            std::to_string(item.line) + ")");
@@ -217,7 +239,7 @@ class Parser {
     return d;
   }
 
-  SweepSpec Parse(const std::string& text) {
+  SweepSpec Parse(const std::string& text, const std::string& rig) {
     YAML::Node root;
     try {
       root = YAML::Load(text);
@@ -231,8 +253,11 @@ class Parser {
       Fail(root.IsNull() ? 1 : LineOf(root),
            "a sweep file is a map with base:, grid:, monte_carlo:, criteria:, map: (see "
            "docs/stability_analysis.md)");
+    ChooseRig(root, rig);
     SweepSpec spec;
     spec.file = file_;
+    spec.rig = rig_;
+    spec.rig_line = rig_line_;
     std::optional<YAML::Node> map_node;
     int map_line = 0;
     std::set<std::string> sections;
@@ -243,6 +268,8 @@ class Parser {
       const YAML::Node v = it->second;
       if (section == "name") {
         spec.name = Scalar(v, "name");
+      } else if (section == "rig") {
+        continue;  // ChooseRig
       } else if (section == "base") {
         if (v.IsNull()) continue;
         if (!v.IsMap()) Fail(line, "base: expected a map of config keys (key: value)");
@@ -321,7 +348,7 @@ class Parser {
         map_line = line;
       } else {
         Fail(line, "unknown section '" + section +
-                       "'; allowed: name, base, grid, monte_carlo, criteria, map");
+                       "'; allowed: name, rig, base, grid, monte_carlo, criteria, map");
       }
     }
     if (spec.grid.empty() && spec.monte_carlo.runs == 0)
@@ -358,7 +385,8 @@ class Parser {
       const int kl = LineOf(it->first);
       if (k == "x" || k == "y") {
         const std::string given = Scalar(it->second, "map: " + k);
-        const std::string key(diagrams::config_keys::CanonicalKey(given));
+        const config::KeyEntry<diagrams::RigConfig>* e = keys_->Find(given);
+        const std::string key = e ? e->key : given;
         if (!is_axis(key))
           Fail(kl,
                "map: " + k + ": '" + given + "' is not a grid key (a map's axes are grid axes)");
@@ -385,17 +413,19 @@ class Parser {
 
  private:
   std::string file_;
-  std::set<std::string> known_;
+  const RigDefinition* rig_ = nullptr;
+  int rig_line_ = 0;
+  const config::KeyTable<diagrams::RigConfig>* keys_ = nullptr;
   std::vector<std::string> warnings_;
 };
 
 }  // namespace
 
-SweepSpec ParseSweepSpec(const std::string& text, const std::string& file) {
-  return Parser(file).Parse(text);
+SweepSpec ParseSweepSpec(const std::string& text, const std::string& file, const std::string& rig) {
+  return Parser(file).Parse(text, rig);
 }
 
-SweepSpec ReadSweepSpec(const std::string& file) {
+SweepSpec ReadSweepSpec(const std::string& file, const std::string& rig) {
   std::error_code ec;
   if (std::filesystem::is_directory(file, ec))
     throw UsageError("cannot read sweep file '" + file + "': it is a directory");
@@ -404,7 +434,7 @@ SweepSpec ReadSweepSpec(const std::string& file) {
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw UsageError("cannot read sweep file '" + file + "': read failed");
-  return ParseSweepSpec(text.str(), file);
+  return ParseSweepSpec(text.str(), file, rig);
 }
 
 }  // namespace forcesync::study

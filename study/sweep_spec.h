@@ -5,7 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "study/config_loader.h"
+#include "config/yaml_config_reader.h"
+#include "study/rig_definition.h"
 #include "study/run_verdict.h"
 
 namespace forcesync::study {
@@ -14,7 +15,7 @@ namespace forcesync::study {
 struct SweepAxis {
   std::string key;
   int line = 0;                     ///< where the key is in the sweep file
-  std::vector<std::string> values;  ///< as given to PaperLoopConfig::SetValue
+  std::vector<std::string> values;  ///< as the rig's key table takes them
   std::vector<int> value_lines;     ///< the line of each value (the key's line for a range)
   bool numeric = false;             ///< every value is a number (a range always is)
   std::vector<double> numbers;      ///< the values as numbers when numeric
@@ -53,6 +54,7 @@ struct StabilityMapSpec {
 /// A parsed sweep file (docs/stability_analysis.md, "Sweep files"):
 ///
 ///   name: learning stability map
+///   rig: arm                   # the rig the runs are of (default arm; --rig names it otherwise)
 ///   base:                      # any config keys; nested maps flatten to dotted keys
 ///     run.scenario: periodic
 ///   grid:                      # KEY: [v1, v2, …] | {lin: [a, b], count: n} | {log: [a, b], count:
@@ -67,13 +69,16 @@ struct StabilityMapSpec {
 ///              sync_tolerance: 0.005}
 ///   map: {x: shaper.omega, y: controller.period, stable: [converged, bounded]}
 ///
-/// Keys are checked against PaperLoopConfig::Keys() here (a deprecated spelling such as
+/// Keys are checked against the rig's key table here (a deprecated spelling such as
 /// `controller_period` is accepted, stored under its new name and reported in `warnings`); values
 /// are checked by SweepPlan, which applies them.
 struct SweepSpec {
   std::string file;
   std::string name;
-  std::vector<YamlItem> base;
+  /// The rig of every run (`rig:`, or the caller's when the file has none).
+  const RigDefinition* rig = nullptr;
+  int rig_line = 0;  ///< the line of `rig:` (0: not in the file)
+  std::vector<config::YamlItem> base;
   std::vector<SweepAxis> grid;
   MonteCarloSpec monte_carlo;
   VerdictCriteria criteria;
@@ -88,8 +93,12 @@ struct SweepSpec {
 /// an empty list or range, a count < 1, a non-numeric range bound or distribution parameter,
 /// log bounds ≤ 0, low ≥ high, a standard deviation ≤ 0, map axes that are not grid keys, a
 /// sweep with neither grid nor Monte Carlo.
-SweepSpec ReadSweepSpec(const std::string& file);
+/// `rig` is the rig a file without `rig:` sweeps ("" = arm), and must be the file's if it names
+/// one (UsageError otherwise: "FILE:LINE: rig: 'wrist', but --rig arm"). Rigs are looked up in
+/// RigRegistry::Global().
+SweepSpec ReadSweepSpec(const std::string& file, const std::string& rig = "");
 /// The same from text; `file` names it in messages.
-SweepSpec ParseSweepSpec(const std::string& text, const std::string& file);
+SweepSpec ParseSweepSpec(const std::string& text, const std::string& file,
+                         const std::string& rig = "");
 
 }  // namespace forcesync::study

@@ -59,8 +59,9 @@ SweepOutcome ExecuteSweep(const SweepRequest& request, const MpiSession& mpi,
     throw UsageError("--merge runs in one process (not under mpirun)");
 
   std::optional<SweepPlan> plan;
-  Collectively(
-      mpi, [&] { plan.emplace(SweepPlan::Make(ReadSweepSpec(request.sweep_file), request.sets)); });
+  Collectively(mpi, [&] {
+    plan.emplace(SweepPlan::Make(ReadSweepSpec(request.sweep_file, request.rig), request.sets));
+  });
   outcome.total = plan->size();
   outcome.plan = plan->fingerprint();
   if (mpi.rank() == 0 && warn)
@@ -135,6 +136,7 @@ SweepOutcome ExecuteSweep(const SweepRequest& request, const MpiSession& mpi,
   }
   nlohmann::json run_info = {
       {"plan", plan->fingerprint()},
+      {"rig", std::string(plan->rig().name())},
       {"runs", plan->size()},
       {"ran_here", outcome.run.ran},
       {"resumed_here", outcome.run.resumed},

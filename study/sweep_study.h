@@ -18,6 +18,9 @@ namespace forcesync::study {
 /// What `forcesync sweep` is asked to do.
 struct SweepRequest {
   std::string sweep_file;
+  /// --rig: the rig of a sweep file without `rig:` (and it must match one that has it); "" = the
+  /// file's, or arm.
+  std::string rig;
   std::vector<std::string> sets;  ///< "key=value": applied over the file's base
   std::filesystem::path out;
   bool resume = false;

@@ -1,15 +1,11 @@
 #pragma once
 
-#include <stdexcept>
+#include "config/usage_error.h"
 
 namespace forcesync::study {
 
-/// A problem found before anything is written: a bad key or value, an unreadable or invalid config
-/// file, an output directory that cannot be created or written. The forcesync tool exits with
-/// status 2 on it; a C++ caller can catch it to tell a bad request from a failed run.
-class UsageError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+/// The study layer reports bad requests with the key system's UsageError (config/usage_error.h):
+/// one error type for every command, the rig file and the emulator's keys included.
+using config::UsageError;
 
 }  // namespace forcesync::study

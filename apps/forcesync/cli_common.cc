@@ -2,6 +2,9 @@
 
 #include <iostream>
 
+#include "control/intention_law_registry.h"
+#include "study/rig_definition.h"
+
 namespace forcesync::cli {
 
 std::string OneLine(std::string_view text) {
@@ -22,6 +25,22 @@ std::string OneLine(std::string_view text) {
 
 void PrintError(std::string_view message) {
   std::cerr << "forcesync: error: " << OneLine(message) << std::endl;
+}
+
+std::string RigFlagHelp() {
+  std::string help = "The rig (default arm):";
+  for (const std::string& name : study::RigRegistry::Global().Names())
+    help += " " + name + " (" + std::string(study::RigRegistry::Global().Get(name).description()) +
+            ");";
+  help.back() = '.';
+  return help;
+}
+
+std::string ControllerFlagHelp() {
+  std::string names;
+  for (const std::string& name : control::IntentionLawRegistry::Global().Names())
+    names += (names.empty() ? "" : " | ") + name;
+  return names + " (key run.controller)";
 }
 
 }  // namespace forcesync::cli

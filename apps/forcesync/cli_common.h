@@ -19,4 +19,9 @@ std::string OneLine(std::string_view text);
 /// Prints "forcesync: error: <message>" (one line) on stderr.
 void PrintError(std::string_view message);
 
+/// The help of --rig: every registered rig with its description, the arm the default.
+std::string RigFlagHelp();
+/// The help of --controller: impedance and every registered intention law.
+std::string ControllerFlagHelp();
+
 }  // namespace forcesync::cli

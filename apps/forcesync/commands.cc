@@ -16,11 +16,12 @@ void AddCommonRunFlags(CLI::App* app, std::string* plant, std::string* integrato
                        std::string* config_file, std::vector<std::string>* sets, std::string* out,
                        bool* quiet) {
   app->add_option("--plant", *plant,
-                  "Arm model: simbody (default) | analytic (the closed-form model, key "
-                  "arm.backend=analytic)")
+                  "The arm's model: simbody (default) | analytic (the closed-form model; key "
+                  "arm.backend, --rig arm)")
       ->type_name("simbody|analytic");
   app->add_option("--integrator", *integrator,
-                  "cvode-adams (default) | cvode-bdf | dopri5 | rk4 (key integrator.method)")
+                  "cvode-adams | cvode-bdf | dopri5 | rk4 (key integrator.method; the rig's "
+                  "default)")
       ->type_name("NAME");
   app->add_option("--config", *config_file,
                   "YAML file of config keys; nested maps flatten to dotted keys "

@@ -1,5 +1,6 @@
 #include "apps/forcesync/emulate_command.h"
 
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -10,10 +11,13 @@
 #include <vector>
 
 #include "apps/forcesync/cli_common.h"
+#include "config/value_text.h"
 #include "emulation/emulator_event_log.h"
 #include "emulation/emulator_fault.h"
 #include "emulation/rig_emulator.h"
 #include "emulation/rig_emulator_config.h"
+#include "study/rig_definition.h"
+#include "study/rig_emulation.h"
 #include "study/usage_error.h"
 
 namespace forcesync::cli {
@@ -39,62 +43,60 @@ extern "C" void OnEmulatorStopSignal(int) {
   if (g_emulator) g_emulator->RequestStop();
 }
 
-void PrintKeys() {
-  const emulation::RigEmulatorConfig config;
+void PrintKeys(const study::RigEmulation& emulation, const std::string& rig) {
   std::cout << "The emulator's keys:\n";
-  for (const auto& k : config.EmulatorKeys())
+  for (const auto& k : emulation.EmulatorKeys())
     std::printf("  %-26s %-12s %s\n", k.key.c_str(), k.value.c_str(), k.help.c_str());
-  std::cout << "The simulated wrist's keys (those of 'forcesync simulate --rig wrist'; the "
-               "controller's are accepted and not used):\n";
+  std::cout << "The simulated world's keys (those of 'forcesync simulate --rig " << rig
+            << "'; the controller's are accepted and not used):\n";
   std::fflush(stdout);
-  for (const auto& k : config.wrist.Keys())
+  for (const auto& k : emulation.WorldKeys())
     std::printf("  %-26s %-12s %s\n", k.key.c_str(), k.value.c_str(), k.help.c_str());
   std::fflush(stdout);
 }
 
 int RunEmulate(const EmulateOptions& o) {
+  const study::RigEmulation* emulation = nullptr;
+  try {
+    const study::RigDefinition& rig = study::RigRegistry::Global().Get(o.rig);
+    emulation = rig.emulation();
+    if (emulation == nullptr)
+      throw study::UsageError("--rig '" + o.rig +
+                              "': this rig has no emulator (its registration declares none)");
+  } catch (const study::UsageError& e) {
+    PrintError(std::string("emulate: ") + e.what());
+    return kExitUsage;
+  }
   if (o.list_keys) {
-    PrintKeys();
+    PrintKeys(*emulation, o.rig);
     return kExitOk;
   }
-  emulation::RigEmulatorOptions options;
+  study::EmulationRequest request;
   std::FILE* log_stream = stderr;
   std::FILE* log_file = nullptr;
   try {
-    if (o.rig != "wrist")
-      throw study::UsageError("--rig '" + o.rig +
-                              "': only the wrist rig (the paper's experiment: one EPOS2 joint "
-                              "and a Net F/T sensor) can be emulated; allowed: wrist");
     if (o.can.empty())
       throw study::UsageError(
           "--can is required: slcan:pty (a pseudo-terminal the master opens as an slcan "
           "adapter), cannelloni:HOST:PORT?local=PORT, slcan:DEVICE or socketcan:IFACE");
-    study::ConfigRequest request;
-    request.config_file = o.config_file;
-    if (!o.node_id.empty()) request.flags.push_back({"--node-id", "epos2.node_id", o.node_id});
-    request.sets = o.sets;
-    options.config = emulation::ResolveRigEmulatorConfig(request).config;
-    options.can = o.can;
-    options.netft = o.netft;
-    for (const std::string& f : o.faults) {
-      try {
-        options.faults.push_back(emulation::ParseEmulatorFault(f));
-      } catch (const std::invalid_argument& e) {
-        throw study::UsageError(e.what());
-      }
-    }
+    request.config.config_file = o.config_file;
+    if (!o.node_id.empty())
+      request.config.flags.push_back({"--node-id", "epos2.node_id", o.node_id});
+    request.config.sets = o.sets;
+    request.can = o.can;
+    request.netft = o.netft;
+    request.faults = o.faults;
     if (!o.duration.empty()) {
-      std::size_t used = 0;
       double d = 0;
       try {
-        d = std::stod(o.duration, &used);
-      } catch (const std::exception&) {
-        used = 0;
+        d = config::ParseNumber("--duration", o.duration);
+      } catch (const std::invalid_argument&) {
+        d = 0;
       }
-      if (used != o.duration.size() || !(d > 0))
+      if (!(d > 0) || !std::isfinite(d))
         throw study::UsageError("--duration '" + o.duration +
                                 "': expected a number of seconds > 0");
-      options.duration_s = d;
+      request.duration_s = d;
     }
     if (!o.log_file.empty()) {
       log_file = std::fopen(o.log_file.c_str(), "w");
@@ -119,7 +121,7 @@ int RunEmulate(const EmulateOptions& o) {
   emulation::EmulatorEventLog log(log_stream, std::chrono::steady_clock::now());
   std::unique_ptr<emulation::RigEmulator> emulator;
   try {
-    emulator = std::make_unique<emulation::RigEmulator>(options, log);
+    emulator = emulation->Start(request, log);
   } catch (const study::UsageError& e) {
     PrintError(std::string("emulate: ") + e.what());
     return kExitUsage;
@@ -139,20 +141,21 @@ int RunEmulate(const EmulateOptions& o) {
   // The contract with whoever started us (scripts, tests): the endpoints, then "ready".
   if (emulator->plays_slcan_adapter())
     std::printf("slcan: %s\n", emulator->can_endpoint().c_str());
-  else if (options.can.rfind("cannelloni:", 0) == 0)
+  else if (request.can.rfind("cannelloni:", 0) == 0)
     std::printf("cannelloni: %s\n", emulator->can_endpoint().c_str());
   else
     std::printf("can: %s\n", emulator->can_endpoint().c_str());
   std::printf("netft: %s\nready\n", emulator->netft_endpoint().c_str());
   std::fflush(stdout);
   if (!o.quiet) {
-    std::fprintf(stderr,
-                 "forcesync: emulate: EPOS2 node %u on %s, Net F/T on %s; world starts on %s; "
-                 "%zu fault(s); Ctrl-C to stop\n",
-                 unsigned{options.config.node_id}, emulator->can_endpoint().c_str(),
-                 emulator->netft_endpoint().c_str(),
-                 options.config.world_start == emulation::WorldStart::kBoot ? "boot" : "enable",
-                 options.faults.size());
+    std::fprintf(
+        stderr,
+        "forcesync: emulate: EPOS2 node %u on %s, Net F/T on %s; world starts on %s; "
+        "%zu fault(s); Ctrl-C to stop\n",
+        unsigned{emulator->options().config.node_id}, emulator->can_endpoint().c_str(),
+        emulator->netft_endpoint().c_str(),
+        emulator->options().config.world_start == emulation::WorldStart::kBoot ? "boot" : "enable",
+        emulator->options().faults.size());
     std::fflush(stderr);
   }
 
@@ -193,7 +196,8 @@ Command AddEmulateCommand(CLI::App& app) {
       "emulate",
       "Play the robot's rig for a controller: an EPOS2 drive on CAN and an ATI Net F/T box on UDP "
       "around the simulated wrist and its simulated human (docs/rig_emulator.md)");
-  e->add_option("--rig", o->rig, "wrist (default; the only rig with hardware)")->type_name("wrist");
+  e->add_option("--rig", o->rig, RigFlagHelp() + " (default here: wrist, the rig with an emulator)")
+      ->type_name("NAME");
   e->add_option("--can", o->can,
                 "slcan:pty (play the USB-CAN adapter on a new pseudo-terminal; its path is "
                 "printed) | cannelloni:HOST:PEER?local=PORT | slcan:DEVICE | socketcan:IFACE; "

@@ -5,11 +5,10 @@
 
 #include "apps/forcesync/cli_common.h"
 #include "apps/forcesync/progress.h"
-#include "hardware/rig/joint_rig_config.h"
 #include "hardware/safety/safety_fault.h"
 #include "study/hardware_run.h"
+#include "study/rig_definition.h"
 #include "study/run_output.h"
-#include "study/wrist_study.h"
 
 namespace forcesync::cli {
 
@@ -18,19 +17,21 @@ Command AddHardwareCommand(CLI::App& app) {
   Command c;
   CLI::App* hw = c.app = app.add_subcommand(
       "hardware",
-      "Run the wrist controller on the robot (EPOS2 + Net F/T, or the rig emulator) in real time "
-      "and write DIR/trajectory.csv, DIR/summary.json, DIR/latency.csv and PNG plots");
+      "Run a rig's controller on its robot (the wrist: EPOS2 + Net F/T, or the rig emulator) in "
+      "real time and write DIR/trajectory.csv, DIR/summary.json, DIR/latency.csv and PNG plots");
+  hw->add_option("--rig", o->rig, RigFlagHelp() + " (default here: wrist, the rig with a robot)")
+      ->type_name("NAME");
   hw->add_option("--config", o->config_file,
-                 "The rig YAML: CAN bus, EPOS2, Net F/T, sensor-to-joint mapping, limits, and the "
-                 "controller keys of 'simulate --rig wrist' (examples/rigs/); required")
+                 "The rig YAML: the robot's keys (CAN bus, EPOS2, Net F/T, sensor mounting, "
+                 "limits) and the controller keys of 'simulate --rig NAME' (examples/rigs/); "
+                 "required")
       ->type_name("RIG.yaml");
-  hw->add_option("--scenario", o->scenario, "point-to-point | periodic | arbitrary (key scenario)")
+  hw->add_option("--scenario", o->scenario,
+                 "point-to-point | periodic | arbitrary (key run.scenario)")
       ->type_name("NAME");
-  hw->add_option("--controller", o->controller,
-                 "impedance | adaptive | learning | nn (key controller)")
-      ->type_name("NAME");
+  hw->add_option("--controller", o->controller, ControllerFlagHelp())->type_name("NAME");
   hw->add_option("--duration", o->duration,
-                 "Controller time [s]; 0 = the scenario's (key duration)")
+                 "Controller time [s]; 0 = the scenario's (key run.duration)")
       ->type_name("S");
   hw->add_option("--set", o->sets, "Set one rig or controller key; repeatable; wins over all")
       ->type_name("KEY=VALUE")
@@ -60,9 +61,8 @@ Command AddHardwareCommand(CLI::App& app) {
 
 namespace {
 
-void PrintKeys() {
-  const hardware::rig::JointRigConfig rig;
-  for (const auto& k : rig.Keys())
+void PrintKeys(const study::HardwareSetup& setup) {
+  for (const config::KeyInfo& k : setup.KeyInfos())
     std::cout << k.key << std::string(k.key.size() < 32 ? 32 - k.key.size() : 1, ' ')
               << (k.required ? std::string("(required)") : k.value) << "  " << k.help << '\n';
 }
@@ -70,9 +70,18 @@ void PrintKeys() {
 }  // namespace
 
 int RunHardware(const HardwareOptions& o) {
-  if (o.list_keys) {
-    PrintKeys();
-    return kExitOk;
+  const study::RigDefinition* rig = nullptr;
+  try {
+    rig = &study::RigRegistry::Global().Get(o.rig);
+    if (o.list_keys) {
+      if (rig->hardware() == nullptr)
+        throw study::UsageError("--rig " + o.rig + ": this rig has no robot (no hardware keys)");
+      PrintKeys(*rig->hardware()->NewSetup());
+      return kExitOk;
+    }
+  } catch (const study::UsageError& e) {
+    PrintError(std::string("hardware: ") + e.what());
+    return kExitUsage;
   }
   study::HardwareRequest request;
   request.config_file = o.config_file;
@@ -89,7 +98,7 @@ int RunHardware(const HardwareOptions& o) {
 
   study::HardwarePlan plan;
   try {
-    plan = study::PlanHardwareRun(request);
+    plan = study::PlanHardwareRun(*rig, request);
   } catch (const study::UsageError& e) {
     PrintError(std::string("hardware: ") + e.what());
     return kExitUsage;
@@ -98,14 +107,13 @@ int RunHardware(const HardwareOptions& o) {
     return kExitUsage;
   }
   Progress progress(o.quiet);
-  const diagrams::WristLoopConfig& config = plan.controller.config;
+  const diagrams::RigConfig& config = *plan.controller.config;
   for (const std::string& key : plan.unused_world_keys)
     progress.Info("hardware: note: " + key +
                   " describes the simulated world; the robot does not use it");
 
   if (plan.dry_run) {
-    progress.Info("hardware: dry run: pre-flight check of " + plan.rig.can_uri +
-                  " and the Net F/T at " + plan.rig.netft_address);
+    progress.Info("hardware: dry run: pre-flight check of the " + plan.setup->Describe());
     std::string error;
     const hardware::rig::PreflightReport report = study::DryRunHardware(plan, &error);
     for (const auto& item : report.items)
@@ -131,11 +139,9 @@ int RunHardware(const HardwareOptions& o) {
   }
 
   progress.Info(study::Printf(
-      "hardware: wrist on %s, %s, %g s at %g Hz (%s pacing); Ctrl-C stops (ramp to hold, "
-      "disable)",
-      plan.rig.can_uri.c_str(), study::WristRunLabel(config).c_str(), config.EffectiveDuration(),
-      1.0 / config.controller_period,
-      std::string(hardware::rig::RigPacingName(plan.rig.pacing)).c_str()));
+      "hardware: %s, %s, %g s at %g Hz; %s; Ctrl-C stops (ramp to hold, disable)",
+      std::string(rig->name()).c_str(), study::RunLabel(config).c_str(), config.EffectiveDuration(),
+      1.0 / config.loop.controller_period, plan.setup->Describe().c_str()));
   study::HardwareRunResult result;
   try {
     result = study::RunHardware(plan);
@@ -162,11 +168,12 @@ int RunHardware(const HardwareOptions& o) {
   using hardware::rig::RigRunOutcome;
   switch (r.outcome) {
     case RigRunOutcome::kCompleted: {
-      const auto& m = result.run.torque;
+      const auto& m = result.run.force;
+      const std::string unit = config.units().force;
       progress.Info(
-          study::Printf("hardware: %s; tau(0) = %.4g N m, tau(end) = %.4g N m, RMS %.4g "
-                        "N m, peak %.4g N m",
-                        r.message.c_str(), m.initial_value, m.final_value, m.rms, m.peak_abs));
+          study::Printf("hardware: %s; f(0) = %.4g %s, f(end) = %.4g %s, RMS %.4g %s, peak %.4g %s",
+                        r.message.c_str(), m.initial_value, unit.c_str(), m.final_value,
+                        unit.c_str(), m.rms, unit.c_str(), m.peak_abs, unit.c_str()));
       progress.Info("hardware: wrote " + plan.out.string() +
                     "/{trajectory.csv,latency.csv,summary.json" + (plan.plots ? ",*.png" : "") +
                     "}");

@@ -9,6 +9,7 @@ namespace forcesync::cli {
 
 /// The flags of `forcesync hardware` (docs/running_on_the_robot.md). Empty strings: not given.
 struct HardwareOptions {
+  std::string rig = "wrist";
   std::string config_file;
   std::string scenario, controller, duration;
   std::vector<std::string> sets;

@@ -5,6 +5,7 @@
 
 #include "apps/forcesync/cli_common.h"
 #include "study/key_table.h"
+#include "study/rig_definition.h"
 
 namespace forcesync::cli {
 
@@ -15,10 +16,10 @@ Command AddKeysCommand(CLI::App& app) {
   c.app = app.add_subcommand(
       "keys", "Print every config key (for --set and --config) with its default and meaning");
   c.app->add_flag("--markdown", *markdown, "As a Markdown table");
-  c.app->add_option("--rig", *rig, "arm (default) | wrist: whose keys")->type_name("arm|wrist");
+  c.app->add_option("--rig", *rig, RigFlagHelp())->type_name("NAME");
   c.run = [markdown, rig](const std::vector<std::string>&) {
     study::PrintKeys(std::cout, *markdown ? study::KeysFormat::kMarkdown : study::KeysFormat::kText,
-                     study::ParseRig(*rig));
+                     study::RigRegistry::Global().Get(*rig));
     return kExitOk;
   };
   return c;

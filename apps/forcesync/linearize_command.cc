@@ -5,9 +5,10 @@
 
 #include "analysis/json_summary.h"
 #include "apps/forcesync/cli_common.h"
-#include "diagrams/config_keys.h"
+#include "config/renamed_keys.h"
 #include "study/config_loader.h"
 #include "study/loop_linearization.h"
+#include "study/rig_definition.h"
 #include "study/run_output.h"
 #include "study/stability_boundary_search.h"
 
@@ -15,7 +16,7 @@ namespace forcesync::cli {
 namespace {
 
 struct LinearizeOptions {
-  std::string plant, integrator, config_file, out, about = "auto", boundary_key;
+  std::string rig = "arm", plant, integrator, config_file, out, about = "auto", boundary_key;
   std::vector<std::string> sets;
   double settle = 0.0, from = 0.0, to = 0.0, tolerance = 1e-3;
   int max_states = 400, modes = 8;
@@ -26,18 +27,19 @@ int Run(const LinearizeOptions& o, const std::vector<std::string>& command_line)
   auto info = [&](const std::string& line) {
     if (!o.quiet) std::fprintf(stderr, "%s\n", line.c_str());
   };
-  diagrams::PaperLoopConfig config;
+  const study::RigDefinition* rig = nullptr;
+  std::unique_ptr<diagrams::RigConfig> config;
   study::LinearizationOptions options;
   study::BoundarySearchOptions search;
   try {
+    rig = &study::RigRegistry::Global().Get(o.rig);
     study::ConfigRequest request;
     request.config_file = o.config_file;
-    if (!o.plant.empty())
-      request.flags.push_back({"--plant", "arm.backend", study::PlantBackend(o.plant)});
+    if (!o.plant.empty()) request.flags.push_back({"--plant", "arm.backend", o.plant});
     request.sets = o.sets;
-    study::ResolvedConfig resolved = study::ResolveConfig(request);
-    study::ValidateConfig(resolved.config, resolved.origin);
-    config = resolved.config;
+    study::ResolvedConfig resolved = study::ResolveConfig(*rig, request);
+    study::ValidateConfig(*resolved.config, resolved.origin);
+    config = std::move(resolved.config);
     std::vector<std::string> warnings = resolved.warnings;
     if (!o.integrator.empty() && o.integrator != "rk4")
       throw study::UsageError(
@@ -48,10 +50,15 @@ int Run(const LinearizeOptions& o, const std::vector<std::string>& command_line)
     options.max_states = o.max_states;
     if (o.out.empty()) throw study::UsageError("--out DIR is required");
     if (!o.boundary_key.empty()) {
-      search.key = std::string(diagrams::config_keys::CanonicalKey(o.boundary_key));
+      const config::KeyEntry<diagrams::RigConfig>* e = config->Keys().Find(o.boundary_key);
+      if (e == nullptr || !e->number || !e->replaced_by.empty())
+        throw study::UsageError("--boundary " + o.boundary_key +
+                                ": not a numeric key of the rig '" + std::string(rig->name()) +
+                                "' (see 'forcesync keys --rig " + std::string(rig->name()) + "')");
+      search.key = e->key;
       if (search.key != o.boundary_key)
         warnings.push_back("--boundary " + o.boundary_key + ": " +
-                           diagrams::config_keys::DeprecationMessage(o.boundary_key, search.key));
+                           config::DeprecationMessage(o.boundary_key, search.key));
       search.low = o.from;
       search.high = o.to;
       search.log = !o.linear;
@@ -67,10 +74,11 @@ int Run(const LinearizeOptions& o, const std::vector<std::string>& command_line)
   }
   nlohmann::json out;
   try {
-    const study::LoopLinearization l = study::LinearizePaperLoop(config, options);
-    info(study::Printf("linearize: %s, %s at t0 = %g s, span %g s (%ld ticks), %ld states",
-                       study::RunLabel(config).c_str(), study::OperatingPointName(l.kind).c_str(),
-                       l.t0, l.span, l.ticks, static_cast<long>(l.map.x0.size())));
+    const study::LoopLinearization l = study::LinearizeLoop(*rig, *config, options);
+    info(study::Printf("linearize: %s, %s, %s at t0 = %g s, span %g s (%ld ticks), %ld states",
+                       std::string(rig->name()).c_str(), study::RunLabel(*config).c_str(),
+                       study::OperatingPointName(l.kind).c_str(), l.t0, l.span, l.ticks,
+                       static_cast<long>(l.map.x0.size())));
     info(study::Printf(
         "linearize: spectral radius %.9f, transversal %.9f (%s), %d neutral; "
         "fixed-point distance %.3g",
@@ -90,7 +98,8 @@ int Run(const LinearizeOptions& o, const std::vector<std::string>& command_line)
     out = study::LinearizationJson(l, 40, o.matrix);
     if (!search.key.empty()) {
       info("linearize: bisection on " + search.key + " ...");
-      const study::BoundarySearchResult b = study::FindStabilityBoundary(config, options, search);
+      const study::BoundarySearchResult b =
+          study::FindStabilityBoundary(*rig, *config, options, search);
       if (b.found)
         info(
             study::Printf("linearize: predicted boundary %s = %.6g (stable %s it; bracket %.6g .. "
@@ -102,6 +111,7 @@ int Run(const LinearizeOptions& o, const std::vector<std::string>& command_line)
       out["boundary"] = study::BoundarySearchJson(b);
     }
     out["command_line"] = command_line;
+    out["rig"] = std::string(rig->name());
     analysis::JsonSummary::WriteTo(out, std::filesystem::path(o.out) / "linearization.json");
   } catch (const study::UsageError& e) {
     PrintError(std::string("linearize: ") + e.what());
@@ -123,6 +133,7 @@ Command AddLinearizeCommand(CLI::App& app) {
       "linearize",
       "Linearise the loop's tick map (or its monodromy along a periodic orbit): eigenvalues, "
       "spectral radius, dominant modes, and the predicted stability boundary of one parameter");
+  cmd->add_option("--rig", o->rig, RigFlagHelp())->type_name("NAME");
   AddCommonRunFlags(cmd, &o->plant, &o->integrator, &o->config_file, &o->sets, &o->out, &o->quiet);
   cmd->add_option("--about", o->about,
                   "Operating point: auto (default: point-to-point = equilibrium, else periodic "

@@ -2,7 +2,7 @@
 //
 //   forcesync simulate --scenario S --controller C [--plant …] [--config F] [--set k=v]… --out DIR
 //   forcesync paper --out DIR [--plant …] [--integrator …] [--set k=v]… [--cases L] [--jobs N]
-//   forcesync keys [--markdown] [--rig arm|wrist]
+//   forcesync keys [--markdown] [--rig NAME]
 
 #include <CLI/CLI.hpp>
 #include <iostream>
@@ -12,6 +12,7 @@
 
 #include "apps/forcesync/cli_common.h"
 #include "apps/forcesync/command.h"
+#include "rigs/builtin_rigs.h"
 
 #ifndef FORCESYNC_VERSION
 #define FORCESYNC_VERSION "unknown"
@@ -22,6 +23,7 @@ int main(int argc, char** argv) {
   using forcesync::cli::kExitUsage;
   using forcesync::cli::PrintError;
   std::vector<std::string> command_line(argv, argv + argc);
+  forcesync::rigs::RegisterBuiltInRigs();  // the arm and the wrist, before any --rig is read
 
   CLI::App app(
       "forcesync: force-tracking control for motion synchronisation in human-robot "

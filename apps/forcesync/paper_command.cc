@@ -8,11 +8,10 @@
 #include "apps/forcesync/cli_common.h"
 #include "apps/forcesync/progress.h"
 #include "study/config_loader.h"
-#include "study/paper_study.h"
-#include "study/rig.h"
+#include "study/rig_definition.h"
+#include "study/rig_study.h"
 #include "study/run_output.h"
 #include "study/stop_signal.h"
-#include "study/wrist_study.h"
 
 namespace forcesync::cli {
 namespace {
@@ -25,14 +24,10 @@ std::string Prefix(int index, int count, const std::string& name) {
   return study::Printf("paper: [%d/%d] %s: ", index + 1, count, name.c_str());
 }
 
-study::ConfigRequest Request(const PaperOptions& o, bool arm) {
+study::ConfigRequest Request(const PaperOptions& o) {
   study::ConfigRequest request;
   request.config_file = o.config_file;
-  if (!o.plant.empty()) {
-    if (!arm)
-      throw study::UsageError("paper: --plant chooses the arm's model; not for --rig wrist");
-    request.flags.push_back({"--plant", "arm.backend", study::PlantBackend(o.plant)});
-  }
+  if (!o.plant.empty()) request.flags.push_back({"--plant", "arm.backend", o.plant});
   if (!o.integrator.empty())
     request.flags.push_back({"--integrator", "integrator.method", o.integrator});
   request.sets = o.sets;
@@ -56,8 +51,8 @@ int Finish(const PaperOptions& o, const study::StopSignal& stop, bool all_ok,
            const study::StudyOutputs& outputs) {
   if (o.checks.json) {
     nlohmann::json j = nlohmann::json::object();
-    for (const char* key : {"rig", "runs", "acceptance", "bounds", "all_runs_completed",
-                            "all_bounds_pass", "all_bounds_hold", "warnings", "plots", "files"})
+    for (const char* key : {"rig", "runs", "acceptance", "all_runs_completed", "all_bounds_pass",
+                            "warnings", "plots", "files"})
       if (outputs.summary.contains(key)) j[key] = outputs.summary[key];
     std::cout << j.dump(2) << std::endl;
   }
@@ -89,8 +84,8 @@ int Finish(const PaperOptions& o, const study::StopSignal& stop, bool all_ok,
   return kExitOk;
 }
 
-template <class Run>
-void OnFinished(Progress& progress, int i, int n, const Run& run, const std::string& done) {
+void OnFinished(Progress& progress, int i, int n, const study::StudyRun& run,
+                const std::string& done) {
   progress.EndLine();
   const std::string prefix = Prefix(i, n, run.name);
   if (!run.ran) {
@@ -108,50 +103,6 @@ void OnFinished(Progress& progress, int i, int n, const Run& run, const std::str
   progress.Info(prefix + done);
 }
 
-int RunWristPaper(const PaperOptions& o, const study::StopSignal& stop) {
-  const auto start = std::chrono::steady_clock::now();
-  study::WristStudy plan;
-  std::vector<std::string> changed;
-  study::OutputDirectory dir;
-  try {
-    if (o.out.empty()) throw study::UsageError("paper: --out DIR is required");
-    const study::ResolvedWristConfig base = study::ResolveWristConfig(Request(o, false));
-    changed = study::ChangedKeys(base.config);
-    plan = study::PlanWristStudy(base, Options(o));
-    dir = study::OutputDirectory::Prepare(o.out);
-  } catch (const study::UsageError& e) {
-    PrintError(e.what());
-    return kExitUsage;
-  }
-  PrintWarnings(plan.warnings);
-  Progress progress(o.quiet);
-  progress.Info("paper: wrist, " + std::to_string(plan.runs.size()) + " runs into " + o.out);
-  study::WristStudyCallbacks callbacks;
-  callbacks.progress = [&](int i, int n, const study::WristStudyRun& run) {
-    return progress.Callback(Prefix(i, n, run.name));
-  };
-  callbacks.finished = [&](int i, int n, const study::WristStudyRun& run) {
-    OnFinished(
-        progress, i, n, run,
-        study::Printf("done, %.3g s wall; RMS tau %.4g N m, peak %.4g N m", run.total_wall_time,
-                      run.result.torque.rms, run.result.torque.peak_abs));
-  };
-  const bool all_ok = study::RunWristStudy(&plan, callbacks, o.jobs, stop.flag());
-  study::StudyOutputs outputs;
-  try {
-    study::ReportContext context{o.command_line, changed, Seconds(start), o.jobs, ""};
-    outputs = study::WriteWristStudy(plan, dir, context, !o.no_plots);
-  } catch (const std::exception& e) {
-    PrintError(std::string("paper: writing the results failed: ") + e.what());
-    return kExitRunFailed;
-  }
-  if (outputs.failed_checks == 0)
-    progress.Info(study::Printf("paper: all %zu acceptance bounds hold; %.1f s wall; report: %s",
-                                outputs.checks.size(), Seconds(start),
-                                (o.out + "/report.md").c_str()));
-  return Finish(o, stop, all_ok, outputs);
-}
-
 }  // namespace
 
 Command AddPaperCommand(CLI::App& app) {
@@ -161,11 +112,7 @@ Command AddPaperCommand(CLI::App& app) {
       "paper",
       "Reproduce the study: every case with both methods, DIR/<scenario>-<controller>/, "
       "DIR/figures/*.png, DIR/report.md and DIR/summary.json");
-  c.app
-      ->add_option("--rig", paper->rig,
-                   "arm (default: Section 5.1, Figs. 4-12) | wrist (the experiment of Section "
-                   "5.2 in simulation, Figs. 14-19)")
-      ->type_name("arm|wrist");
+  c.app->add_option("--rig", paper->rig, RigFlagHelp())->type_name("NAME");
   AddCommonRunFlags(c.app, &paper->plant, &paper->integrator, &paper->config_file, &paper->sets,
                     &paper->out, &paper->quiet);
   AddRunCheckFlags(c.app, &paper->checks);
@@ -184,8 +131,9 @@ Command AddPaperCommand(CLI::App& app) {
       ->check(CLI::Range(1, 64));
   c.app->add_flag("--no-plots", paper->no_plots, "Draw no figures (no gnuplot needed)");
   c.app->footer(
-      "The runs: point-to-point impedance vs adaptive (15 s), periodic impedance vs learning "
-      "(20 s), arbitrary impedance vs nn (4 s). --config and --set apply to every run (the keys "
+      "The runs of the rig's study (the arm's: point-to-point impedance vs adaptive (15 s), "
+      "periodic impedance vs learning (20 s), arbitrary impedance vs nn (4 s)). --config and "
+      "--set apply to every run (the keys "
       "run.scenario and run.controller are refused); defaults < --config < --plant/--integrator "
       "< --set. Exit status 0 when every run completed, even if an acceptance bound fails (the "
       "report and a warning on stderr say so); 1 a run did not complete or the figures could "
@@ -199,52 +147,51 @@ Command AddPaperCommand(CLI::App& app) {
 
 int RunPaper(const PaperOptions& o) {
   study::StopSignal stop;  // before anything can be written
-  try {
-    if (study::ParseRig(o.rig) == study::Rig::kWrist) return RunWristPaper(o, stop);
-  } catch (const study::UsageError& e) {
-    PrintError(std::string("paper: ") + e.what());
-    return kExitUsage;
-  }
   const auto start = std::chrono::steady_clock::now();
+  const study::RigDefinition* rig = nullptr;
   study::Study plan;
   std::vector<std::string> changed;
   study::OutputDirectory dir;
   try {
+    rig = &study::RigRegistry::Global().Get(o.rig);
     if (o.out.empty()) throw study::UsageError("paper: --out DIR is required");
-    const study::ResolvedConfig base = study::ResolveConfig(Request(o, true));
-    changed = study::ChangedKeys(base.config);
-    plan = study::PlanPaperStudy(base, Options(o));
+    const study::ResolvedConfig base = study::ResolveConfig(*rig, Request(o));
+    changed = base.config->ChangedKeys();
+    plan = study::PlanStudy(*rig, base, Options(o));
     dir = study::OutputDirectory::Prepare(o.out);
   } catch (const study::UsageError& e) {
-    PrintError(e.what());
+    PrintError(std::string(e.what()).rfind("paper:", 0) == 0 ? e.what()
+                                                             : "paper: " + std::string(e.what()));
     return kExitUsage;
   }
   PrintWarnings(plan.warnings);
   Progress progress(o.quiet);
   std::string changed_text;
   for (const auto& c : changed) changed_text += " " + c;
-  progress.Info("paper: " + std::to_string(plan.runs.size()) + " runs into " + o.out +
+  progress.Info("paper: " + std::string(rig->name()) + ", " + std::to_string(plan.runs.size()) +
+                " runs into " + o.out +
                 (o.jobs > 1 ? ", " + std::to_string(o.jobs) + " at a time" : "") +
                 (changed.empty() ? "" : " (changed keys:" + changed_text + ")"));
   study::StudyCallbacks callbacks;
   callbacks.progress = [&](int i, int n, const study::StudyRun& run) {
-    return progress.Callback(Prefix(i, n, study::RunLabel(run.config)));
+    return progress.Callback(Prefix(i, n, run.name));
   };
+  const std::string unit = plan.runs.empty() ? "N" : plan.runs.front().config->units().force;
   callbacks.finished = [&](int i, int n, const study::StudyRun& run) {
-    const auto& r = run.result;
-    OnFinished(
-        progress, i, n, run,
-        study::Printf("done, %.3g s wall; f(end) = %.4g N, RMS %.4g N, peak %.4g N",
-                      run.total_wall_time, r.force.final_value, r.force.rms, r.force.peak_abs));
+    const auto& f = run.result.force;
+    OnFinished(progress, i, n, run,
+               study::Printf("done, %.3g s wall; f(end) = %.4g %s, RMS %.4g %s, peak %.4g %s",
+                             run.total_wall_time, f.final_value, unit.c_str(), f.rms, unit.c_str(),
+                             f.peak_abs, unit.c_str()));
   };
-  const bool all_ok = study::RunPaperStudy(&plan, callbacks, o.jobs, stop.flag());
+  const bool all_ok = study::RunStudy(&plan, callbacks, o.jobs, stop.flag());
 
   study::StudyOutputs outputs;
   try {
     progress.Info(o.no_plots ? "paper: writing the runs and the report"
                              : "paper: writing the runs, the figures and the report");
     const study::ReportContext context{o.command_line, changed, Seconds(start), o.jobs, ""};
-    outputs = study::WritePaperStudy(plan, dir, context, !o.no_plots);
+    outputs = study::WriteStudy(plan, dir, context, !o.no_plots);
   } catch (const std::exception& e) {
     PrintError(std::string("paper: writing the results failed: ") + e.what());
     return kExitRunFailed;

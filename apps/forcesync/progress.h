@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "diagrams/paper_case.h"
+#include "diagrams/progress_callback.h"
 
 namespace forcesync::cli {
 

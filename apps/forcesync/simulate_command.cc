@@ -7,11 +7,10 @@
 #include "apps/forcesync/cli_common.h"
 #include "apps/forcesync/progress.h"
 #include "study/key_table.h"
-#include "study/rig.h"
+#include "study/rig_definition.h"
 #include "study/run_output.h"
 #include "study/simulation_run.h"
 #include "study/stop_signal.h"
-#include "study/wrist_study.h"
 
 namespace forcesync::cli {
 
@@ -21,22 +20,15 @@ Command AddSimulateCommand(CLI::App& app) {
   CLI::App* simulate = c.app = app.add_subcommand(
       "simulate",
       "Run one case of the study and write DIR/trajectory.csv, DIR/summary.json and PNG plots");
-  simulate
-      ->add_option("--rig", sim->rig,
-                   "arm (default: the paper's simulated two-link arm, Section 5.1) | wrist (its "
-                   "experiment's wrist joint and EPOS2 drive, Section 5.2)")
-      ->type_name("arm|wrist");
+  simulate->add_option("--rig", sim->rig, RigFlagHelp())->type_name("NAME");
   simulate
       ->add_option("--scenario", sim->scenario,
                    "point-to-point (default) | periodic | arbitrary (key run.scenario)")
       ->type_name("NAME");
-  simulate
-      ->add_option("--controller", sim->controller,
-                   "impedance | adaptive (default) | learning | nn (key run.controller)")
-      ->type_name("NAME");
+  simulate->add_option("--controller", sim->controller, ControllerFlagHelp())->type_name("NAME");
   simulate
       ->add_option("--duration", sim->duration,
-                   "Simulated time [s]; 0 = the scenario's (15, 20, 4 s) (key run.duration)")
+                   "Simulated time [s]; 0 = the scenario's (key run.duration)")
       ->type_name("S");
   AddCommonRunFlags(simulate, &sim->plant, &sim->integrator, &sim->config_file, &sim->sets,
                     &sim->out, &sim->quiet);
@@ -67,28 +59,18 @@ Command AddSimulateCommand(CLI::App& app) {
 
 namespace {
 
-study::SimulationRequest Request(const SimulateOptions& o, study::Rig rig) {
+study::SimulationRequest Request(const SimulateOptions& o) {
   study::SimulationRequest request;
   request.config.config_file = o.config_file;
   if (!o.scenario.empty())
     request.config.flags.push_back({"--scenario", "run.scenario", o.scenario});
   if (!o.controller.empty())
     request.config.flags.push_back({"--controller", "run.controller", o.controller});
-  if (!o.plant.empty()) {
-    if (rig == study::Rig::kWrist)
-      throw study::UsageError(
-          "--plant chooses the arm's model; the wrist rig's joint and motor are set with the "
-          "joint.* and motor.* keys (see 'forcesync keys --rig wrist')");
-    request.config.flags.push_back({"--plant", "arm.backend", study::PlantBackend(o.plant)});
-  }
+  if (!o.plant.empty()) request.config.flags.push_back({"--plant", "arm.backend", o.plant});
   if (!o.integrator.empty())
     request.config.flags.push_back({"--integrator", "integrator.method", o.integrator});
   if (!o.duration.empty())
     request.config.flags.push_back({"--duration", "run.duration", o.duration});
-  if ((!o.monitor.empty() || o.monitor_stop) && rig == study::Rig::kWrist)
-    throw study::UsageError(
-        "--monitor and --monitor-stop watch the arm's Theorems 1-3 (docs/stability_analysis.md); "
-        "the wrist rig has no monitors; allowed with --rig arm");
   if (!o.monitor.empty() || o.monitor_stop)
     request.config.flags.push_back(
         {o.monitor.empty() ? "--monitor-stop" : "--monitor", "monitor.lyapunov", "true"});
@@ -107,9 +89,8 @@ double Since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-/// The exit status and the last lines of a run, the same for both rigs.
-template <class Result>
-int Finish(const SimulateOptions& o, const study::StopSignal& stop, const Result& result,
+/// The exit status and the last lines of a run.
+int Finish(const SimulateOptions& o, const study::StopSignal& stop, const study::RunResult& result,
            const study::SimulationOutputs& outputs, const std::string& out) {
   if (o.checks.json) std::cout << study::SummaryMetricsJson(outputs.summary).dump(2) << std::endl;
   const systems::SimulationStatus& s = result.status;
@@ -138,76 +119,38 @@ int Finish(const SimulateOptions& o, const study::StopSignal& stop, const Result
   return kExitOk;
 }
 
-int RunWristSimulate(const SimulateOptions& o, const study::StopSignal& stop) {
-  const auto start = std::chrono::steady_clock::now();
-  study::WristSimulationPlan plan;
-  try {
-    plan = study::PlanWristSimulation(Request(o, study::Rig::kWrist));
-  } catch (const study::UsageError& e) {
-    PrintError(std::string("simulate: ") + e.what());
-    return kExitUsage;
-  }
-  PrintWarnings(plan.warnings);
-  const diagrams::WristLoopConfig& config = plan.resolved.config;
-  Progress progress(o.quiet);
-  progress.Info(study::Printf("simulate: wrist, %s, %g s, integrator %s",
-                              study::WristRunLabel(config).c_str(), config.EffectiveDuration(),
-                              std::string(systems::IntegratorKindName(config.integrator)).c_str()));
-  const diagrams::WristCaseResult result =
-      study::RunWristSimulation(plan, progress.Callback("simulate: "), stop.flag());
-  progress.EndLine();
-  study::SimulationOutputs outputs;
-  try {
-    outputs = study::WriteWristSimulation(plan, result, Since(start));
-  } catch (const std::exception& e) {
-    PrintError(std::string("simulate: writing the results failed: ") + e.what());
-    return kExitRunFailed;
-  }
-  const int status = Finish(o, stop, result, outputs, plan.out.path().string());
-  if (status != kExitOk) return status;
-  const auto& m = result.torque;
-  progress.Info(study::Printf(
-      "simulate: tau(0) = %.4g N m, tau(end) = %.4g N m, RMS %.4g N m, peak %.4g N m; "
-      "wall %.3g s",
-      m.initial_value, m.final_value, m.rms, m.peak_abs, result.stats.wall_time));
-  progress.Info("simulate: wrote " + plan.out.path().string() + "/{trajectory.csv,summary.json" +
-                (o.no_plots ? "" : ",*.png") + "}");
-  return kExitOk;
-}
-
 }  // namespace
 
 int RunSimulate(const SimulateOptions& o) {
   // Before anything can be written: a signal from here on stops the run, never a write.
   study::StopSignal stop;
-  study::Rig rig;
+  const study::RigDefinition* rig = nullptr;
   try {
-    rig = study::ParseRig(o.rig);
+    rig = &study::RigRegistry::Global().Get(o.rig);
   } catch (const study::UsageError& e) {
     PrintError(std::string("simulate: ") + e.what());
     return kExitUsage;
   }
   if (o.list_keys) {
-    study::PrintKeys(std::cout, study::KeysFormat::kText, rig);
+    study::PrintKeys(std::cout, study::KeysFormat::kText, *rig);
     return kExitOk;
   }
-  if (rig == study::Rig::kWrist) return RunWristSimulate(o, stop);
   const auto start = std::chrono::steady_clock::now();
   study::SimulationPlan plan;
   try {
-    plan = study::PlanSimulation(Request(o, study::Rig::kArm));
+    plan = study::PlanSimulation(*rig, Request(o));
   } catch (const study::UsageError& e) {
     PrintError(std::string("simulate: ") + e.what());
     return kExitUsage;
   }
   PrintWarnings(plan.warnings);
-  const diagrams::PaperLoopConfig& config = plan.resolved.config;
+  const diagrams::RigConfig& config = *plan.resolved.config;
   Progress progress(o.quiet);
-  progress.Info(study::Printf("simulate: %s, %g s, arm %s, integrator %s",
-                              study::RunLabel(config).c_str(), config.EffectiveDuration(),
-                              std::string(study::ArmBackendName(config.arm.backend)).c_str(),
-                              std::string(systems::IntegratorKindName(config.integrator)).c_str()));
-  const diagrams::PaperCaseResult result =
+  progress.Info(
+      study::Printf("simulate: %s, %s, %g s, integrator %s", std::string(rig->name()).c_str(),
+                    study::RunLabel(config).c_str(), config.EffectiveDuration(),
+                    std::string(systems::IntegratorKindName(config.loop.integrator)).c_str()));
+  const study::RunResult result =
       study::RunSimulation(plan, progress.Callback("simulate: "), stop.flag());
   progress.EndLine();
   study::SimulationOutputs outputs;
@@ -220,10 +163,12 @@ int RunSimulate(const SimulateOptions& o) {
   const int status = Finish(o, stop, result, outputs, plan.out.path().string());
   if (status != kExitOk) return status;
   const auto& f = result.force;
+  const std::string unit = config.units().force;
   progress.Info(study::Printf(
-      "simulate: f(0) = %.4g N, f(end) = %.4g N, RMS %.4g N, peak %.4g N, "
-      "settling (|f| < 0.1 N) %s; wall %.3g s (%.3g x real time)",
-      f.initial_value, f.final_value, f.rms, f.peak_abs,
+      "simulate: f(0) = %.4g %s, f(end) = %.4g %s, RMS %.4g %s, peak %.4g %s, settling (|f| < "
+      "%g %s) %s; wall %.3g s (%.3g x real time)",
+      f.initial_value, unit.c_str(), f.final_value, unit.c_str(), f.rms, unit.c_str(), f.peak_abs,
+      unit.c_str(), f.threshold, unit.c_str(),
       f.settles ? study::Printf("%.4g s", f.time_below).c_str() : "never", result.stats.wall_time,
       result.stats.wall_time > 0 ? config.EffectiveDuration() / result.stats.wall_time : 0.0));
   progress.Info("simulate: wrote " + plan.out.path().string() + "/{trajectory.csv,summary.json" +

@@ -16,7 +16,7 @@ namespace forcesync::cli {
 namespace {
 
 struct SweepOptions {
-  std::string sweep_file, out, shard;
+  std::string sweep_file, out, shard, rig;
   std::vector<std::string> sets;
   int threads = 0;
   bool resume = false, merge = false, no_plots = false, quiet = false;
@@ -62,6 +62,7 @@ int RunSweepCommand(const SweepOptions& o, const std::vector<std::string>& comma
   };
   study::SweepRequest request;
   request.sweep_file = o.sweep_file;
+  request.rig = o.rig;
   request.sets = o.sets;
   request.out = o.out;
   request.resume = o.resume;
@@ -114,6 +115,12 @@ Command AddSweepCommand(CLI::App& app) {
                    "(docs/stability_analysis.md)")
       ->type_name("SWEEP.yaml")
       ->required();
+  sweep
+      ->add_option("--rig", o->rig,
+                   RigFlagHelp() +
+                       " A sweep file's top-level 'rig:' names it too (they must "
+                       "agree)")
+      ->type_name("NAME");
   sweep->add_option("-o,--out", o->out, "Output directory (created if missing); required")
       ->type_name("DIR")
       ->required();

@@ -27,6 +27,18 @@ TEST(DissipationCheckTest, AnExactStorageHoldsOnEveryIntervalAndIntegrated) {
   EXPECT_GE(check.worst_cumulative_margin(), 0.0);
 }
 
+// A V at rest (no supply) recomputed each sample moves by its round-off: tens of ulps are not a
+// violation (the wrist's V1 at rest, 0.021875 → 0.021875 − 4.9e-16), a change of 1e-12 is.
+TEST(DissipationCheckTest, RoundOffOfAVAtRestIsNotAViolation) {
+  DissipationCheck check;
+  const double v = 0.021875;
+  check.Start(0.0, v);
+  EXPECT_TRUE(check.Add(1e-3, v + 100 * std::numeric_limits<double>::epsilon() * v, 0.0, 0.0));
+  EXPECT_TRUE(check.Add(2e-3, v, 0.0, 0.0));
+  EXPECT_TRUE(check.ok());
+  EXPECT_FALSE(check.Add(3e-3, v + 1e-12, 0.0, 0.0));
+}
+
 TEST(DissipationCheckTest, ABrokenIntervalIsRecordedWithItsMarginTimeAndValues) {
   DissipationCheck::Options o;
   o.name = "V1";

@@ -7,7 +7,7 @@ if(TARGET forcesync)
   target_compile_options(apps_tests PRIVATE ${FORCESYNC_WARNINGS})
   target_compile_definitions(apps_tests PRIVATE FORCESYNC_BINARY="$<TARGET_FILE:forcesync>"
     FORCESYNC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  target_link_libraries(apps_tests PRIVATE forcesync_diagrams forcesync_study
+  target_link_libraries(apps_tests PRIVATE forcesync_rigs
     forcesync_test_emulate_process forcesync_test_directory nlohmann_json::nlohmann_json GTest::gtest
     GTest::gtest_main)
   add_dependencies(apps_tests forcesync)

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "diagrams/paper_loop_config.h"
+#include "diagrams/arm_config.h"
 #include "tests/support/test_directory.h"
 
 extern char** environ;
@@ -129,7 +129,7 @@ TEST_F(ForcesyncCliTest, HelpExitsZero) {
 TEST_F(ForcesyncCliTest, KeysListsEveryKeyWithDefaultAndMeaning) {
   const Outcome o = Run({"keys"});
   EXPECT_EQ(o.status, 0);
-  const auto keys = forcesync::diagrams::PaperLoopConfig().Keys();
+  const auto keys = forcesync::diagrams::ArmConfig().KeyInfos();
   EXPECT_EQ(CountLines(o.out), static_cast<int>(keys.size()) + 1);  // + the header
   for (const auto& k : keys) {
     std::istringstream lines(o.out);
@@ -252,11 +252,11 @@ TEST_F(ForcesyncCliTest, SimulateWritesTrajectorySummaryAndPlots) {
   EXPECT_EQ(m["rms_per_period"].size(), 1u);
   EXPECT_LT(m["max_joint_error"].get<double>(), 5e-3);
   EXPECT_GT(m["max_abs_estimate"].get<double>(), 0.0);
-  EXPECT_GT(m["final_x"].get<double>(), 0.2);
+  EXPECT_GT(m["final_position"].get<double>(), 0.2);
   for (const char* key : {"xh_hat", "ch_hat", "k1_hat", "k2_hat", "upsilon1"})
     EXPECT_TRUE(m["final_values"].contains(key)) << key;
 
-  const auto keys = forcesync::diagrams::PaperLoopConfig().Keys();
+  const auto keys = forcesync::diagrams::ArmConfig().KeyInfos();
   EXPECT_EQ(j["parameters"].size(), keys.size());
   for (const auto& k : keys) EXPECT_TRUE(j["parameters"].contains(k.key)) << k.key;
   EXPECT_EQ(j["parameters"]["arm.backend"], "analytic");  // as --plant named it
@@ -319,9 +319,20 @@ TEST_F(ForcesyncCliTest, MonitorFlagsWatchTheTheoremsAndCanStopTheRun) {
   EXPECT_LT(k["status"]["time"].get<double>(), 20.0);
   ExpectUsageError(Run({"simulate", "--monitor", "energy", "--out", (dir_ / "x").string()}),
                    {"--monitor", "lyapunov"});
-  ExpectUsageError(
-      Run({"simulate", "--rig", "wrist", "--monitor-stop", "--out", (dir_ / "y").string()}),
-      {"--monitor", "--rig arm"});
+  // The same monitors on the wrist (joint space: τ for f, θ for x; docs/stability_analysis.md),
+  // Theorem 1 judged once the minimum-jerk move has reached its target (t = 2 s).
+  const fs::path wrist = dir_ / "wrist";
+  const Outcome w = Run({"simulate", "--rig", "wrist", "--duration", "4", "--monitor-stop",
+                         "--no-plots", "-q", "--out", wrist.string()});
+  ASSERT_EQ(w.status, 0) << w.err;
+  const nlohmann::json jw = nlohmann::json::parse(ReadFile(wrist / "summary.json"));
+  EXPECT_EQ(jw["stability"]["lyapunov"]["theorem"], "Theorem 1");
+  const nlohmann::json& inequalities = jw["stability"]["lyapunov"]["inequalities"];
+  ASSERT_EQ(inequalities.size(), 4u);
+  for (const nlohmann::json& in : inequalities) {
+    EXPECT_NEAR(in["start_time"].get<double>(), 2.0, 1e-3) << in.dump();
+    EXPECT_GT(in["intervals"].get<long>(), 1900) << in.dump();
+  }
 }
 
 TEST_F(ForcesyncCliTest, PrecedenceDefaultsThenConfigThenFlagsThenSet) {
@@ -450,7 +461,7 @@ TEST_F(ForcesyncCliTest, SimulateRigWristWritesItsTrajectorySummaryAndPlots) {
   const nlohmann::json j = nlohmann::json::parse(ReadFile(out / "summary.json"));
   EXPECT_EQ(j["rig"], "wrist");
   EXPECT_EQ(j["controller"], "adaptive");
-  EXPECT_GT(j["metrics"]["peak_abs_tau"].get<double>(), 0.1);
+  EXPECT_GT(j["metrics"]["peak_abs_f"].get<double>(), 0.1);
   EXPECT_EQ(j["parameters"]["adaptive.gamma"].get<double>(), 0.06);
   for (const char* png : {"angle.png", "torque.png", "estimates.png", "drive.png"})
     EXPECT_TRUE(fs::exists(out / png)) << png;
@@ -461,7 +472,7 @@ TEST_F(ForcesyncCliTest, RigErrorsAreUsageErrors) {
                    {"--rig", "shoulder", "arm, wrist"});
   ExpectUsageError(
       Run({"simulate", "--rig", "wrist", "--plant", "analytic", "--out", (dir_ / "b").string()}),
-      {"--plant", "joint.*"});
+      {"--plant", "not for the rig 'wrist'", "arm.backend"});
   ExpectUsageError(
       Run({"simulate", "--rig", "wrist", "--set", "arm.m1=3", "--out", (dir_ / "c").string()}),
       {"arm.m1"});
@@ -479,7 +490,7 @@ TEST_F(ForcesyncCliTest, PaperRigWristReproducesTheExperimentSlow) {
   ASSERT_EQ(o.status, 0) << o.err;
   EXPECT_EQ(o.err.find("warning"), std::string::npos) << o.err;
   const nlohmann::json j = nlohmann::json::parse(ReadFile(out / "summary.json"));
-  EXPECT_TRUE(j["all_bounds_hold"].get<bool>()) << j["bounds"].dump(2);
+  EXPECT_TRUE(j["all_bounds_pass"].get<bool>()) << j["acceptance"].dump(2);
   for (const char* png : {"wrist_point_to_point.png", "wrist_periodic.png", "wrist_arbitrary.png"})
     EXPECT_TRUE(fs::exists(out / "figures" / png)) << png;
   const std::string report = ReadFile(out / "report.md");

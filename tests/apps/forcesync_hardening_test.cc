@@ -531,7 +531,7 @@ TEST_F(ForcesyncHardeningTest, ParseErrorsAndDeepNestingNameLineColumnAndReason)
   ExpectUsageError(Run({"simulate", "--config", (dir_ / "huge.yaml").string(), "--out", out}),
                    {"huge.yaml", "larger than 1048576 bytes"});
   ExpectUsageError(Run({"simulate", "--config", "/dev/zero", "--out", out}),
-                   {"/dev/zero", "larger than"});
+                   {"/dev/zero", "character device", "must be a regular file"});
   EXPECT_FALSE(fs::exists(out));
 }
 
@@ -827,7 +827,9 @@ TEST_F(ForcesyncHardeningTest, KeysShowRangeControllersAndRigs) {
   EXPECT_NE(line_of("learning.seed").find("learning"), std::string::npos);
   EXPECT_NE(line_of("controller.period").find("[1e-6, 0.1] s"), std::string::npos);
   EXPECT_NE(line_of("controller.period").find("arm, wrist"), std::string::npos);
-  EXPECT_NE(line_of("estimator.gamma").find("adaptive, learning, nn"), std::string::npos);
+  EXPECT_NE(line_of("estimator.c_h_law").find("adaptive, learning, nn"), std::string::npos);
+  EXPECT_NE(line_of("adaptive.gamma").find("  adaptive  "), std::string::npos);
+  EXPECT_EQ(line_of("estimator.gamma"), "");  // deprecated: one gain per law now
   EXPECT_NE(line_of("integrator.fixed_step").find("all; rk4"), std::string::npos);
   EXPECT_NE(line_of("arm.m1").find("  arm  "), std::string::npos);
   EXPECT_EQ(line_of("controller_period"), "");  // deprecated spellings are not listed

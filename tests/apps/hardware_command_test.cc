@@ -25,16 +25,16 @@
 #include <typeinfo>
 #include <vector>
 
-#include "diagrams/wrist_loop.h"
+#include "diagrams/wrist_controller.h"
 #include "hardware/can/can_transport.h"
 #include "hardware/can/virtual_can_bus.h"
 #include "hardware/epos2/epos2_node_emulator.h"
 #include "hardware/epos2/ideal_joint_physics.h"
 #include "hardware/netft/netft_box_emulator.h"
 #include "hardware/rig/joint_rig.h"
+#include "rigs/wrist_rig.h"
 #include "study/config_loader.h"
 #include "study/hardware_run.h"
-#include "study/yaml_config_reader.h"
 #include "systems/framework/diagram.h"
 #include "tests/support/emulate_process.h"
 #include "tests/support/test_directory.h"
@@ -169,7 +169,7 @@ TEST_F(HardwareCommand, AMissingUsbCanAdapterIsOneLineAndStatus2) {
   EXPECT_EQ(o.status, 2) << o.err;
   EXPECT_EQ(CountLines(o.err), 1) << o.err;
   EXPECT_NE(o.err.find("can.uri: /dev/forcesync_no_such_adapter: No such file or directory (is "
-                       "the USB-CAN adapter plugged in?) (can.uri set by --set"),
+                       "the USB-CAN adapter plugged in?) (set by --set can.uri="),
             std::string::npos)
       << o.err;
 }
@@ -308,13 +308,13 @@ TEST_F(HardwareCommandOnLoopback, TheControllerIsTheOneSimulateRunsOnlyTheWorldD
                         "?local=" + std::to_string(master_port_),
                     "netft.port=" + std::to_string(box_->port())};
     request.out = dir_ / (std::string("plan_") + controller);
-    const study::HardwarePlan plan = study::PlanHardwareRun(request);
+    const rigs::WristRig wrist;
+    study::HardwarePlan plan = study::PlanHardwareRun(wrist, request);
     hardware::can::VirtualCanBus bus;  // the world is built, never run: no drive on it
-    hardware::rig::JointRig rig(plan.rig);
-    rig.Open(bus.Connect("master"));
-    const diagrams::WristLoop on_robot = study::BuildHardwareWristLoop(plan.controller.config, rig);
+    plan.setup->Open(bus.Connect("master"));
+    const diagrams::ClosedLoop on_robot = study::BuildHardwareLoop(plan);
     // `simulate --rig wrist` with the same controller keys (study/simulation_run.cc).
-    const diagrams::WristLoop simulated = diagrams::BuildWristLoop(plan.controller.config);
+    const diagrams::ClosedLoop simulated = wrist.BuildLoop(*plan.controller.config);
 
     std::string a, b;
     Describe(*on_robot.controller, "", &a);
@@ -335,7 +335,11 @@ TEST_F(HardwareCommandOnLoopback, TheControllerIsTheOneSimulateRunsOnlyTheWorldD
     // And the controllers compute the same: the same parameters, so the same first command.
     auto ca = on_robot.diagram->CreateDefaultContext();
     auto cb = simulated.diagram->CreateDefaultContext();
-    EXPECT_EQ(ca->GetOutput(on_robot.setpoint), cb->GetOutput(simulated.setpoint));
+    const auto setpoint = [](const diagrams::ClosedLoop& loop) {
+      return loop.controller->GetOutputPort<double>(diagrams::joint_ports::kDriveSetpoint);
+    };
+    EXPECT_EQ(ca->GetOutput(setpoint(on_robot)), cb->GetOutput(setpoint(simulated)));
+    plan.setup->Close();
   }
 }
 

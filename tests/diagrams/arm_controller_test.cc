@@ -11,9 +11,9 @@
 #include <thread>
 #include <vector>
 
-#include "diagrams/paper_case.h"
-#include "diagrams/paper_loop.h"
 #include "control/two_link_kinematics.h"
+#include "rigs/arm_rig.h"
+#include "study/loop_run.h"
 #include "systems/framework/diagram_builder.h"
 #include "systems/framework/event_executor.h"
 #include "systems/framework/leaf_system.h"
@@ -21,6 +21,8 @@
 
 namespace forcesync::diagrams {
 namespace {
+
+const rigs::ArmRig kArm;
 
 /// Stands where a hardware block would: its publish records the command of each tick.
 class CommandRecorder final : public systems::LeafSystem {
@@ -38,15 +40,15 @@ class CommandRecorder final : public systems::LeafSystem {
 };
 
 TEST(ArmControllerTest, TickedThroughTheEventExecutorItMatchesTheSimulatorsTicks) {
-  PaperLoopConfig config;
-  config.scenario = Scenario::kPeriodic;
-  config.controller = Controller::kNn;
+  ArmConfig config;
+  config.loop.scenario = Scenario::kPeriodic;
+  config.loop.law = "nn";
   config.arm.backend = plants::ArmBackend::kClosedForm;
   const int ticks = 1500;
-  const double dt = config.controller_period;
+  const double dt = config.loop.controller_period;
 
   // The closed loop, logging what crosses the boundary at every tick.
-  const PaperLoop loop = BuildPaperLoop(config);
+  const ClosedLoop loop = kArm.BuildLoop(config);
   systems::Simulator simulator(*loop.diagram);
   systems::Logger log(dt);
   const systems::Diagram& w = *loop.world;
@@ -94,13 +96,13 @@ TEST(ArmControllerTest, TickedThroughTheEventExecutorItMatchesTheSimulatorsTicks
 /// A stand-in world with the arm's boundary: the arm's kinematics, but two decoupled joints of
 /// inertia 0.05 kg m² with viscous friction instead of the coupled dynamics (3), and a spring
 /// human (no δ) on x. Only the boundary is the paper arm's.
-std::unique_ptr<systems::Diagram> StandInWorld(const PaperLoopConfig& config) {
+std::unique_ptr<systems::Diagram> StandInWorld(const ArmConfig& config) {
   class DecoupledArm final : public systems::LeafSystem {
    public:
-    DecoupledArm(const PaperLoopConfig& config)
+    DecoupledArm(const ArmConfig& config)
         : LeafSystem("decoupled_arm"),
           kinematics_({config.arm.parameters.l1, config.arm.parameters.l2}, "stand-in: "),
-          k_h_(config.k_h),
+          k_h_(config.loop.human.k_h),
           x_h_(config.target) {
       torque_ = DeclareInputPort<Eigen::Vector2d>(arm_ports::kJointTorque);
       DeclareContinuousState((Eigen::VectorXd(4) << config.arm.initial_q, 0, 0).finished(),
@@ -165,22 +167,22 @@ std::unique_ptr<systems::Diagram> StandInWorld(const PaperLoopConfig& config) {
 }
 
 TEST(ArmControllerTest, TheSameControllerRunsAgainstTwoWorlds) {
-  PaperLoopConfig config;
-  config.duration = 2.0;
+  ArmConfig config;
+  config.loop.duration = 2.0;
   config.arm.backend = plants::ArmBackend::kClosedForm;
-  const PaperLoop arm = BuildPaperLoop(config);
-  const PaperLoop stand_in = BuildPaperLoop(config, StandInWorld);
+  const ClosedLoop arm = kArm.BuildLoop(config);
+  const ClosedLoop stand_in = kArm.BuildLoopWith(config, StandInWorld(config));
   // Only the world differs: the controllers are built by the same function, block for block.
   ASSERT_EQ(arm.controller->num_subsystems(), stand_in.controller->num_subsystems());
   for (int i = 0; i < arm.controller->num_subsystems(); ++i)
     EXPECT_EQ(arm.controller->subsystem(i).name(), stand_in.controller->subsystem(i).name());
   EXPECT_NE(arm.world->subsystem(0).name(), stand_in.world->subsystem(0).name());
-  for (const PaperLoop* loop : {&arm, &stand_in}) {
+  for (const ClosedLoop* loop : {&arm, &stand_in}) {
     systems::Simulator simulator(*loop->diagram);
     systems::Logger log(1e-2);
-    loop->AddTrajectoryColumns(&log);
+    kArm.AddTrajectoryColumns(*loop, config, &log);
     simulator.AddLogger(&log);
-    const systems::SimulationStatus s = simulator.AdvanceTo(config.duration);
+    const systems::SimulationStatus s = simulator.AdvanceTo(config.loop.duration);
     ASSERT_TRUE(s.ok()) << loop->world->subsystem(0).name() << ": " << s.message;
     const std::vector<double> f = log.Column("f");
     EXPECT_LT(std::abs(f.back()), std::abs(f.front()))
@@ -189,12 +191,9 @@ TEST(ArmControllerTest, TheSameControllerRunsAgainstTwoWorlds) {
 }
 
 TEST(ArmControllerTest, AWorldWithoutTheBoundaryIsRefusedNamingThePorts) {
-  auto empty_world = [](const PaperLoopConfig&) {
-    systems::DiagramBuilder b("world");
-    return b.Build();
-  };
+  systems::DiagramBuilder b("world");
   try {
-    BuildPaperLoop(PaperLoopConfig{}, empty_world);
+    kArm.BuildLoopWith(ArmConfig{}, b.Build());
     FAIL();
   } catch (const systems::DiagramError& e) {
     EXPECT_THAT(e.what(), ::testing::HasSubstr("interaction_force"));
@@ -203,21 +202,20 @@ TEST(ArmControllerTest, AWorldWithoutTheBoundaryIsRefusedNamingThePorts) {
 }
 
 TEST(ArmControllerTest, LoopsBuiltAndRunInParallelThreadsGiveTheSequentialResults) {
-  std::vector<PaperLoopConfig> configs;
-  for (Controller c :
-       {Controller::kImpedance, Controller::kAdaptive, Controller::kLearning, Controller::kNn}) {
-    PaperLoopConfig config;
-    config.scenario = Scenario::kPeriodic;
-    config.controller = c;
-    config.duration = 1.0;
+  std::vector<ArmConfig> configs;
+  for (const char* law : {"impedance", "adaptive", "learning", "nn"}) {
+    ArmConfig config;
+    config.loop.scenario = Scenario::kPeriodic;
+    config.loop.law = law;
+    config.loop.duration = 1.0;
     configs.push_back(config);  // Simbody arm: one SimTK system per loop
   }
   std::vector<double> sequential, parallel(configs.size());
-  for (const PaperLoopConfig& config : configs)
-    sequential.push_back(RunPaperCase(config).force.rms);
+  for (const ArmConfig& config : configs)
+    sequential.push_back(study::RunLoop(kArm, config).force.rms);
   std::vector<std::thread> threads;
   for (size_t i = 0; i < configs.size(); ++i)
-    threads.emplace_back([&, i] { parallel[i] = RunPaperCase(configs[i]).force.rms; });
+    threads.emplace_back([&, i] { parallel[i] = study::RunLoop(kArm, configs[i]).force.rms; });
   for (std::thread& t : threads) t.join();
   for (size_t i = 0; i < configs.size(); ++i) EXPECT_EQ(parallel[i], sequential[i]) << i;
 }

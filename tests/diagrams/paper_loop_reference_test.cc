@@ -11,21 +11,23 @@
 #include <string>
 
 #include "bench/reference/fused_reference.h"
-#include "diagrams/paper_case.h"
+#include "diagrams/arm_config.h"
+#include "rigs/arm_rig.h"
+#include "study/loop_run.h"
 
 namespace forcesync::diagrams {
 namespace {
 
 struct Case {
   Scenario scenario;
-  Controller controller;
+  const char* controller;  ///< run.controller
   reference::Scenario ref_scenario;
   reference::Controller ref_controller;
 };
 
 std::string CaseName(const testing::TestParamInfo<Case>& info) {
-  std::string name = std::string(ToString(info.param.scenario)) + "_" +
-                     std::string(ToString(info.param.controller));
+  std::string name =
+      std::string(ToString(info.param.scenario)) + "_" + std::string(info.param.controller);
   std::replace(name.begin(), name.end(), '-', '_');
   return name;
 }
@@ -38,14 +40,14 @@ TEST_P(PaperLoopReferenceTest, EveryTickMatchesTheHandFusedLoop) {
       reference::RunFused(reference::PaperCase(c.ref_scenario, c.ref_controller));
   ASSERT_TRUE(ref.metrics.finite);
 
-  PaperLoopConfig config;
-  config.scenario = c.scenario;
-  config.controller = c.controller;
+  ArmConfig config;
+  config.loop.scenario = c.scenario;
+  config.loop.law = c.controller;
   config.arm.backend = plants::ArmBackend::kClosedForm;
-  config.integrator = systems::IntegratorKind::kRk4;
-  config.settings.fixed_step = 1e-4;
-  config.log_period = config.controller_period;
-  const PaperCaseResult run = RunPaperCase(config);
+  config.loop.integrator = systems::IntegratorKind::kRk4;
+  config.loop.settings.fixed_step = 1e-4;
+  config.loop.log_period = config.loop.controller_period;
+  const study::RunResult run = study::RunLoop(rigs::ArmRig(), config);
   ASSERT_TRUE(run.status.ok()) << run.status.message;
 
   const systems::Logger& log = *run.trajectory;
@@ -63,35 +65,32 @@ TEST_P(PaperLoopReferenceTest, EveryTickMatchesTheHandFusedLoop) {
     worst_x = std::max(worst_x, dx);
   }
   std::printf("%s/%s: %d ticks, max |df| = %.2e N, max |dx| = %.2e m\n",
-              std::string(ToString(c.scenario)).c_str(),
-              std::string(ToString(c.controller)).c_str(), log.num_rows(), worst_f, worst_x);
+              std::string(ToString(c.scenario)).c_str(), c.controller, log.num_rows(), worst_f,
+              worst_x);
 }
 
 constexpr Case kCases[] = {
-    {Scenario::kPointToPoint, Controller::kImpedance, reference::Scenario::kPointToPoint,
+    {Scenario::kPointToPoint, "impedance", reference::Scenario::kPointToPoint,
      reference::Controller::kImpedance},
-    {Scenario::kPointToPoint, Controller::kAdaptive, reference::Scenario::kPointToPoint,
+    {Scenario::kPointToPoint, "adaptive", reference::Scenario::kPointToPoint,
      reference::Controller::kAdaptive},
-    {Scenario::kPointToPoint, Controller::kLearning, reference::Scenario::kPointToPoint,
+    {Scenario::kPointToPoint, "learning", reference::Scenario::kPointToPoint,
      reference::Controller::kLearning},
-    {Scenario::kPointToPoint, Controller::kNn, reference::Scenario::kPointToPoint,
-     reference::Controller::kNn},
-    {Scenario::kPeriodic, Controller::kImpedance, reference::Scenario::kPeriodic,
+    {Scenario::kPointToPoint, "nn", reference::Scenario::kPointToPoint, reference::Controller::kNn},
+    {Scenario::kPeriodic, "impedance", reference::Scenario::kPeriodic,
      reference::Controller::kImpedance},
-    {Scenario::kPeriodic, Controller::kAdaptive, reference::Scenario::kPeriodic,
+    {Scenario::kPeriodic, "adaptive", reference::Scenario::kPeriodic,
      reference::Controller::kAdaptive},
-    {Scenario::kPeriodic, Controller::kLearning, reference::Scenario::kPeriodic,
+    {Scenario::kPeriodic, "learning", reference::Scenario::kPeriodic,
      reference::Controller::kLearning},
-    {Scenario::kPeriodic, Controller::kNn, reference::Scenario::kPeriodic,
-     reference::Controller::kNn},
-    {Scenario::kArbitrary, Controller::kImpedance, reference::Scenario::kArbitrary,
+    {Scenario::kPeriodic, "nn", reference::Scenario::kPeriodic, reference::Controller::kNn},
+    {Scenario::kArbitrary, "impedance", reference::Scenario::kArbitrary,
      reference::Controller::kImpedance},
-    {Scenario::kArbitrary, Controller::kAdaptive, reference::Scenario::kArbitrary,
+    {Scenario::kArbitrary, "adaptive", reference::Scenario::kArbitrary,
      reference::Controller::kAdaptive},
-    {Scenario::kArbitrary, Controller::kLearning, reference::Scenario::kArbitrary,
+    {Scenario::kArbitrary, "learning", reference::Scenario::kArbitrary,
      reference::Controller::kLearning},
-    {Scenario::kArbitrary, Controller::kNn, reference::Scenario::kArbitrary,
-     reference::Controller::kNn},
+    {Scenario::kArbitrary, "nn", reference::Scenario::kArbitrary, reference::Controller::kNn},
 };
 INSTANTIATE_TEST_SUITE_P(AllControllersAllScenarios, PaperLoopReferenceTest,
                          testing::ValuesIn(kCases), CaseName);

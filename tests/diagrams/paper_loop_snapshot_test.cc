@@ -7,42 +7,45 @@
 #include <algorithm>
 #include <string>
 
-#include "diagrams/paper_loop.h"
+#include "diagrams/arm_config.h"
+#include "rigs/arm_rig.h"
 #include "systems/simulation/simulator.h"
 
 namespace forcesync::diagrams {
 namespace {
 
-PaperLoopConfig PeriodicLearning(systems::IntegratorKind integrator) {
-  PaperLoopConfig config;
-  config.scenario = Scenario::kPeriodic;
-  config.controller = Controller::kLearning;
-  config.integrator = integrator;
+const rigs::ArmRig kArm;
+
+ArmConfig PeriodicLearning(systems::IntegratorKind integrator) {
+  ArmConfig config;
+  config.loop.scenario = Scenario::kPeriodic;
+  config.loop.law = "learning";
+  config.loop.integrator = integrator;
   return config;
 }
 
-systems::SimulatorConfig SimulatorConfigOf(const PaperLoopConfig& config) {
+systems::SimulatorConfig SimulatorConfigOf(const ArmConfig& config) {
   systems::SimulatorConfig s;
-  s.integrator = config.integrator;
-  s.settings = config.settings;
+  s.integrator = config.loop.integrator;
+  s.settings = config.loop.settings;
   return s;
 }
 
 class PaperLoopSnapshotTest : public testing::TestWithParam<systems::IntegratorKind> {};
 
 TEST_P(PaperLoopSnapshotTest, ACloneContinuesBitIdentically) {
-  const PaperLoopConfig config = PeriodicLearning(GetParam());
-  const PaperLoop loop = BuildPaperLoop(config);
+  const ArmConfig config = PeriodicLearning(GetParam());
+  const ClosedLoop loop = kArm.BuildLoop(config);
   systems::Simulator original(*loop.diagram, SimulatorConfigOf(config));
   systems::Logger first(1e-3);
-  loop.AddTrajectoryColumns(&first);
+  kArm.AddTrajectoryColumns(loop, config, &first);
   original.AddLogger(&first);
   ASSERT_TRUE(original.AdvanceTo(4.5).ok());  // inside the second learning period
   ASSERT_TRUE(original.context().EventsDoneAt(4.5));
 
   systems::Simulator copy(*loop.diagram, original.context().Clone(), SimulatorConfigOf(config));
   systems::Logger second(1e-3);
-  loop.AddTrajectoryColumns(&second);
+  kArm.AddTrajectoryColumns(loop, config, &second);
   copy.AddLogger(&second);
   ASSERT_TRUE(original.AdvanceTo(5.5).ok());
   ASSERT_TRUE(copy.AdvanceTo(5.5).ok());
@@ -60,8 +63,8 @@ TEST_P(PaperLoopSnapshotTest, ACloneContinuesBitIdentically) {
 }
 
 TEST_P(PaperLoopSnapshotTest, PerturbingAndRestoringTheDynamicStateReproducesTheRun) {
-  const PaperLoopConfig config = PeriodicLearning(GetParam());
-  const PaperLoop loop = BuildPaperLoop(config);
+  const ArmConfig config = PeriodicLearning(GetParam());
+  const ClosedLoop loop = kArm.BuildLoop(config);
   systems::Simulator run(*loop.diagram, SimulatorConfigOf(config));
   const double t0 = 4.2, t1 = 4.2 + 0.05;
   ASSERT_TRUE(run.AdvancePendingTo(t0).ok());
@@ -114,8 +117,8 @@ INSTANTIATE_TEST_SUITE_P(EveryIntegrator, PaperLoopSnapshotTest,
                          KindName);
 
 TEST(PaperLoopStateTest, TheDiscreteStateIsTheDynamicStateOnly) {
-  PaperLoopConfig config;  // point-to-point, adaptive
-  const PaperLoop loop = BuildPaperLoop(config);
+  ArmConfig config;  // point-to-point, adaptive
+  const ClosedLoop loop = kArm.BuildLoop(config);
   auto context = loop.diagram->CreateDefaultContext();
   // Estimator θ̂ (4), impedance filter (2), shaper (4), inner-loop Υ̂ (3); the samples, held
   // outputs and the filters' Φ, Γ are in the cache.

@@ -7,12 +7,16 @@
 #include <cstdio>
 #include <vector>
 
-#include "diagrams/wrist_case.h"
+#include "diagrams/wrist_config.h"
 #include "diagrams/wrist_world.h"
+#include "rigs/wrist_rig.h"
+#include "study/loop_run.h"
 #include "tests/support/counting_allocator.h"
 
 namespace forcesync::diagrams {
 namespace {
+
+const rigs::WristRig kWrist;
 
 using hardware::epos2::DriveDemand;
 
@@ -37,8 +41,8 @@ struct ReplayError {
 // joint's motion row by row. Rows are at the controller's ticks (log period = controller period):
 // row k holds the setpoint the controller computed at t_k, which the world's regulator reads at
 // t_k, and the state at t_k.
-ReplayError Replay(const WristLoopConfig& config) {
-  const WristCaseResult run = RunWristCase(config);
+ReplayError Replay(const WristConfig& config) {
+  const study::RunResult run = study::RunLoop(kWrist, config);
   EXPECT_TRUE(run.status.ok()) << run.status.message;
   const systems::Logger& log = *run.trajectory;
   const std::vector<double> t = log.Column("t"), theta = log.Column("theta"),
@@ -49,7 +53,7 @@ ReplayError Replay(const WristLoopConfig& config) {
   ReplayError e;
   const DriveDemand::Kind kind = KindOf(config.drive_mode);
   for (std::size_t k = 0; k + 1 < t.size(); ++k) {
-    physics.Step({kind, setpoint[k]}, config.controller_period);
+    physics.Step({kind, setpoint[k]}, config.loop.controller_period);
     const auto& s = physics.state();
     EXPECT_NEAR(s.time, t[k + 1], 1e-12);
     e.angle = std::max(e.angle, std::abs(s.angle - theta[k + 1]));
@@ -80,32 +84,32 @@ void ExpectSameMotion(const ReplayError& e) {
 }
 
 TEST(SimulatedWristPhysicsTest, PositionDemandsMoveTheJointAsSimulateRigWrist) {
-  WristLoopConfig config;  // point to point, adaptive, position mode: 12 s
+  WristConfig config;  // point to point, adaptive, position mode: 12 s
   ExpectSameMotion(Replay(config));
 }
 
 TEST(SimulatedWristPhysicsTest, PositionDemandsWithADriveLatencyToo) {
-  WristLoopConfig config;
+  WristConfig config;
   config.SetValue("scenario", "periodic");
   config.SetValue("controller", "impedance");
-  config.duration = 3.0;
+  config.loop.duration = 3.0;
   config.motion_regulator.offset = 0.4e-3;  // drive.latency: the regulator's phase
   ExpectSameMotion(Replay(config));
 }
 
 TEST(SimulatedWristPhysicsTest, VelocityDemandsMoveTheJointAsSimulateRigWrist) {
-  WristLoopConfig config;
+  WristConfig config;
   config.drive_mode = plants::Epos2OperatingMode::kVelocity;
-  config.duration = 4.0;
+  config.loop.duration = 4.0;
   ExpectSameMotion(Replay(config));
 }
 
 // In the loop the current setpoint is sampled by the 1 kHz regulator; here it goes straight to
 // the current regulator. A demand held over each tick is the same signal either way.
 TEST(SimulatedWristPhysicsTest, CurrentDemandsMoveTheJointAsSimulateRigWrist) {
-  WristLoopConfig config;
+  WristConfig config;
   config.drive_mode = plants::Epos2OperatingMode::kCurrent;
-  config.duration = 4.0;
+  config.loop.duration = 4.0;
   ExpectSameMotion(Replay(config));
 }
 
@@ -114,9 +118,9 @@ TEST(SimulatedWristPhysicsTest, CurrentDemandsMoveTheJointAsSimulateRigWrist) {
 // rk4's local error is O(h⁵); the default 50 µs steps already agree with CVODE at rtol 1e-8 to
 // 5e-9 N m (docs/wrist_experiment.md §8), so 1e-6 rad / 1e-5 N m is a safe bound.
 TEST(SimulatedWristPhysicsTest, StepsOfAnyLengthGiveTheSameMotion) {
-  WristLoopConfig config;
-  config.duration = 3.0;
-  const WristCaseResult run = RunWristCase(config);
+  WristConfig config;
+  config.loop.duration = 3.0;
+  const study::RunResult run = study::RunLoop(kWrist, config);
   const std::vector<double> setpoint = run.trajectory->Column("setpoint");
   const std::vector<double> theta = run.trajectory->Column("theta");
   const std::vector<double> tau = run.trajectory->Column("tau");
@@ -138,7 +142,7 @@ TEST(SimulatedWristPhysicsTest, StepsOfAnyLengthGiveTheSameMotion) {
 // Power off: no current, and the hand moves a free joint to where J θ̈ + b θ̇ = −τ comes to rest:
 // τ = 0, i.e. k_h (θ − θ_h) = k1 θ / (1 + θ²) (δ at rest).
 TEST(SimulatedWristPhysicsTest, PowerOffLeavesTheJointToTheHand) {
-  const WristLoopConfig config;  // intention 0 → 25° over [0, 2 s]
+  const WristConfig config;  // intention 0 → 25° over [0, 2 s]
   SimulatedWristPhysics physics(config);
   physics.Start();
   double max_current = 0;
@@ -152,7 +156,8 @@ TEST(SimulatedWristPhysicsTest, PowerOffLeavesTheJointToTheHand) {
   EXPECT_LT(max_current, 0.02);
   EXPECT_EQ(s.current_demand, 0.0);
   const double theta_h = config.target_angle;
-  const double rest = theta_h + (config.k1 / config.k_h) * s.angle / (1 + s.angle * s.angle);
+  const double rest =
+      theta_h + (config.loop.human.k1 / config.loop.human.k_h) * s.angle / (1 + s.angle * s.angle);
   EXPECT_NEAR(s.angle, rest, 1e-4);
   EXPECT_NEAR(s.intention, theta_h, 1e-12);
   EXPECT_NEAR(s.true_torque, 0.0, 1e-3);
@@ -161,7 +166,7 @@ TEST(SimulatedWristPhysicsTest, PowerOffLeavesTheJointToTheHand) {
 // Switching the kind restarts the regulator: after a long power-off the first position tick
 // demands K_p (θ_d − θ) only — no integral wound up, no derivative or feed-forward of a jump.
 TEST(SimulatedWristPhysicsTest, EnablingStartsTheRegulatorAfresh) {
-  WristLoopConfig config;
+  WristConfig config;
   config.target_angle = 0.0;  // the hand holds still at 0
   SimulatedWristPhysics physics(config);
   physics.Start();
@@ -172,12 +177,12 @@ TEST(SimulatedWristPhysicsTest, EnablingStartsTheRegulatorAfresh) {
 }
 
 TEST(SimulatedWristPhysicsTest, BeforeStartTheWorldWaits) {
-  const WristLoopConfig config;
+  const WristConfig config;
   SimulatedWristPhysics physics(config);
   EXPECT_FALSE(physics.started());
   for (int k = 0; k < 100; ++k) physics.Step({DriveDemand::Kind::kPosition, 0.3}, 1e-3);
   EXPECT_EQ(physics.state().time, 0.0);
-  EXPECT_EQ(physics.Measure().position_rad, config.StartAngle());
+  EXPECT_EQ(physics.Measure().position_rad, config.StartPosition());
   EXPECT_EQ(physics.Measure().velocity_rad_s, 0.0);
   EXPECT_EQ(physics.state().demand.kind, DriveDemand::Kind::kPosition);  // recorded
   physics.Start();
@@ -189,8 +194,8 @@ TEST(SimulatedWristPhysicsTest, BeforeStartTheWorldWaits) {
 // its end pending, so after the step to t the sensor shows the sample of the tick at t − 1 ms: the
 // true torque of the step before, plus the bias.
 TEST(SimulatedWristPhysicsTest, TheSensorTorqueIsTheWorldsSensorModel) {
-  WristLoopConfig config;
-  config.sensor.bias = 0.05;
+  WristConfig config;
+  config.loop.sensor.bias = 0.05;
   SimulatedWristPhysics physics(config);
   physics.Start();
   double previous_true_torque = 0.0;
@@ -205,21 +210,21 @@ TEST(SimulatedWristPhysicsTest, TheSensorTorqueIsTheWorldsSensorModel) {
 }
 
 TEST(SimulatedWristPhysicsTest, RefusesBadStepsAndConfigs) {
-  const WristLoopConfig config;
+  const WristConfig config;
   SimulatedWristPhysics physics(config);
   physics.Start();
   EXPECT_THROW(physics.Step({DriveDemand::Kind::kPosition, 0.0}, 0.0), std::invalid_argument);
   EXPECT_THROW(physics.Step({DriveDemand::Kind::kPosition, 0.0}, -1e-3), std::invalid_argument);
   EXPECT_THROW(physics.Step({DriveDemand::Kind::kPosition, 0.0}, NAN), std::invalid_argument);
-  WristLoopConfig bad;
-  bad.k_h = -1.0;
+  WristConfig bad;
+  bad.loop.human.k_h = -1.0;
   EXPECT_ANY_THROW(SimulatedWristPhysics{bad});
 }
 
 // A non-finite setpoint never reaches the world (the drive refuses them; here it is read as no
 // demand), so the world never goes NaN from its input.
 TEST(SimulatedWristPhysicsTest, ANonFiniteSetpointDoesNotPoisonTheWorld) {
-  const WristLoopConfig config;
+  const WristConfig config;
   SimulatedWristPhysics physics(config);
   physics.Start();
   physics.Step({DriveDemand::Kind::kPosition, NAN}, 5e-3);
@@ -228,7 +233,7 @@ TEST(SimulatedWristPhysicsTest, ANonFiniteSetpointDoesNotPoisonTheWorld) {
 }
 
 TEST(SimulatedWristPhysicsTest, SteppingAllocatesNothing) {
-  const WristLoopConfig config;
+  const WristConfig config;
   SimulatedWristPhysics physics(config);
   physics.Start();
   physics.Step({DriveDemand::Kind::kPosition, 0.0}, 1e-3);  // warm up

@@ -11,14 +11,19 @@
 #include <stdexcept>
 #include <string>
 
-#include "diagrams/estimator_factory.h"
-#include "diagrams/paper_case.h"
+#include "control/adaptive_estimator.h"
+#include "control/intention_law_registry.h"
+#include "diagrams/arm_config.h"
 #include "diagrams/perfect_tracking_loop.h"
+#include "rigs/arm_rig.h"
+#include "study/loop_run.h"
 #include "systems/framework/diagram_builder.h"
 #include "systems/primitives/gain.h"
 
 namespace forcesync::diagrams {
 namespace {
+
+const rigs::ArmRig kArm;
 
 const StabilityReport::Inequality& Find(const StabilityReport& r, const std::string& reading,
                                         const std::string& form) {
@@ -29,13 +34,13 @@ const StabilityReport::Inequality& Find(const StabilityReport& r, const std::str
   return none;
 }
 
-PaperLoopConfig AdaptivePointToPoint(control::CHatLaw law) {
-  PaperLoopConfig c;
-  c.scenario = Scenario::kPointToPoint;
-  c.controller = Controller::kAdaptive;
+ArmConfig AdaptivePointToPoint(control::CHatLaw law) {
+  ArmConfig c;
+  c.loop.scenario = Scenario::kPointToPoint;
+  c.loop.law = "adaptive";
   c.arm.backend = plants::ArmBackend::kClosedForm;
-  c.stability.monitors.lyapunov = true;
-  c.stability.laws.estimator.c_h_law = law;
+  c.loop.monitors.lyapunov = true;
+  c.loop.law_options.c_h_law = law;
   return c;
 }
 
@@ -66,7 +71,7 @@ TEST(StabilityMonitorsTest,
 }
 
 TEST(StabilityMonitorsTest, OnTheArmLemma2sFormHoldsAndThePlainBreakIsTheTrackingErrorsShare) {
-  const PaperCaseResult r = RunPaperCase(AdaptivePointToPoint(control::CHatLaw::kPaper));
+  const study::RunResult r = study::RunLoop(kArm, AdaptivePointToPoint(control::CHatLaw::kPaper));
   ASSERT_TRUE(r.status.ok()) << r.status.message;
   ASSERT_TRUE(r.stability.checked);
   EXPECT_EQ(r.stability.signals, "continuous");
@@ -91,31 +96,42 @@ TEST(StabilityMonitorsTest, OnTheArmLemma2sFormHoldsAndThePlainBreakIsTheTrackin
 }
 
 // The adaptive law with the sign of its adaptation reversed (the sampled force negated at the
-// estimator's input: dθ̂/dt = +γ φ f instead of −γ φ f, as a wrong sign of γ would give).
-EstimatorFactory ReversedAdaptiveLaw(const EstimatorSettings& settings) {
-  return [settings](systems::DiagramBuilder& b, const control::IntentionEstimate& initial,
-                    double period) {
-    EstimatorPorts ports = AdaptiveLaw(settings)(b, initial, period);
+// estimator's input: dθ̂/dt = +γ φ f instead of −γ φ f, as a wrong sign of γ would give), registered
+// as a user's law that claims Theorem 1: the monitors must catch it.
+void RegisterReversedAdaptiveLaw() {
+  auto& registry = control::IntentionLawRegistry::Global();
+  if (registry.Find("reversed_adaptive") != nullptr) return;
+  control::IntentionLaw law;
+  law.name = "reversed_adaptive";
+  law.help = "the adaptive law (18) adapting the wrong way";
+  law.theorem = control::LyapunovTheorem::kTheorem1;
+  law.gamma_key = "reversed_adaptive.gamma";
+  law.keys = {
+      control::LawKey::Number("reversed_adaptive.gamma", "its gain", 0.01, config::Positive())};
+  law.build = [](systems::DiagramBuilder& b, const control::LawContext& c) {
+    control::EstimatorPorts ports = control::PortsOf(*b.AddSystem<control::AdaptiveEstimator>(
+        "estimator", c.parameters->Number("reversed_adaptive.gamma"), c.initial, c.period,
+        c.options));
     auto* negate = b.AddSystem<primitives::Gain<double>>("reversed_force", -1.0);
     b.Connect(negate->get_output(), *ports.force);
     ports.force = &negate->get_input();
     return ports;
   };
+  registry.Register(std::move(law));
 }
 
 TEST(StabilityMonitorsTest, AnEstimatorAdaptingTheWrongWayIsFlaggedAndCanStopTheRun) {
-  PaperLoopConfig c = AdaptivePointToPoint(control::CHatLaw::kPaper);
-  EstimatorSettings s;
-  s.gamma = c.gamma;
-  c.estimator_factory = ReversedAdaptiveLaw(s);
-  const PaperCaseResult watched = RunPaperCase(c);
+  RegisterReversedAdaptiveLaw();
+  ArmConfig c = AdaptivePointToPoint(control::CHatLaw::kPaper);
+  c.loop.law = "reversed_adaptive";
+  const study::RunResult watched = study::RunLoop(kArm, c);
   const auto& lemma2 = Find(watched.stability, "corrected", "lemma2");
   EXPECT_GT(lemma2.violations, 0);
   EXPECT_LT(lemma2.worst_margin, 0.0);
   EXPECT_TRUE(std::isfinite(lemma2.first_violation_time));
 
-  c.stability.monitors.stop = true;
-  const PaperCaseResult stopped = RunPaperCase(c);
+  c.loop.monitors.stop = true;
+  const study::RunResult stopped = study::RunLoop(kArm, c);
   EXPECT_EQ(stopped.status.outcome, systems::SimulationStatus::Outcome::kStoppedByMonitor);
   EXPECT_NE(stopped.stability.stop_reason.find("Lemma 2"), std::string::npos)
       << stopped.stability.stop_reason;
@@ -123,8 +139,8 @@ TEST(StabilityMonitorsTest, AnEstimatorAdaptingTheWrongWayIsFlaggedAndCanStopThe
 }
 
 TEST(StabilityMonitorsTest, TheIdealisedLoopRefusesAnAdaptingHuman) {
-  PaperLoopConfig c = AdaptivePointToPoint(control::CHatLaw::kPaper);
-  c.stability.adapting_human.rate = 0.5;
+  ArmConfig c = AdaptivePointToPoint(control::CHatLaw::kPaper);
+  c.loop.human.adaptation_rate = 0.5;
   try {
     RunPerfectTrackingCase(c);
     FAIL() << "accepted";

@@ -20,7 +20,7 @@ struct Ticked {
   std::unique_ptr<systems::Context> context;
   std::unique_ptr<systems::EventExecutor> executor;
 
-  explicit Ticked(const WristLoopConfig& config) : controller(BuildWristController(config)) {
+  explicit Ticked(const WristConfig& config) : controller(BuildWristController(config)) {
     context = controller->CreateDefaultContext();
     executor = std::make_unique<systems::EventExecutor>(context.get());
   }
@@ -35,8 +35,8 @@ struct Ticked {
 };
 
 TEST(WristControllerTest, TheBoundaryIsMeasurementsInAndTheDriveSetpointOut) {
-  WristLoopConfig config;
-  config.controller = Controller::kImpedance;
+  WristConfig config;
+  config.loop.law = "impedance";
   const auto c = BuildWristController(config);
   ASSERT_EQ(c->num_input_ports(), 3);
   std::set<std::string> inputs;
@@ -47,7 +47,7 @@ TEST(WristControllerTest, TheBoundaryIsMeasurementsInAndTheDriveSetpointOut) {
   for (const char* name : {"drive_setpoint", "f_filtered", "x0", "x_d", "theta_r"})
     EXPECT_NO_THROW(c->GetOutputPort<double>(name)) << name;
   EXPECT_THROW(c->GetOutputPort<control::IntentionEstimate>("estimate"), systems::DiagramError);
-  config.controller = Controller::kNn;
+  config.loop.law = "nn";
   const auto nn = BuildWristController(config);
   EXPECT_NO_THROW(nn->GetOutputPort<control::IntentionEstimate>("estimate"));
   EXPECT_EQ(nn->num_input_ports(), 3);
@@ -56,9 +56,9 @@ TEST(WristControllerTest, TheBoundaryIsMeasurementsInAndTheDriveSetpointOut) {
 TEST(WristControllerTest, AtRestAtTheStartTheSetpointIsRest) {
   for (auto mode : {plants::Epos2OperatingMode::kPosition, plants::Epos2OperatingMode::kVelocity,
                     plants::Epos2OperatingMode::kCurrent}) {
-    WristLoopConfig config;
-    config.scenario = Scenario::kPeriodic;  // start at angle1 ≠ 0
-    config.controller = Controller::kLearning;
+    WristConfig config;
+    config.loop.scenario = Scenario::kPeriodic;  // start at angle1 ≠ 0
+    config.loop.law = "learning";
     config.drive_mode = mode;
     Ticked c(config);
     const double rest = mode == plants::Epos2OperatingMode::kPosition ? config.angle1 : 0.0;
@@ -73,10 +73,10 @@ TEST(WristControllerTest, AtRestAtTheStartTheSetpointIsRest) {
 // rest, τ'(t) = (τ/C_d)(t − (M_d/C_d)(1 − e^{−C_d t/M_d})), sampled exactly (the filter is the
 // exact zero-order-hold discretisation and τ is constant).
 TEST(WristControllerTest, ImpedanceCommandIsTheFilteredTorqueInJointUnits) {
-  WristLoopConfig config;
-  config.controller = Controller::kImpedance;
+  WristConfig config;
+  config.loop.law = "impedance";
   Ticked c(config);
-  const double tau = -0.1, M = config.m_d, C = config.c_d;
+  const double tau = -0.1, M = config.loop.m_d, C = config.loop.c_d;
   for (int k = 0; k <= 500; ++k) {
     const double t = k * 1e-3;
     const double x_d = c.Tick(t, tau, 0.0, 0.0, "x_d");
@@ -88,17 +88,17 @@ TEST(WristControllerTest, ImpedanceCommandIsTheFilteredTorqueInJointUnits) {
 // The adaptive law (18) at the joint held at θ = 0, θ̇ = 0 (so ĉ_h, k̂1, k̂2 do not move and
 // x_δ = 0): x̂_h,k = θ_start − γ τ k dt, and x_d = x̂_h.
 TEST(WristControllerTest, AdaptiveLawIntegratesTheTorqueWithItsGamma) {
-  WristLoopConfig config;
-  config.controller = Controller::kAdaptive;
+  WristConfig config;
+  config.loop.law = "adaptive";
   Ticked c(config);
   const double tau = -0.2;
   for (int k = 0; k <= 200; ++k) {
     const double x_d = c.Tick(k * 1e-3, tau, 0.0, 0.0, "x_d");
-    EXPECT_NEAR(x_d, -config.adaptive_gamma * tau * k * 1e-3, 1e-13) << k;
+    EXPECT_NEAR(x_d, -config.loop.laws.Number("adaptive.gamma") * tau * k * 1e-3, 1e-13) << k;
   }
   const auto& e =
       c.context->GetOutput(c.controller->GetOutputPort<control::IntentionEstimate>("estimate"));
-  EXPECT_NEAR(e.x_h_hat, -config.adaptive_gamma * tau * 0.2, 1e-13);
+  EXPECT_NEAR(e.x_h_hat, -config.loop.laws.Number("adaptive.gamma") * tau * 0.2, 1e-13);
   EXPECT_EQ(e.c_h_hat, 0.0);
 }
 
@@ -108,8 +108,8 @@ TEST(WristControllerTest, AdaptiveLawIntegratesTheTorqueWithItsGamma) {
 TEST(WristControllerTest, VelocityAndCurrentSetpointsFollowTheTicksSamples) {
   const double d_theta = 1e-3, d_tau = 0.05;
   for (auto mode : {plants::Epos2OperatingMode::kVelocity, plants::Epos2OperatingMode::kCurrent}) {
-    WristLoopConfig config;
-    config.controller = Controller::kImpedance;
+    WristConfig config;
+    config.loop.law = "impedance";
     config.drive_mode = mode;
     Ticked a(config), b(config), c(config);
     double sa = 0, sb = 0, sc = 0;
@@ -131,8 +131,8 @@ TEST(WristControllerTest, VelocityAndCurrentSetpointsFollowTheTicksSamples) {
 }
 
 TEST(WristControllerTest, ABadConfigIsRefusedBeforeAnythingIsBuilt) {
-  WristLoopConfig config;
-  config.c_d = 0.0;
+  WristConfig config;
+  config.loop.c_d = 0.0;
   try {
     BuildWristController(config);
     FAIL();

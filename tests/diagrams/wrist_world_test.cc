@@ -21,8 +21,8 @@ bool HasSubsystem(const systems::Diagram& d, const std::string& name) {
 }
 
 // The hand holding still at θ_h = 0 (a point-to-point intention whose target is its start).
-WristLoopConfig StillHand(plants::Epos2OperatingMode mode) {
-  WristLoopConfig c;
+WristConfig StillHand(plants::Epos2OperatingMode mode) {
+  WristConfig c;
   c.drive_mode = mode;
   c.target_angle = 0.0;
   return c;
@@ -33,13 +33,13 @@ struct WorldState {
 };
 
 // Runs the world alone under a constant drive setpoint for t_final.
-WorldState RunWorld(const WristLoopConfig& config, double setpoint, double t_final) {
+WorldState RunWorld(const WristConfig& config, double setpoint, double t_final) {
   const auto world = BuildWristWorld(config);
   auto context = world->CreateDefaultContext();
   context->FixInputPort(world->GetInputPort<double>(joint_ports::kDriveSetpoint), setpoint);
   systems::SimulatorConfig sim_config;
-  sim_config.integrator = config.integrator;
-  sim_config.settings = config.settings;
+  sim_config.integrator = config.loop.integrator;
+  sim_config.settings = config.loop.settings;
   systems::Simulator sim(*world, std::move(context), sim_config);
   const systems::SimulationStatus status = sim.AdvanceTo(t_final);
   EXPECT_TRUE(status.ok()) << status.message;
@@ -51,12 +51,13 @@ WorldState RunWorld(const WristLoopConfig& config, double setpoint, double t_fin
           out("true_torque"), out(joint_ports::kExternalTorque)};
 }
 
-double HandTorque(const WristLoopConfig& c, double theta, double rate) {
-  return plants::HumanLimb::PaperForce(c.c_h, c.k_h, c.k1, c.k2, theta, rate, 0.0);
+double HandTorque(const WristConfig& c, double theta, double rate) {
+  return plants::HumanLimb::PaperForce(c.loop.human.c_h, c.loop.human.k_h, c.loop.human.k1,
+                                       c.loop.human.k2, theta, rate, 0.0);
 }
 
 TEST(WristWorldTest, TheBoundaryMatchesTheController) {
-  const WristLoopConfig config;
+  const WristConfig config;
   const auto world = BuildWristWorld(config);
   ASSERT_EQ(world->num_input_ports(), 1);
   EXPECT_EQ(world->input_port(0).name(), joint_ports::kDriveSetpoint);
@@ -71,12 +72,12 @@ TEST(WristWorldTest, TheBoundaryMatchesTheController) {
 }
 
 TEST(WristWorldTest, TheSensorModelIsInsertedOnlyWhenNotIdeal) {
-  WristLoopConfig config;
-  config.sensor.noise_stddev = 0.01;
+  WristConfig config;
+  config.loop.sensor.noise_stddev = 0.01;
   auto world = BuildWristWorld(config);
   EXPECT_TRUE(HasSubsystem(*world, "force_sensor"));
   EXPECT_FALSE(HasSubsystem(*world, "sensor_delay"));
-  config.sensor.delay_ticks = 3;
+  config.loop.sensor.delay_ticks = 3;
   world = BuildWristWorld(config);
   EXPECT_TRUE(HasSubsystem(*world, "sensor_delay"));
 }
@@ -85,7 +86,7 @@ TEST(WristWorldTest, TheSensorModelIsInsertedOnlyWhenNotIdeal) {
 // setpoint exactly, and the motor current carries the hand's torque, i = τ/(η N k_t) (the hand
 // applies −τ to the joint).
 TEST(WristWorldTest, PositionModeHoldsTheSetpointAgainstTheHand) {
-  const WristLoopConfig config = StillHand(plants::Epos2OperatingMode::kPosition);
+  const WristConfig config = StillHand(plants::Epos2OperatingMode::kPosition);
   const WorldState r = RunWorld(config, 0.05, 3.0);
   EXPECT_NEAR(r.angle, 0.05, 1e-7);
   EXPECT_NEAR(r.rate, 0.0, 1e-6);
@@ -99,10 +100,10 @@ TEST(WristWorldTest, PositionModeHoldsTheSetpointAgainstTheHand) {
 // (k_h ω per second, less k1 ω of δ): the PI's steady-state error for a ramp disturbance is
 // (k_h − k1) ω / (η N k_t K_i,v) ≈ 9.4e-4 rad/s.
 TEST(WristWorldTest, VelocityModeHoldsTheCommandedRate) {
-  const WristLoopConfig config = StillHand(plants::Epos2OperatingMode::kVelocity);
+  const WristConfig config = StillHand(plants::Epos2OperatingMode::kVelocity);
   const double w = 0.1;
   const WorldState r = RunWorld(config, w, 1.0);
-  const double lag = (config.k_h - config.k1) * w /
+  const double lag = (config.loop.human.k_h - config.loop.human.k1) * w /
                      (config.motor.JointTorquePerAmpere() * config.motion_regulator.velocity_ki);
   EXPECT_NEAR(r.rate, w - lag, 1e-4);
   EXPECT_NEAR(r.angle, 0.1, 2e-3);  // ≈ 0.1 rad/s × 1 s, less the start-up of the loop
@@ -111,12 +112,13 @@ TEST(WristWorldTest, VelocityModeHoldsTheCommandedRate) {
 // Current mode: a constant current is a constant joint torque η N k_t i; the joint settles where
 // the hand's torque balances it, τ(θ) = η N k_t i.
 TEST(WristWorldTest, CurrentModeSettlesWhereTheHandBalancesTheMotorTorque) {
-  const WristLoopConfig config = StillHand(plants::Epos2OperatingMode::kCurrent);
+  const WristConfig config = StillHand(plants::Epos2OperatingMode::kCurrent);
   const double i = 0.3, motor_torque = config.motor.JointTorquePerAmpere() * i;
   const WorldState r = RunWorld(config, i, 10.0);  // (J + … )/(c_h + b) ≈ 0.1 s: long settled
   EXPECT_NEAR(r.current, i, 1e-6);
   EXPECT_NEAR(HandTorque(config, r.angle, 0.0), motor_torque, 1e-6);
-  EXPECT_NEAR(r.angle, motor_torque / config.k_h, 0.02 * motor_torque / config.k_h);  // δ is small
+  EXPECT_NEAR(r.angle, motor_torque / config.loop.human.k_h,
+              0.02 * motor_torque / config.loop.human.k_h);  // δ is small
 }
 
 }  // namespace

@@ -43,7 +43,7 @@ TEST(RigEmulatorConfigTest, EmulatorKeysAndWristKeysInOneConfig) {
   EXPECT_NO_THROW(c.Validate());
   EXPECT_EQ(c.node_id, 3);
   EXPECT_EQ(c.world_start, WorldStart::kBoot);
-  EXPECT_EQ(c.wrist.k_h, 3.0);
+  EXPECT_EQ(c.wrist.loop.human.k_h, 3.0);
   const hardware::epos2::Epos2UnitConfig u = c.UnitConfig();
   EXPECT_EQ(u.encoder_lines_per_revolution, 1024);
   EXPECT_EQ(u.gear_ratio, 100.0);  // motor.N
@@ -66,25 +66,28 @@ TEST(RigEmulatorConfigTest, EmulatorKeysAndWristKeysInOneConfig) {
 TEST(RigEmulatorConfigTest, BadValuesAreRefusedNamingTheKey) {
   const RigEmulatorConfig c;
   EXPECT_EQ(Refusal(c, "epos2.node_id", "0"),
-            "epos2.node_id = 0 is out of range; allowed: 1 .. 127");
-  EXPECT_EQ(Refusal(c, "epos2.node_id", "one"), "epos2.node_id: 'one' is not a whole number");
+            "epos2.node_id = 0 is out of range; allowed: a whole number from 1 to 127");
+  EXPECT_EQ(Refusal(c, "epos2.node_id", "one"),
+            "epos2.node_id: 'one' is not a whole number; allowed: a whole number from 1 to 127");
   EXPECT_EQ(Refusal(c, "epos2.encoder_lines", "8"),
-            "epos2.encoder_lines = 8 is out of range; allowed: 16 .. 2500000");
+            "epos2.encoder_lines = 8 is out of range; allowed: a whole number from 16 to "
+            "2500000");
   EXPECT_EQ(Refusal(c, "netft.rate", "0"),
             "netft.rate = 0 is out of range; allowed: (0, 10000] Hz");
   EXPECT_EQ(Refusal(c, "netft.sign", "2"), "netft.sign = 2 is out of range; allowed: 1 or -1");
   EXPECT_EQ(Refusal(c, "netft.lever_arm", "-0.1"),
             "netft.lever_arm = -0.1 is out of range; allowed: > 0 m");
   EXPECT_EQ(Refusal(c, "netft.axis", "z"),
-            "netft.axis: 'z' is not an axis; allowed: fx, fy, fz, tx, ty, tz");
+            "netft.axis: 'z' is unknown; allowed: fx, fy, fz, tx, ty, tz");
   EXPECT_EQ(Refusal(c, "netft.range_torque", "nan"),
             "netft.range_torque = nan is out of range; allowed: > 0 N m");
   EXPECT_EQ(Refusal(c, "world.start", "now"),
             "world.start: 'now' is unknown; allowed: enable, boot");
   EXPECT_EQ(Refusal(c, "epos2.invert_direction", "maybe"),
-            "epos2.invert_direction: 'maybe' is not a boolean; allowed: true, false");
+            "epos2.invert_direction: 'maybe' is not a boolean; allowed: true | false (also "
+            "yes | no, on | off, 1 | 0)");
   EXPECT_EQ(Refusal(c, "netft.seed", "-1"),
-            "netft.seed = -1 is out of range; allowed: 0 .. 4294967295");
+            "netft.seed = -1 is out of range; allowed: a whole number from 0 to 4294967295");
   // Unknown keys: the emulator's own groups list its keys; others also say where to look.
   EXPECT_EQ(Refusal(c, "netft.host", "x")
                 .rfind("unknown key 'netft.host'; the emulator's keys: "
@@ -119,21 +122,21 @@ class ResolveTest : public ::testing::Test {
 };
 
 TEST_F(ResolveTest, PrecedenceIsFileThenFlagsThenSets) {
-  study::ConfigRequest request;
+  config::ConfigRequest request;
   request.config_file = Write("epos2:\n  node_id: 4\nnetft: {axis: tx}\nhuman:\n  k_h: 5\n");
   request.flags.push_back({"--node-id", "epos2.node_id", "6"});
   request.sets = {"human.k_h=7", "world.start=boot"};
   const ResolvedRigEmulatorConfig r = ResolveRigEmulatorConfig(request);
   EXPECT_EQ(r.config.node_id, 6);
   EXPECT_EQ(r.config.axis, NetFtAxisMapping::Axis::kTx);
-  EXPECT_EQ(r.config.wrist.k_h, 7.0);
+  EXPECT_EQ(r.config.wrist.loop.human.k_h, 7.0);
   EXPECT_EQ(r.config.world_start, WorldStart::kBoot);
   EXPECT_EQ(r.origin.at("epos2.node_id"), "--node-id 6");
   EXPECT_NE(r.origin.at("netft.axis").find("rig.yaml:3"), std::string::npos);
 }
 
 TEST_F(ResolveTest, ErrorsNameWhereTheKeyWasSet) {
-  study::ConfigRequest request;
+  config::ConfigRequest request;
   request.config_file = Write("epos2:\n  node_id: 200\n");
   try {
     ResolveRigEmulatorConfig(request);

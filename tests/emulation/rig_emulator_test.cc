@@ -33,7 +33,7 @@ namespace epos2 = hardware::epos2;
 // motor.N = 50, k_t = 0.0259 N m/A, efficiency 0.8), position mode, generous timeouts (this is a
 // shared machine).
 epos2::Epos2Config MasterConfig(std::uint8_t node = 1) {
-  const diagrams::WristLoopConfig wrist;
+  const diagrams::WristConfig wrist;
   epos2::Epos2Config c;
   c.node_id = node;
   c.mode = epos2::Epos2Mode::kPosition;
@@ -168,8 +168,8 @@ TEST(RigEmulatorTest, TheMasterHoldsTheJointAndTheSensorReadsTheHandsTorque) {
   const double hold = drive->feedback().position_rad;
   rig.RunTicks(
       *drive, milliseconds(2600), [hold](auto&) { return hold; }, sensor.get());
-  const diagrams::WristLoopConfig wrist;
-  const double tau = -wrist.k_h * wrist.target_angle;
+  const diagrams::WristConfig wrist;
+  const double tau = -wrist.loop.human.k_h * wrist.target_angle;
   ASSERT_TRUE(sensor->has_sample());
   EXPECT_NEAR(sensor->latest().wrench.torque_Nm[2], -tau, 1e-3);
   EXPECT_EQ(sensor->latest().wrench.force_N, (std::array<double, 3>{0, 0, 0}));
@@ -211,7 +211,7 @@ TEST(RigEmulatorTest, TheMasterHoldsTheJointAndTheSensorReadsTheHandsTorque) {
 // from the start and the hand drags the powerless joint to where τ = 0, θ = θ_h + (k1/k_h) θ/(1 +
 // θ²) = 25° + 3.7e-3 rad (SimulatedWristPhysicsTest.PowerOffLeavesTheJointToTheHand).
 TEST(RigEmulatorTest, TheWorldStartsWhenTheDriveIsEnabledOrAtBoot) {
-  const diagrams::WristLoopConfig wrist;
+  const diagrams::WristConfig wrist;
   const double counts_per_rad = 4.0 * 500 * wrist.motor.gear_ratio / (2 * M_PI);
   for (const WorldStart start : {WorldStart::kEnable, WorldStart::kBoot}) {
     RigEmulatorOptions options;
@@ -225,7 +225,8 @@ TEST(RigEmulatorTest, TheWorldStartsWhenTheDriveIsEnabledOrAtBoot) {
       EXPECT_EQ(counts, 0.0);
     } else {
       const double theta = wrist.target_angle;
-      const double rest = theta + (wrist.k1 / wrist.k_h) * theta / (1 + theta * theta);
+      const double rest =
+          theta + (wrist.loop.human.k1 / wrist.loop.human.k_h) * theta / (1 + theta * theta);
       // The free joint (ω_n = 12 rad/s, ζ = 0.37) has swung out to e^(−ζ ω_n 1.5 s) ≈ 1e-3 of its
       // lag at the end of the move.
       EXPECT_NEAR(counts / counts_per_rad, rest, 1e-3);

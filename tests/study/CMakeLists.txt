@@ -1,4 +1,4 @@
-forcesync_test(study_tests DEPS forcesync_study forcesync_test_directory)
+forcesync_test(study_tests DEPS forcesync_rigs forcesync_test_directory forcesync_test_builtin_rigs)
 
 # `forcesync sweep` / `forcesync linearize` as a user runs them (real processes, real files), and
 # the MPI check of issue 9 (`mpirun --allow-run-as-root --oversubscribe -np 2` on localhost, the

@@ -1,6 +1,7 @@
-// The linearised paper loop (closed-form arm, rk4): the adaptive point-to-point equilibrium, the
-// monodromy of the impedance loop's periodic orbit, the refusals, and the acceptance check of
-// issue 9: the predicted boundary along inner.K2 agrees with the one a sweep measures within 10 %.
+// The linearised loop of a rig (the arm: closed-form, rk4): the adaptive point-to-point
+// equilibrium, the monodromy of the impedance loop's periodic orbit, the refusals, and the
+// acceptance check of issue 9: the predicted boundary along inner.K2 agrees with the one a sweep
+// measures within 10 %.
 
 #include "study/loop_linearization.h"
 
@@ -10,6 +11,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "diagrams/arm_config.h"
+#include "rigs/arm_rig.h"
 #include "study/stability_boundary_search.h"
 #include "study/stability_map.h"
 #include "study/sweep_directory.h"
@@ -24,14 +27,16 @@ namespace {
 namespace k = test_keys;
 using ::testing::HasSubstr;
 
-diagrams::PaperLoopConfig ClosedForm() {
-  diagrams::PaperLoopConfig c;
+const rigs::ArmRig kArm;
+
+diagrams::ArmConfig ClosedForm() {
+  diagrams::ArmConfig c;
   c.SetValue("arm.backend", "closed-form");
   return c;
 }
 
 TEST(LoopLinearizationTest, TheAdaptivePointToPointEquilibriumIsStableWithNeutralEstimates) {
-  const LoopLinearization l = LinearizePaperLoop(ClosedForm());
+  const LoopLinearization l = LinearizeLoop(kArm, ClosedForm());
   EXPECT_EQ(l.kind, OperatingPointKind::kEquilibrium);
   EXPECT_DOUBLE_EQ(l.t0, 15.0);
   EXPECT_EQ(l.ticks, 1);
@@ -44,7 +49,7 @@ TEST(LoopLinearizationTest, TheAdaptivePointToPointEquilibriumIsStableWithNeutra
   // nothing at an equilibrium.
   EXPECT_GE(l.modes.neutral_count, 5);
   EXPECT_LT(l.map.column_disagreement.maxCoeff(), 1e-4);
-  EXPECT_EQ(l.config.integrator, systems::IntegratorKind::kRk4);
+  EXPECT_EQ(l.config->loop.integrator, systems::IntegratorKind::kRk4);
   EXPECT_THAT(l.notes.front(), HasSubstr("rk4"));
   const nlohmann::json j = LinearizationJson(l, 3, true);
   EXPECT_EQ(j["modes"].size(), 3u);
@@ -53,12 +58,12 @@ TEST(LoopLinearizationTest, TheAdaptivePointToPointEquilibriumIsStableWithNeutra
 }
 
 TEST(LoopLinearizationTest, TheImpedanceLoopOnThePeriodicIntentionHasAStableMonodromy) {
-  diagrams::PaperLoopConfig c = ClosedForm();
+  diagrams::ArmConfig c = ClosedForm();
   c.SetValue(k::kScenario, "periodic");
   c.SetValue(k::kController, "impedance");
   LinearizationOptions options;
   options.jacobian.check_with_larger_step = false;
-  const LoopLinearization l = LinearizePaperLoop(c, options);
+  const LoopLinearization l = LinearizeLoop(kArm, c, options);
   EXPECT_EQ(l.kind, OperatingPointKind::kPeriodicOrbit);
   EXPECT_EQ(l.ticks, 4000);
   EXPECT_DOUBLE_EQ(l.t0, 20.0);
@@ -67,26 +72,26 @@ TEST(LoopLinearizationTest, TheImpedanceLoopOnThePeriodicIntentionHasAStableMono
 }
 
 TEST(LoopLinearizationTest, RefusesWhatItCannotLinearise) {
-  diagrams::PaperLoopConfig learning = ClosedForm();
+  diagrams::ArmConfig learning = ClosedForm();
   learning.SetValue(k::kScenario, "periodic");
   learning.SetValue(k::kController, "learning");
   try {
-    LinearizePaperLoop(learning);
+    LinearizeLoop(kArm, learning);
     FAIL();
   } catch (const UsageError& e) {
     EXPECT_THAT(e.what(), HasSubstr("dynamic states, over the limit of 400"));
   }
-  diagrams::PaperLoopConfig noisy = ClosedForm();
+  diagrams::ArmConfig noisy = ClosedForm();
   noisy.SetValue("sensor.noise", "0.01");
-  EXPECT_THROW(LinearizePaperLoop(noisy), UsageError);
+  EXPECT_THROW(LinearizeLoop(kArm, noisy), UsageError);
   BoundarySearchOptions bad;
   bad.key = "no.such.key";
   bad.low = 1;
   bad.high = 2;
-  EXPECT_THROW(FindStabilityBoundary(ClosedForm(), {}, bad), UsageError);
+  EXPECT_THROW(FindStabilityBoundary(kArm, ClosedForm(), {}, bad), UsageError);
   bad.key = "inner.K2";
   bad.low = 3;
-  EXPECT_THROW(FindStabilityBoundary(ClosedForm(), {}, bad), UsageError);
+  EXPECT_THROW(FindStabilityBoundary(kArm, ClosedForm(), {}, bad), UsageError);
 }
 
 // Issue 9's acceptance: for the adaptive point-to-point loop the linearisation's boundary on an
@@ -97,7 +102,7 @@ TEST(LoopLinearizationTest, ThePredictedK2BoundaryAgreesWithTheSweepWithinTenPer
   search.key = "inner.K2";
   search.low = 10;
   search.high = 200;
-  const BoundarySearchResult predicted = FindStabilityBoundary(ClosedForm(), {}, search);
+  const BoundarySearchResult predicted = FindStabilityBoundary(kArm, ClosedForm(), {}, search);
   ASSERT_TRUE(predicted.found) << predicted.note;
   EXPECT_TRUE(predicted.stable_below);
 

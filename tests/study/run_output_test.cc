@@ -1,124 +1,66 @@
-// The figures of one run (WriteRunPlots) as the config key plots.renderer chooses who draws them:
-// a real short run of the paper's loop, real files; gnuplot made unreachable through PATH.
+// summary.json's metrics of a run (MetricsJson), the same names on every rig: the interaction
+// force's figures (f0, f_end, rms_f, peak_abs_f, …), final_position, the units they are in, then
+// the rig's own metrics; null where a figure does not exist (NaN, no rows).
 
 #include "study/run_output.h"
 
-#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <stdexcept>
+#include <cmath>
 #include <string>
-#include <vector>
 
-#include "study/config_loader.h"
-#include "study/usage_error.h"
-#include "tests/support/test_directory.h"
+#include "diagrams/arm_config.h"
+#include "diagrams/wrist_config.h"
+#include "rigs/arm_rig.h"
+#include "rigs/wrist_rig.h"
+#include "study/loop_run.h"
 
 namespace forcesync::study {
 namespace {
 
-namespace fs = std::filesystem;
-using ::testing::ElementsAre;
-using ::testing::HasSubstr;
-
-// A short adaptive run (closed-form arm, rk4, 0.2 s) with `renderer` ("" = the default).
-diagrams::PaperCaseResult ShortRun(const std::string& renderer = "") {
-  diagrams::PaperLoopConfig c;
-  c.SetValue("arm.backend", "closed-form");
-  c.SetValue("integrator.method", "rk4");
-  c.SetValue("integrator.fixed_step", "0.001");
-  c.SetValue("run.duration", "0.2");
-  if (!renderer.empty()) c.SetValue("plots.renderer", renderer);
-  return diagrams::RunPaperCase(c);
+TEST(RunOutputTest, TheMetricsHaveTheSameNamesOnEveryRigAndTheRigsUnits) {
+  const rigs::ArmRig arm;
+  const rigs::WristRig wrist;
+  diagrams::ArmConfig a;
+  a.arm.backend = plants::ArmBackend::kClosedForm;
+  a.loop.duration = 0.5;
+  diagrams::WristConfig w;
+  w.loop.duration = 0.5;
+  const RunResult ra = RunLoop(arm, a), rw = RunLoop(wrist, w);
+  const nlohmann::json ma = MetricsJson(arm, ra), mw = MetricsJson(wrist, rw);
+  for (const char* key : {"rows", "t_end", "f0", "f_end", "rms_f", "peak_abs_f", "threshold",
+                          "settling_time", "settles", "first_below_time", "rms_per_period",
+                          "peak_per_period", "max_abs_estimate", "final_position", "units"}) {
+    EXPECT_TRUE(ma.contains(key)) << key;
+    EXPECT_TRUE(mw.contains(key)) << key;
+  }
+  EXPECT_EQ(ma["units"]["force"], "N");
+  EXPECT_EQ(ma["units"]["position"], "m");
+  EXPECT_EQ(mw["units"]["force"], "N m");
+  EXPECT_EQ(mw["units"]["position"], "rad");
+  // The values are the run's, under the generic names.
+  EXPECT_EQ(ma["f0"].get<double>(), ra.force.initial_value);
+  EXPECT_EQ(mw["rms_f"].get<double>(), rw.force.rms);
+  EXPECT_EQ(mw["final_position"].get<double>(), rw.Column("theta").back());
+  // Each rig's own metrics, and only its own.
+  EXPECT_TRUE(ma.contains("max_joint_error"));
+  EXPECT_FALSE(ma.contains("max_abs_current"));
+  EXPECT_TRUE(mw.contains("max_abs_current"));
+  EXPECT_TRUE(mw.contains("max_tracking_error"));
+  EXPECT_FALSE(mw.contains("max_joint_error"));
 }
 
-// The width and height from a PNG's IHDR chunk (after checking the signature).
-std::pair<int, int> PngSize(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  unsigned char head[24] = {};
-  in.read(reinterpret_cast<char*>(head), 24);
-  const unsigned char signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  if (in.gcount() != 24 || !std::equal(signature, signature + 8, head)) return {0, 0};
-  auto be32 = [&](int at) {
-    return static_cast<int>((head[at] << 24) | (head[at + 1] << 16) | (head[at + 2] << 8) |
-                            head[at + 3]);
-  };
-  return {be32(16), be32(20)};
-}
-
-// PATH without gnuplot for the life of the object (the process's environment; restored).
-class NoGnuplotOnPath {
- public:
-  NoGnuplotOnPath() : saved_(std::getenv("PATH") ? std::getenv("PATH") : "") {
-    ::setenv("PATH", "/nonexistent", 1);
-  }
-  ~NoGnuplotOnPath() { ::setenv("PATH", saved_.c_str(), 1); }
-
- private:
-  std::string saved_;
-};
-
-class RunOutputTest : public ::testing::Test {
- protected:
-  void SetUp() override { dir_ = scratch_.path(); }
-  forcesync::test::TestDirectory scratch_{"forcesync-run-output-test"};
-  fs::path dir_;
-};
-
-TEST_F(RunOutputTest, TheBuiltInRendererDrawsEveryFigureWithoutGnuplot) {
-  const diagrams::PaperCaseResult r = ShortRun();
-  ASSERT_TRUE(r.status.ok()) << r.status.message;
-  ASSERT_EQ(r.config.plots_renderer, analysis::PlotRenderer::kBuiltin);  // the default
-  std::vector<std::string> written;
-  {
-    NoGnuplotOnPath no_gnuplot;
-    written = WriteRunPlots(r, dir_);
-  }
-  EXPECT_THAT(written, ElementsAre("position.png", "force.png", "estimates.png", "joint_error.png",
-                                   "inner_parameters.png"));
-  for (const std::string& name : written) {
-    SCOPED_TRACE(name);
-    const auto [width, height] = PngSize(dir_ / name);
-    EXPECT_EQ(width, 1000);
-    // One panel 600 px, two stacked panels 400 px each (GnuplotPlot's default sizes).
-    EXPECT_EQ(height, name == "force.png" || name == "estimates.png" ? 800 : 600);
-  }
-}
-
-TEST_F(RunOutputTest, TheGnuplotRendererNeedsGnuplotAndThenWritesNothing) {
-  const diagrams::PaperCaseResult r = ShortRun("gnuplot");
-  ASSERT_TRUE(r.status.ok()) << r.status.message;
-  {
-    NoGnuplotOnPath no_gnuplot;
-    try {
-      WriteRunPlots(r, dir_);
-      FAIL() << "expected std::runtime_error";
-    } catch (const std::runtime_error& e) {
-      EXPECT_THAT(e.what(), HasSubstr("gnuplot is not installed"));
-    }
-  }
-  EXPECT_TRUE(fs::is_empty(dir_));  // no PNG, no temporary
-}
-
-TEST_F(RunOutputTest, PlotsRendererIsAConfigKeyCheckedWhereItIsSet) {
-  ConfigRequest request;
-  request.sets = {"plots.renderer=gnuplot"};
-  EXPECT_EQ(ResolveConfig(request).config.plots_renderer, analysis::PlotRenderer::kGnuplot);
-  EXPECT_THAT(ChangedKeys(ResolveConfig(request).config), ElementsAre("plots.renderer=gnuplot"));
-  request.sets = {"plots.renderer=cairo"};
-  try {
-    ResolveConfig(request);
-    FAIL() << "expected UsageError";
-  } catch (const UsageError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("--set plots.renderer=cairo"));
-    EXPECT_THAT(e.what(), HasSubstr("allowed: builtin, gnuplot"));
-  }
-  ConfigRequest wrist;
-  wrist.config_text = "plots:\n  renderer: gnuplot\n";
-  EXPECT_EQ(ResolveWristConfig(wrist).config.plots_renderer, analysis::PlotRenderer::kGnuplot);
+TEST(RunOutputTest, AFigureThatDoesNotExistIsNull) {
+  const rigs::ArmRig arm;
+  RunResult empty;
+  empty.config = std::make_unique<diagrams::ArmConfig>();
+  const nlohmann::json m = MetricsJson(arm, empty);
+  EXPECT_EQ(m["rows"], 0);
+  EXPECT_TRUE(m["rms_f"].is_null());
+  EXPECT_TRUE(m["max_joint_error"].is_null());
+  EXPECT_TRUE(FiniteJson(std::nan("")).is_null());
+  EXPECT_TRUE(FiniteJson(INFINITY).is_null());
+  EXPECT_EQ(FiniteJson(1.5), 1.5);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "diagrams/arm_config.h"
 #include "study/sweep_spec.h"
 #include "study/usage_error.h"
 #include "tests/study/sweep_test_keys.h"
@@ -40,11 +41,12 @@ TEST(SweepPlanTest, NumbersRunsWithTheFirstAxisSlowestAndSamplesFastest) {
   // Every grid point sees the same Monte Carlo samples (common random numbers).
   EXPECT_EQ(p.Values(1)[2], p.Values(13)[2]);
   EXPECT_NE(p.Values(1)[2], p.Values(2)[2]);
-  const diagrams::PaperLoopConfig c = p.Config(13);
-  EXPECT_EQ(c.shaper_omega, 30.0);
+  const std::unique_ptr<diagrams::RigConfig> config = p.Config(13);
+  const diagrams::ArmConfig& c = diagrams::AsArm(*config);
+  EXPECT_EQ(c.loop.shaper_omega, 30.0);
   EXPECT_EQ(c.K[0], 4.0);
-  EXPECT_GE(c.k_h, 20.0);
-  EXPECT_LE(c.k_h, 200.0);
+  EXPECT_GE(c.loop.human.k_h, 20.0);
+  EXPECT_LE(c.loop.human.k_h, 200.0);
 }
 
 TEST(SweepPlanTest, TheSameSeedGivesTheSameValuesAndAddingAParameterKeepsTheOthers) {
@@ -63,14 +65,14 @@ TEST(SweepPlanTest, TheSameSeedGivesTheSameValuesAndAddingAParameterKeepsTheOthe
   EXPECT_NE(a.fingerprint(), c.fingerprint());
   EXPECT_NE(a.fingerprint(), more.fingerprint());
   // The values are the shortest text of the drawn double: SetValue reads back exactly it.
-  EXPECT_EQ(std::stod(a.Values(0)[0]), a.Config(0).k_h);
+  EXPECT_EQ(std::stod(a.Values(0)[0]), a.Config(0)->loop.human.k_h);
 }
 
 TEST(SweepPlanTest, SetsApplyOverTheBaseAndEnterTheFingerprint) {
   const std::string text = "base: {human.k_h: 60}\ngrid: {shaper.omega: [20, 30]}\n";
   const SweepPlan plain = Plan(text), set = Plan(text, {"human.k_h=70"});
-  EXPECT_EQ(plain.base().k_h, 60.0);
-  EXPECT_EQ(set.base().k_h, 70.0);
+  EXPECT_EQ(plain.base().loop.human.k_h, 60.0);
+  EXPECT_EQ(set.base().loop.human.k_h, 70.0);
   EXPECT_NE(plain.fingerprint(), set.fingerprint());
   EXPECT_THROW(Plan(text, {"human.k_h"}), UsageError);
   EXPECT_THROW(Plan(text, {"human.k_h=abc"}), UsageError);
@@ -85,8 +87,8 @@ TEST(SweepPlanTest, OldAndNewKeySpellingsMakeTheSamePlan) {
            {"log.period=0.01"});
   EXPECT_EQ(old_names.fingerprint(), new_names.fingerprint());
   EXPECT_EQ(old_names.varied_keys(), new_names.varied_keys());
-  EXPECT_EQ(old_names.Config(5).controller_period, 0.002);
-  EXPECT_EQ(old_names.base().log_period, 0.01);
+  EXPECT_EQ(old_names.Config(5)->loop.controller_period, 0.002);
+  EXPECT_EQ(old_names.base().loop.log_period, 0.01);
   ASSERT_EQ(old_names.spec().warnings.size(), 3u);
   EXPECT_THAT(old_names.spec().warnings[2], HasSubstr("--set log_period=0.01: "));
   EXPECT_THAT(old_names.spec().warnings[2], HasSubstr("use 'log.period'"));
@@ -135,11 +137,12 @@ TEST(SweepPlanTest, TheExampleSweepFilesPlanTheirRuns) {
   const char* source = std::getenv("FORCESYNC_SOURCE_DIR");
   ASSERT_NE(source, nullptr) << "run through ctest (it sets FORCESYNC_SOURCE_DIR)";
   const std::string dir = std::string(source) + "/examples/sweeps/";
-  const std::vector<std::pair<std::string, long>> files = {{"adapting_human.yaml", 15},
-                                                           {"adaptive_k2_boundary.yaml", 16},
-                                                           {"human_monte_carlo.yaml", 200},
-                                                           {"learning_stability_map.yaml", 32},
-                                                           {"learning_stability_map_robust.yaml", 32}};
+  const std::vector<std::pair<std::string, long>> files = {
+      {"adapting_human.yaml", 15},
+      {"adaptive_k2_boundary.yaml", 16},
+      {"human_monte_carlo.yaml", 200},
+      {"learning_stability_map.yaml", 32},
+      {"learning_stability_map_robust.yaml", 32}};
   for (const auto& [file, runs] : files) {
     SCOPED_TRACE(file);
     const SweepPlan plan = SweepPlan::Make(ReadSweepSpec(dir + file));

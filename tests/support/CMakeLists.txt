@@ -21,3 +21,9 @@ target_link_libraries(forcesync_test_directory PUBLIC GTest::gtest)
 add_library(forcesync_test_udp_port STATIC free_udp_port.cc)
 target_include_directories(forcesync_test_udp_port PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(forcesync_test_udp_port PRIVATE ${FORCESYNC_WARNINGS})
+
+# The built-in rigs registered before main() (tests that name a rig); OBJECT so that the
+# registration is always linked in.
+add_library(forcesync_test_builtin_rigs OBJECT builtin_rigs.cc)
+target_compile_options(forcesync_test_builtin_rigs PRIVATE ${FORCESYNC_WARNINGS})
+target_link_libraries(forcesync_test_builtin_rigs PUBLIC forcesync_rigs)

@@ -249,7 +249,7 @@ TEST_F(EmulateTest, BadFlagsAndConfigsGiveOneLineAndExitStatus2) {
 
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
       {{"--netft", "127.0.0.1:0"}, "--can is required"},
-      {{"--rig", "arm", "--can", "slcan:pty"}, "only the wrist rig"},
+      {{"--rig", "arm", "--can", "slcan:pty"}, "--rig 'arm': this rig has no emulator"},
       {{"--can", "bogus:x"}, "--can:"},
       {{"--can", "slcan:/nonexistent/ttyACM0"}, "/nonexistent/ttyACM0"},
       {{"--can", "cannelloni:localhost:20000"}, "not a numeric IPv4 address"},
@@ -258,7 +258,8 @@ TEST_F(EmulateTest, BadFlagsAndConfigsGiveOneLineAndExitStatus2) {
       {{"--can", "slcan:pty", "--fault", "nonsense"}, "--fault 'nonsense': expected KIND@T"},
       {{"--can", "slcan:pty", "--fault", "rdt-drop@1:2"}, "FRACTION '2'"},
       {{"--can", "slcan:pty", "--set", "human.k_h=-1"}, "human.k_h"},
-      {{"--can", "slcan:pty", "--set", "netft.axis=q"}, "netft.axis: 'q' is not an axis"},
+      {{"--can", "slcan:pty", "--set", "netft.axis=q"},
+       "netft.axis: 'q' is unknown; allowed: fx, fy"},
       {{"--can", "slcan:pty", "--set", "nokey=1"}, "unknown key 'nokey'"},
       {{"--can", "slcan:pty", "--set", "human.k_h"}, "expected KEY=VALUE"},
       {{"--can", "slcan:pty", "--config", (dir_ / "missing.yaml").string()}, "missing.yaml"},

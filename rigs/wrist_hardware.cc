@@ -1,0 +1,110 @@
+#include "rigs/wrist_hardware.h"
+
+#include <cstdlib>
+
+#include "diagrams/wrist_config.h"
+#include "hardware/rig/joint_rig_config.h"
+
+namespace forcesync::rigs {
+namespace {
+
+using hardware::rig::JointRigConfig;
+
+hardware::epos2::Epos2Mode DriveModeOf(plants::Epos2OperatingMode m) {
+  switch (m) {
+    case plants::Epos2OperatingMode::kVelocity:
+      return hardware::epos2::Epos2Mode::kVelocity;
+    case plants::Epos2OperatingMode::kCurrent:
+      return hardware::epos2::Epos2Mode::kCurrent;
+    case plants::Epos2OperatingMode::kPosition:
+      break;
+  }
+  return hardware::epos2::Epos2Mode::kPosition;
+}
+
+/// The EPOS2 joint and the Net F/T of one hardware run.
+class JointRigSetup final : public study::HardwareSetup {
+ public:
+  bool HasKey(std::string_view key) const override { return JointRigConfig::IsKey(key); }
+  config::KeyAssignment SetValue(std::string_view key, std::string_view value) override {
+    config_.SetValue(key, value);
+    return {std::string(key), ""};
+  }
+  std::vector<config::KeyInfo> KeyInfos() const override {
+    std::vector<config::KeyInfo> out;
+    for (const auto& k : config_.Keys())
+      out.push_back({k.key, k.value, k.help, "", "", k.required});
+    return out;
+  }
+  std::vector<std::string> Problems(const diagrams::RigConfig& controller) override {
+    const diagrams::WristConfig& c = diagrams::AsWrist(controller);
+    config_.SetDriveMode(DriveModeOf(c.drive_mode));
+    config_.period_s = c.loop.controller_period;
+    return config_.Problems();
+  }
+  std::vector<std::string> ReachabilityProblems() const override {
+    return hardware::rig::ReachabilityProblems(config_);
+  }
+  std::string Describe() const override {
+    return "EPOS2 on " + config_.can_uri + ", the Net F/T at " + config_.netft_address + " (" +
+           std::string(hardware::rig::RigPacingName(config_.pacing)) + " pacing)";
+  }
+  nlohmann::json KeysJson() const override {
+    nlohmann::json j = nlohmann::json::object();
+    for (const auto& k : config_.Keys()) {
+      char* end = nullptr;
+      const double v = std::strtod(k.value.c_str(), &end);
+      const bool number = !k.value.empty() && end == k.value.c_str() + k.value.size();
+      j[k.key] = number ? nlohmann::json(v) : nlohmann::json(k.value);
+    }
+    j["epos2.mode"] = std::string(hardware::epos2::Epos2ModeName(config_.drive.mode));
+    return j;
+  }
+  double period() const override { return config_.period_s; }
+
+  void Open() override {
+    rig_ = std::make_unique<hardware::rig::JointRig>(config_);
+    rig_->Open();
+  }
+  void Open(std::unique_ptr<hardware::can::CanTransport> bus) override {
+    rig_ = std::make_unique<hardware::rig::JointRig>(config_);
+    rig_->Open(std::move(bus));
+  }
+  std::unique_ptr<systems::Diagram> BuildWorld() override { return rig_->BuildWorld(); }
+  void AddTrajectoryColumns(const diagrams::ClosedLoop& loop, systems::Logger* log) const override {
+    for (const char* name : {"drive_state", "sensor_age", "contact_force"})
+      log->AddPort(loop.world->GetOutputPort<double>(name), name);
+  }
+  hardware::rig::RigRunReport Run(const diagrams::ClosedLoop& loop,
+                                  const diagrams::RigConfig& controller, bool reset_fault,
+                                  hardware::rig::RigTickObserver* observer,
+                                  hardware::realtime::StopRequest* stop) override {
+    return rig_->Run(*loop.diagram, controller.StartPosition(), controller.EffectiveDuration(),
+                     reset_fault, observer, stop);
+  }
+  hardware::rig::PreflightReport Preflight(const diagrams::RigConfig& controller,
+                                           bool reset_fault) override {
+    return rig_->Preflight(controller.StartPosition(), reset_fault);
+  }
+  void Close() override {
+    if (rig_) rig_->Close();
+  }
+
+ private:
+  JointRigConfig config_;
+  std::unique_ptr<hardware::rig::JointRig> rig_;
+};
+
+}  // namespace
+
+std::unique_ptr<study::HardwareSetup> WristHardware::NewSetup() const {
+  return std::make_unique<JointRigSetup>();
+}
+
+bool WristHardware::IsWorldKey(std::string_view key) const {
+  for (const char* prefix : {"human.", "joint.", "motor.", "sensor.", "integrator"})
+    if (key.rfind(prefix, 0) == 0) return true;
+  return key.rfind("drive.", 0) == 0 && key != "drive.mode";
+}
+
+}  // namespace forcesync::rigs

@@ -1,0 +1,1 @@
+forcesync_test(config_tests DEPS forcesync_config)

@@ -1,0 +1,1 @@
+forcesync_test(rigs_tests DEPS forcesync_rigs forcesync_test_directory forcesync_test_support)
