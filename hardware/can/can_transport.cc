@@ -24,6 +24,7 @@ std::unique_ptr<CanTransport> OpenCanTransport(std::string_view uri) {
       options.port = parsed.port;
       options.local_port = parsed.local_port;
       options.batch = parsed.batch;
+      options.accept_any_source_port = parsed.accept_any_source_port;
       return std::make_unique<CannelloniTransport>(parsed.text, options);
     }
   }

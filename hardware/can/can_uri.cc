@@ -15,7 +15,7 @@ constexpr std::uint32_t kSlcanRates[] = {10000,  20000,  50000,  100000, 125000,
 
 constexpr const char* kGrammar =
     "allowed: socketcan:IFACE, slcan:DEVICE[?bitrate=N][&tty_baud=B], "
-    "cannelloni:HOST:PORT[?local=PORT][&batch=on|off]";
+    "cannelloni:HOST:PORT[?local=PORT][&batch=on|off][&accept=peer|host]";
 
 [[noreturn]] void Fail(std::string_view uri, const std::string& what) {
   throw std::invalid_argument("CAN URI \"" + std::string(uri) + "\": " + what);
@@ -59,6 +59,15 @@ bool ParseUnsigned(std::string_view text, std::uint64_t max, std::uint64_t* valu
   if (v > max) return false;
   *value = v;
   return true;
+}
+
+// A key with two values: true for `yes`, false for `no`; anything else names what is allowed.
+bool ParseEither(std::string_view uri, const QueryItem& item, std::string_view yes,
+                 std::string_view no, const char* allowed) {
+  if (item.value == yes) return true;
+  if (item.value != no)
+    Fail(uri, std::string(item.key) + " \"" + std::string(item.value) + "\"; allowed: " + allowed);
+  return false;
 }
 
 [[noreturn]] void UnknownKey(std::string_view uri, std::string_view key, const char* allowed) {
@@ -135,15 +144,13 @@ void ParseCannelloni(std::string_view uri, std::string_view rest, std::string_vi
       }
       out->local_port = static_cast<std::uint16_t>(local);
     } else if (item.key == "batch") {
-      if (item.value == "on") {
-        out->batch = true;
-      } else if (item.value == "off") {
-        out->batch = false;
-      } else {
-        Fail(uri, "batch \"" + std::string(item.value) + "\"; allowed: on, off");
-      }
+      out->batch = ParseEither(uri, item, "on", "off", "on, off");
+    } else if (item.key == "accept") {
+      out->accept_any_source_port =
+          ParseEither(uri, item, "host", "peer",
+                      "peer (datagrams from HOST:PORT only), host (from HOST on any source port)");
     } else {
-      UnknownKey(uri, item.key, "local, batch");
+      UnknownKey(uri, item.key, "local, batch, accept");
     }
   }
 }

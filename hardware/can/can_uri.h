@@ -16,10 +16,14 @@ enum class CanScheme { kSocketCan, kSlcan, kCannelloni };
 ///                                                         250000 500000 800000 1000000 (S0..S8),
 ///                                                         default 1000000; B: tty line speed,
 ///                                                         default: leave it as it is
-///     cannelloni:HOST:PORT[?local=L][&batch=on|off]    HOST: numeric IPv4; PORT: 1..65535;
+///     cannelloni:HOST:PORT[?local=L][&batch=on|off][&accept=peer|host]
+///                                                      HOST: numeric IPv4; PORT: 1..65535;
 ///                                                         L: local UDP port, 0..65535 (0: any
 ///                                                         free one), default PORT; batch:
-///                                                         pack frames until Flush() (default off)
+///                                                         pack frames until Flush() (default
+///                                                         off); accept: take datagrams from
+///                                                         HOST:PORT only (peer, the default) or
+///                                                         from HOST on any source port (host)
 ///
 /// Query keys are `key=value` pairs joined by '&'; a key may appear once.
 struct CanUri {
@@ -32,6 +36,8 @@ struct CanUri {
   std::uint16_t port = 0;           ///< cannelloni: remote UDP port
   std::uint16_t local_port = 0;     ///< cannelloni: local UDP port (0: chosen by the kernel)
   bool batch = false;               ///< cannelloni: pack frames into one datagram until Flush()
+  /// cannelloni: accept=host — datagrams from `host` on any source port, not only from `port`.
+  bool accept_any_source_port = false;
 };
 
 /// Parses `uri`. Throws std::invalid_argument naming the URI, what is wrong and what is allowed

@@ -39,6 +39,14 @@ CannelloniTransport::CannelloniTransport(std::string uri, const Options& options
   socklen_t length = sizeof local;
   ::getsockname(socket_.get(), reinterpret_cast<sockaddr*>(&local), &length);
   local_port_ = ntohs(local.sin_port);
+  if (!options.accept_any_source_port) {
+    // A connected UDP socket is given only the peer's datagrams: the kernel filters by address
+    // and port before anything reaches us (and reports the peer's ICMP errors to us).
+    if (::connect(socket_.get(), reinterpret_cast<const sockaddr*>(&peer_), sizeof peer_) != 0) {
+      throw CanError(uri_ + ": cannot connect the UDP socket to the peer: " + std::strerror(errno));
+    }
+    connected_ = true;
+  }
   writer_.Begin(next_sequence_);
 }
 
@@ -47,14 +55,25 @@ bool CannelloniTransport::Flush() {
   const auto bytes = writer_.bytes();
   const std::uint16_t frames = writer_.frame_count();
   bool sent = false;
+  bool refused_once = false;
   for (;;) {
-    const ssize_t n = ::sendto(socket_.get(), bytes.data(), bytes.size(), 0,
-                               reinterpret_cast<const sockaddr*>(&peer_), sizeof peer_);
+    const ssize_t n = connected_
+                          ? ::send(socket_.get(), bytes.data(), bytes.size(), 0)
+                          : ::sendto(socket_.get(), bytes.data(), bytes.size(), 0,
+                                     reinterpret_cast<const sockaddr*>(&peer_), sizeof peer_);
     if (n == static_cast<ssize_t>(bytes.size())) {
       sent = true;
       break;
     }
     if (n < 0 && errno == EINTR) continue;
+    if (n < 0 && errno == ECONNREFUSED && !refused_once) {
+      // The ICMP error of an earlier datagram (the peer was not listening then); this one may
+      // arrive. Count it and send again, once.
+      refused_once = true;
+      ++tunnel_.peer_unreachable;
+      ++stats_.errors;
+      continue;
+    }
     if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == ENOBUFS)) {
       stats_.overruns += frames;
     } else {
@@ -96,10 +115,13 @@ CannelloniTransport::Load CannelloniTransport::LoadDatagram() {
       if (errno == EINTR) continue;
       if (errno == EAGAIN || errno == EWOULDBLOCK) return Load::kEmpty;
       // ECONNREFUSED and the like (an ICMP error of an earlier send): not fatal for UDP.
+      if (errno == ECONNREFUSED) ++tunnel_.peer_unreachable;
       ++stats_.errors;
       continue;
     }
-    if (source.sin_addr.s_addr != peer_.sin_addr.s_addr) {
+    // accept=peer: the kernel delivers nothing else to a connected socket; checked all the same.
+    if (source.sin_addr.s_addr != peer_.sin_addr.s_addr ||
+        (connected_ && source.sin_port != peer_.sin_port)) {
       ++tunnel_.foreign_datagrams;
       ++stats_.errors;
       continue;

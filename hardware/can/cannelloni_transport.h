@@ -23,18 +23,30 @@ struct CannelloniTunnelStats {
   std::uint64_t late_datagrams = 0;       ///< overtaken by a newer one (delivered all the same)
   std::uint64_t duplicate_datagrams = 0;  ///< a sequence number seen twice in one lap (delivered)
   std::uint64_t malformed_datagrams = 0;  ///< refused whole (also in CanTransportStats::errors)
-  std::uint64_t foreign_datagrams = 0;    ///< from another IP address than the peer's (dropped)
-  std::uint64_t fd_frames_skipped = 0;    ///< CAN FD frames (not representable; also in errors)
+  /// accept=host only: from another IP address than the peer's (dropped). With accept=peer the
+  /// kernel drops what does not come from HOST:PORT before it reaches us, so nothing is counted.
+  std::uint64_t foreign_datagrams = 0;
+  std::uint64_t fd_frames_skipped = 0;  ///< CAN FD frames (not representable; also in errors)
+  /// ICMP "port unreachable" reported on the socket: nothing listened at the peer when an earlier
+  /// datagram arrived there (also in errors).
+  std::uint64_t peer_unreachable = 0;
 };
 
 /// The cannelloni CAN-over-UDP tunnel (protocol version 2, see cannelloni_format.h), to reach a
 /// SocketCAN bus on another machine that runs `cannelloni -I can0 -R <our address> -r <local port>
-/// -l <port>`: "cannelloni:HOST:PORT[?local=L][&batch=on|off]".
+/// -l <port>`: "cannelloni:HOST:PORT[?local=L][&batch=on|off][&accept=peer|host]".
 ///
 /// UDP from local port L (default: PORT, as cannelloni's symmetric defaults expect; 0: any free
 /// port, see local_port()) to HOST:PORT. The socket is bound to 127.0.0.1 when HOST is a loopback
-/// address, otherwise to all interfaces. Like cannelloni, datagrams are accepted from the peer's
-/// IP address on any source port; others are dropped and counted (foreign_datagrams, errors).
+/// address, otherwise to all interfaces.
+///
+/// Who is heard. accept=peer (the default): the socket is connected to HOST:PORT, so the kernel
+/// hands us only datagrams from that address and port (cannelloni sends from the port it listens
+/// on, -l): another process, even on this machine, cannot inject a frame — one forged EMCY would
+/// end a run. accept=host: datagrams from HOST on any source port, as cannelloni itself accepts,
+/// for a gateway whose datagrams arrive from another port than the one we send to (a NAT or port
+/// forwarding that rewrites the source port, a gateway that sends from a socket of its own);
+/// datagrams from other addresses are then dropped and counted (foreign_datagrams, errors).
 ///
 /// Sending. batch=off (default): every Send() is one datagram, at once — what code written against
 /// CanTransport alone expects (it may poll fd() for the reply to a request it just sent).
@@ -61,6 +73,8 @@ class CannelloniTransport final : public CanTransport {
     std::uint16_t port = 20000;        ///< the peer's UDP port, > 0
     std::uint16_t local_port = 20000;  ///< ours; 0 = any free port
     bool batch = false;
+    /// accept=host: take datagrams from `host` on any source port (see the class comment).
+    bool accept_any_source_port = false;
   };
 
   /// Opens the socket. Throws CanError naming `uri` (bind failure, e.g. the port in use) or
@@ -91,6 +105,7 @@ class CannelloniTransport final : public CanTransport {
   sockaddr_in peer_{};
   std::uint16_t local_port_ = 0;
   bool batch_ = false;
+  bool connected_ = false;  // accept=peer: the socket is connected to peer_
   cannelloni::DatagramWriter writer_;
   std::uint8_t next_sequence_ = 0;
   cannelloni::DatagramReader reader_;

@@ -52,7 +52,10 @@ TEST(CanUriTest, CannelloniWithDefaultsAndOptions) {
   EXPECT_EQ(uri.host, "192.168.7.2");
   EXPECT_EQ(uri.local_port, 20001);
   EXPECT_TRUE(uri.batch);
+  EXPECT_FALSE(uri.accept_any_source_port);  // accept=peer: HOST:PORT only
   EXPECT_EQ(ParseCanUri("cannelloni:127.0.0.1:1?local=0").local_port, 0);
+  EXPECT_TRUE(ParseCanUri("cannelloni:127.0.0.1:1?accept=host").accept_any_source_port);
+  EXPECT_FALSE(ParseCanUri("cannelloni:127.0.0.1:1?accept=peer").accept_any_source_port);
 }
 
 TEST(CanUriTest, SlcanBitrateTable) {
@@ -107,7 +110,10 @@ TEST(CanUriTest, QueryErrors) {
   std::string e = ErrorOf("slcan:/dev/ttyACM0?baud=115200");
   EXPECT_THAT(e, HasSubstr("unknown query key \"baud\""));
   EXPECT_THAT(e, HasSubstr("allowed: bitrate, tty_baud"));
-  EXPECT_THAT(ErrorOf("cannelloni:127.0.0.1:20000?remote=1"), HasSubstr("allowed: local, batch"));
+  EXPECT_THAT(ErrorOf("cannelloni:127.0.0.1:20000?remote=1"),
+              HasSubstr("allowed: local, batch, accept"));
+  EXPECT_THAT(ErrorOf("cannelloni:127.0.0.1:20000?accept=any"),
+              HasSubstr("accept \"any\"; allowed: peer (datagrams from HOST:PORT only), host"));
   EXPECT_THAT(ErrorOf("socketcan:can0?bitrate=500000"), HasSubstr("socketcan: takes no options"));
   EXPECT_THAT(ErrorOf("slcan:/dev/ttyACM0?bitrate=125000&bitrate=500000"),
               HasSubstr("\"bitrate\" repeated"));

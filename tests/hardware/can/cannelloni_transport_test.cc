@@ -10,8 +10,10 @@
 #include <poll.h>
 #include <sys/socket.h>
 
+#include <cerrno>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "hardware/can/unique_fd.h"
@@ -62,15 +64,40 @@ class Peer {
   std::uint16_t port_ = 0;
 };
 
-std::unique_ptr<CannelloniTransport> TransportTo(const Peer& peer, bool batch = false) {
+std::unique_ptr<CannelloniTransport> TransportTo(const Peer& peer, bool batch = false,
+                                                 bool accept_any_source_port = false) {
   CannelloniTransport::Options options;
   options.host = "127.0.0.1";
   options.port = peer.port();
   options.local_port = 0;
   options.batch = batch;
+  options.accept_any_source_port = accept_any_source_port;
   return std::make_unique<CannelloniTransport>(
       "cannelloni:127.0.0.1:" + std::to_string(peer.port()) + "?local=0", options);
 }
+
+// A UDP socket of another process on this machine, bound to `address` (a loopback address) on
+// any free port: what a forger would send from.
+UniqueFd SocketOn(const char* address) {
+  UniqueFd fd(::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0));
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  ::inet_pton(AF_INET, address, &a.sin_addr);
+  EXPECT_EQ(::bind(fd.get(), reinterpret_cast<sockaddr*>(&a), sizeof a), 0) << address;
+  return fd;
+}
+
+sockaddr_in Loopback(std::uint16_t port) {
+  sockaddr_in to{};
+  to.sin_family = AF_INET;
+  to.sin_port = htons(port);
+  to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  return to;
+}
+
+// One datagram with one EMCY of node 1 (0x8611 following error): what ends a run.
+const Bytes kForgedEmcy = {0x02, 0x00, 0x00, 0x00, 0x01,  //
+                           0x00, 0x00, 0x00, 0x81, 0x08, 0x11, 0x86, 0x21, 0, 0, 0, 0, 0};
 
 std::vector<CanFrame> ReceiveAll(CanTransport& t, std::chrono::milliseconds first = 5000ms) {
   std::vector<CanFrame> frames;
@@ -236,6 +263,71 @@ TEST(CannelloniTransportTest, TwoTransportsTalkBothWays) {
   EXPECT_EQ(a->tunnel_stats().datagrams_received, 1u);
   EXPECT_EQ(b->stats().frames_received, frames.size());
   EXPECT_EQ(a->stats().sequence_gaps + b->stats().sequence_gaps, 0u);
+}
+
+TEST(CannelloniTransportTest, ADatagramFromAnotherPortOfThePeersAddressIsNotTaken) {
+  Peer peer;
+  auto t = TransportTo(peer);
+  // Another socket on 127.0.0.1, the peer's address, sends a well-formed datagram to our port.
+  // Connected to it, the forger is told by the kernel's ICMP "port unreachable" that no socket
+  // took it: ours is connected to the peer's port and never sees it.
+  const UniqueFd forger = SocketOn("127.0.0.1");
+  const sockaddr_in ours = Loopback(t->local_port());
+  ASSERT_EQ(::connect(forger.get(), reinterpret_cast<const sockaddr*>(&ours), sizeof ours), 0);
+  ASSERT_EQ(::send(forger.get(), kForgedEmcy.data(), kForgedEmcy.size(), 0),
+            static_cast<ssize_t>(kForgedEmcy.size()));
+  CanFrame f;
+  EXPECT_FALSE(t->Receive(&f, 200ms));
+  EXPECT_EQ(t->stats().frames_received, 0u);
+  EXPECT_EQ(t->tunnel_stats().datagrams_received, 0u);
+  pollfd p{forger.get(), POLLIN, 0};
+  ASSERT_EQ(::poll(&p, 1, 2000), 1);
+  char byte;
+  EXPECT_EQ(::recv(forger.get(), &byte, 1, MSG_DONTWAIT), -1);
+  EXPECT_EQ(errno, ECONNREFUSED) << "the kernel did not refuse the forged datagram";
+  // The peer itself is heard as before.
+  peer.SendTo(t->local_port(), kForgedEmcy);
+  ASSERT_TRUE(t->Receive(&f, 5000ms));
+  EXPECT_EQ(f.id, 0x081u);
+  EXPECT_EQ(t->stats().frames_received, 1u);
+}
+
+TEST(CannelloniTransportTest, AcceptHostTakesAnyPortOfThePeersAddressAndCountsOtherAddresses) {
+  Peer peer;
+  auto t = TransportTo(peer, /*batch=*/false, /*accept_any_source_port=*/true);
+  const sockaddr_in ours = Loopback(t->local_port());
+  // 127.0.0.2 is another address of this machine's loopback: not the peer's.
+  const UniqueFd stranger = SocketOn("127.0.0.2");
+  ASSERT_EQ(::sendto(stranger.get(), kForgedEmcy.data(), kForgedEmcy.size(), 0,
+                     reinterpret_cast<const sockaddr*>(&ours), sizeof ours),
+            static_cast<ssize_t>(kForgedEmcy.size()));
+  CanFrame f;
+  EXPECT_FALSE(t->Receive(&f, 200ms));
+  EXPECT_EQ(t->tunnel_stats().foreign_datagrams, 1u);
+  EXPECT_EQ(t->stats().errors, 1u);
+  // From the peer's address on another port: taken, as the gateway setups that need it expect.
+  const UniqueFd other_port = SocketOn("127.0.0.1");
+  ASSERT_EQ(::sendto(other_port.get(), kForgedEmcy.data(), kForgedEmcy.size(), 0,
+                     reinterpret_cast<const sockaddr*>(&ours), sizeof ours),
+            static_cast<ssize_t>(kForgedEmcy.size()));
+  ASSERT_TRUE(t->Receive(&f, 5000ms));
+  EXPECT_EQ(f.id, 0x081u);
+  EXPECT_EQ(t->tunnel_stats().foreign_datagrams, 1u);
+}
+
+TEST(CannelloniTransportTest, ADatagramToAPeerThatIsNotListeningIsSentAgainOnce) {
+  const std::uint16_t gone_port = forcesync::test::FreeUdpPort();  // nothing listens there
+  CannelloniTransport::Options options;
+  options.host = "127.0.0.1";
+  options.port = gone_port;
+  options.local_port = 0;
+  CannelloniTransport t("cannelloni:127.0.0.1:" + std::to_string(gone_port) + "?local=0", options);
+  EXPECT_TRUE(t.Send(CanFrame::Standard(0x080)));  // lands nowhere: ICMP port unreachable
+  std::this_thread::sleep_for(50ms);
+  // The connected socket reports the ICMP error at its next call; the datagram is sent again.
+  EXPECT_TRUE(t.Send(CanFrame::Standard(0x080)));
+  EXPECT_EQ(t.tunnel_stats().peer_unreachable, 1u);
+  EXPECT_EQ(t.tunnel_stats().datagrams_sent, 2u);
 }
 
 TEST(CannelloniTransportTest, PortInUseIsNamed) {

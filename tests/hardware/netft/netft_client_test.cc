@@ -231,17 +231,30 @@ TEST(NetFtClientTest, OnlyTheBoxIsHeard) {
   NetFtClient client(OptionsFor(box));
   client.StartStreaming();
   ASSERT_FALSE(box.ReadRequest().empty());
-  // A record from another socket on the same host, sent straight to the client's port.
+  // Records sent straight to the client's port from another port of the box's own address
+  // (127.0.0.1) and from another address of this machine (127.0.0.2, loopback too).
   sockaddr_in to{};
   to.sin_family = AF_INET;
   to.sin_port = htons(client.local_port());
   to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
   const Bytes r = Record(99, 99, 0, {});
-  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-  ASSERT_EQ(::sendto(fd, r.data(), r.size(), 0, reinterpret_cast<sockaddr*>(&to), sizeof to), 36);
-  ::close(fd);
+  for (const char* from : {"127.0.0.1", "127.0.0.2"}) {
+    SCOPED_TRACE(from);
+    const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    ::inet_pton(AF_INET, from, &a.sin_addr);
+    ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+    ASSERT_EQ(::sendto(fd, r.data(), r.size(), 0, reinterpret_cast<sockaddr*>(&to), sizeof to), 36);
+    ::close(fd);
+  }
   EXPECT_FALSE(client.Poll(100ms));
   EXPECT_EQ(client.stats().records_received, 0u);
+  EXPECT_EQ(client.stats().malformed_datagrams, 0u);
+  // The box itself is heard.
+  box.Send(Record(1, 1, 0, {}));
+  EXPECT_TRUE(client.Poll(2000ms));
+  EXPECT_EQ(client.latest().rdt_sequence, 1u);
 }
 
 TEST(NetFtClientTest, NothingListeningIsCountedNotFatal) {
