@@ -72,6 +72,21 @@ std::chrono::milliseconds ParseMilliseconds(std::string_view key, std::string_vi
 
 std::string Seconds(std::chrono::milliseconds ms) { return Number(ms.count() / 1000.0); }
 
+// Why `host` (numeric IPv4) cannot be one device's own address, or "" if it can: a datagram sent
+// there would reach every host, a group, or none. Decided from the address alone, before any
+// socket exists.
+std::string NotADeviceAddress(const std::string& host) {
+  in_addr a{};
+  if (inet_pton(AF_INET, host.c_str(), &a) != 1) return "";  // SetValue refused it already
+  const std::uint32_t v = ntohl(a.s_addr);
+  if ((v >> 24) == 0)
+    return "an unspecified address (0.0.0.0/8: \"this host\", valid only as a source)";
+  if (v == 0xFFFFFFFFu) return "the broadcast address (255.255.255.255: every host on the link)";
+  if ((v >> 28) == 0xE) return "a multicast address (224.0.0.0/4: a group of hosts)";
+  if ((v >> 28) == 0xF) return "a reserved address (240.0.0.0/4)";
+  return "";
+}
+
 struct Entry {
   const char* key;
   const char* help;
@@ -455,6 +470,23 @@ std::vector<std::string> JointRigConfig::Problems() const {
     drive_complete = drive_complete && !std::isnan(v);
   if (drive_complete)
     for (const std::string& p : epos2::Problems(d)) out.push_back("epos2: " + p);
+  if (drive.node_id == master_node_id)
+    out.push_back("epos2.node_id = " + std::to_string(drive.node_id) +
+                  " is not allowed: it is can.master_node_id, the master's own node id on the "
+                  "bus; give the drive its own (its DIP switches), 1..127 other than " +
+                  std::to_string(master_node_id));
+  if (const std::string why = NotADeviceAddress(netft_address); !why.empty())
+    out.push_back("netft.address = " + netft_address + " is not allowed: " + why +
+                  " cannot be the Net F/T box; give the box's own unicast IPv4 address");
+  if (!can_uri.empty()) {
+    const can::CanUri uri = can::ParseCanUri(can_uri);
+    if (uri.scheme == can::CanScheme::kCannelloni)
+      if (const std::string why = NotADeviceAddress(uri.host); !why.empty())
+        out.push_back("can.uri = " + can_uri + " is not allowed: its host " + uri.host + " is " +
+                      why +
+                      ", not a cannelloni gateway; give the gateway's own unicast IPv4 "
+                      "address");
+  }
   if (d.master_heartbeat_timeout <= master_heartbeat_period)
     out.push_back("epos2.master_heartbeat_timeout = " + Seconds(d.master_heartbeat_timeout) +
                   " s is not allowed: it must exceed can.master_heartbeat_period = " +

@@ -108,6 +108,10 @@ struct JointRigConfig {
   std::vector<KeyInfo> Keys() const;
 
   /// Every violated rule and every required value still unset, one sentence each naming the key.
+  /// Among the rules, what cannot be a device on the bus or the network, decided from the values
+  /// alone (no socket is made): the drive's node id equal to the master's, a netft.address (or a
+  /// cannelloni host) that is unspecified (0.0.0.0/8), broadcast (255.255.255.255), multicast
+  /// (224.0.0.0/4) or reserved (240.0.0.0/4).
   std::vector<std::string> Problems() const;
   /// The NetFtClient's options (host, ports, calibration). Throws std::invalid_argument for a bad
   /// calibration.

@@ -8,8 +8,8 @@ if(TARGET forcesync)
   target_compile_definitions(apps_tests PRIVATE FORCESYNC_BINARY="$<TARGET_FILE:forcesync>"
     FORCESYNC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(apps_tests PRIVATE forcesync_diagrams forcesync_study
-    forcesync_test_emulate_process forcesync_test_directory nlohmann_json::nlohmann_json GTest::gtest
-    GTest::gtest_main)
+    forcesync_test_emulate_process forcesync_test_directory forcesync_test_no_sockets
+    nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
   add_dependencies(apps_tests forcesync)
   # One label per discovery call: a list value ("unit;cli") is split by gtest_discover_tests into
   # separate property arguments. "cli" comes from the directory property instead.

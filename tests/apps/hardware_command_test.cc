@@ -9,6 +9,7 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
+#include <signal.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -37,6 +38,7 @@
 #include "study/yaml_config_reader.h"
 #include "systems/framework/diagram.h"
 #include "tests/support/emulate_process.h"
+#include "tests/support/no_sockets.h"
 #include "tests/support/test_directory.h"
 
 namespace {
@@ -158,6 +160,47 @@ INSTANTIATE_TEST_SUITE_P(
                   "limits.braking_deceleration = -30 is not allowed"},
         Malformed{"unreachable_sensor", "  start_timeout: 1\\.0", "  start_timeout: 0.3",
                   "netft.address: no record from the Net F/T at 127.0.0.1:"}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+// What cannot be the drive or the box is refused when the rig file is checked: status 2, one
+// line, nothing written — and the process runs where socket(2) kills it, so nothing was even
+// tried towards the address (a test must not send off this machine's loopback).
+struct NotADevice {
+  const char* name;
+  const char* set;
+  const char* expected;
+};
+
+class NotADeviceInTheRigFile : public HardwareCommand,
+                               public ::testing::WithParamInterface<NotADevice> {};
+
+TEST_P(NotADeviceInTheRigFile, IsRefusedWithStatus2BeforeAnySocketAndWritesNothing) {
+  const NotADevice& d = GetParam();
+  const test::ProcessOutcome o = test::RunToEndWithoutSockets(
+      FORCESYNC_BINARY,
+      {"hardware", "--config", rig_file_.string(), "--dry-run", "--out", (dir_ / "out").string(),
+       "--set", "can.uri=cannelloni:127.0.0.1:20000", "--set", d.set},
+      dir_);
+  EXPECT_NE(o.status, 1000 + SIGSYS) << "a socket was made before the refusal";
+  EXPECT_EQ(o.status, 2) << o.err;
+  EXPECT_EQ(CountLines(o.err), 1) << o.err;
+  EXPECT_NE(o.err.find(d.expected), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find(std::string("set by --set ") + d.set), std::string::npos) << o.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out")) << "nothing is half-written";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    HardwareCommand, NotADeviceInTheRigFile,
+    ::testing::Values(
+        // examples/rigs/emulated_wrist.yaml's master is node 127.
+        NotADevice{"drive_with_the_masters_node_id", "epos2.node_id=127",
+                   "epos2.node_id = 127 is not allowed: it is can.master_node_id"},
+        NotADevice{"multicast_sensor", "netft.address=224.0.0.1",
+                   "netft.address = 224.0.0.1 is not allowed: a multicast address"},
+        NotADevice{"unspecified_sensor", "netft.address=0.0.0.0",
+                   "netft.address = 0.0.0.0 is not allowed: an unspecified address"},
+        NotADevice{"broadcast_sensor", "netft.address=255.255.255.255",
+                   "netft.address = 255.255.255.255 is not allowed: the broadcast address"}),
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST_F(HardwareCommand, AMissingUsbCanAdapterIsOneLineAndStatus2) {

@@ -21,3 +21,10 @@ target_link_libraries(forcesync_test_directory PUBLIC GTest::gtest)
 add_library(forcesync_test_udp_port STATIC free_udp_port.cc)
 target_include_directories(forcesync_test_udp_port PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(forcesync_test_udp_port PRIVATE ${FORCESYNC_WARNINGS})
+
+# Code and programs run where socket(2) kills them (tests/support/no_sockets.h): refusals that
+# must come before anything is opened.
+add_library(forcesync_test_no_sockets STATIC no_sockets.cc)
+target_include_directories(forcesync_test_no_sockets PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_options(forcesync_test_no_sockets PRIVATE ${FORCESYNC_WARNINGS})
+target_link_libraries(forcesync_test_no_sockets PUBLIC forcesync_test_emulate_process)

@@ -30,13 +30,16 @@ std::string ReadWholeFile(const fs::path& path) {
   return s.str();
 }
 
+ArgumentVector::ArgumentVector(const std::string& binary, const std::vector<std::string>& args)
+    : strings_{binary} {
+  strings_.insert(strings_.end(), args.begin(), args.end());
+  for (std::string& a : strings_) pointers_.push_back(a.data());
+  pointers_.push_back(nullptr);
+}
+
 ProcessOutcome RunToEnd(const std::string& binary, const std::vector<std::string>& args,
                         const fs::path& dir) {
-  std::vector<std::string> argv_s{binary};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : argv_s) argv.push_back(a.data());
-  argv.push_back(nullptr);
+  ArgumentVector argv(binary, args);
   const std::string out_file = (dir / "stdout").string(), err_file = (dir / "stderr").string();
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
@@ -46,7 +49,7 @@ ProcessOutcome RunToEnd(const std::string& binary, const std::vector<std::string
                                    O_WRONLY | O_CREAT | O_TRUNC, 0644);
   pid_t pid = 0;
   ProcessOutcome o;
-  if (posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ) == 0) {
+  if (posix_spawn(&pid, argv.data()[0], &actions, nullptr, argv.data(), environ) == 0) {
     int status = 0;
     ::waitpid(pid, &status, 0);
     o.status = WIFEXITED(status) ? WEXITSTATUS(status) : 1000 + WTERMSIG(status);
@@ -60,11 +63,8 @@ ProcessOutcome RunToEnd(const std::string& binary, const std::vector<std::string
 ForcesyncProcess::ForcesyncProcess(const std::string& binary, const std::string& subcommand,
                                    std::vector<std::string> args, const fs::path& stderr_file)
     : err_(stderr_file) {
-  std::vector<std::string> argv_s{binary, subcommand};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : argv_s) argv.push_back(a.data());
-  argv.push_back(nullptr);
+  args.insert(args.begin(), subcommand);
+  ArgumentVector argv(binary, args);
   int out[2];
   EXPECT_EQ(::pipe2(out, O_CLOEXEC), 0);
   posix_spawn_file_actions_t actions;
@@ -73,7 +73,7 @@ ForcesyncProcess::ForcesyncProcess(const std::string& binary, const std::string&
   const std::string err = err_.string();
   posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err.c_str(),
                                    O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  EXPECT_EQ(posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), environ), 0);
+  EXPECT_EQ(posix_spawn(&pid_, argv.data()[0], &actions, nullptr, argv.data(), environ), 0);
   posix_spawn_file_actions_destroy(&actions);
   ::close(out[1]);
   stdout_ = out[0];

@@ -92,4 +92,15 @@ ProcessOutcome RunToEnd(const std::string& binary, const std::vector<std::string
 /// Reads a whole file ("" if it cannot be read).
 std::string ReadWholeFile(const std::filesystem::path& path);
 
+/// `binary args…` as the null-terminated argv of posix_spawn / execv (the strings held here).
+class ArgumentVector {
+ public:
+  ArgumentVector(const std::string& binary, const std::vector<std::string>& args);
+  char** data() { return pointers_.data(); }
+
+ private:
+  std::vector<std::string> strings_;
+  std::vector<char*> pointers_;
+};
+
 }  // namespace forcesync::test

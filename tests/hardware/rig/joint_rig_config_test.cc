@@ -2,10 +2,13 @@
 
 #include <gtest/gtest.h>
 #include <netinet/in.h>
+#include <signal.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
 #include <algorithm>
+
+#include "tests/support/no_sockets.h"
 
 namespace forcesync::hardware::rig {
 namespace {
@@ -99,6 +102,60 @@ TEST(JointRigConfig, WrongSignsAndInconsistentLimitsAreProblems) {
   JointRigConfig d = Complete();
   d.SetValue("epos2.output_current_limit", "9");  // > 2 × continuous
   EXPECT_TRUE(Mentions(d.Problems(), "epos2: output_current_limit_a = 9 is not allowed"));
+}
+
+TEST(JointRigConfig, ADriveWithTheMastersNodeIdIsAProblem) {
+  JointRigConfig c = Complete();
+  c.SetValue("can.master_node_id", "127");
+  c.SetValue("epos2.node_id", "127");
+  EXPECT_TRUE(Mentions(c.Problems(),
+                       "epos2.node_id = 127 is not allowed: it is can.master_node_id, the master's "
+                       "own node id on the bus"));
+  c.SetValue("can.master_node_id", "126");
+  EXPECT_TRUE(c.Problems().empty()) << c.Problems().front();
+}
+
+// An address that cannot be one device's is refused by Problems() alone: run where socket(2)
+// kills the process, so that nothing is even tried towards it.
+TEST(JointRigConfig, AnAddressThatCannotBeTheDevicesIsAProblemFoundWithoutASocket) {
+  struct Case {
+    const char* key;
+    const char* value;
+    const char* expected;
+  };
+  const Case cases[] = {
+      {"netft.address", "0.0.0.0",
+       "netft.address = 0.0.0.0 is not allowed: an unspecified address (0.0.0.0/8"},
+      {"netft.address", "0.1.2.3", "netft.address = 0.1.2.3 is not allowed: an unspecified"},
+      {"netft.address", "224.0.0.1",
+       "netft.address = 224.0.0.1 is not allowed: a multicast address (224.0.0.0/4"},
+      {"netft.address", "239.255.255.250", "a multicast address (224.0.0.0/4"},
+      {"netft.address", "255.255.255.255",
+       "netft.address = 255.255.255.255 is not allowed: the broadcast address"},
+      {"netft.address", "240.0.0.1", "a reserved address (240.0.0.0/4)"},
+      {"can.uri", "cannelloni:224.1.2.3:20000",
+       "can.uri = cannelloni:224.1.2.3:20000 is not allowed: its host 224.1.2.3 is a multicast"},
+      {"can.uri", "cannelloni:0.0.0.0:20000", "its host 0.0.0.0 is an unspecified address"},
+  };
+  // The filter works: a socket() in the child ends it.
+  ASSERT_EQ(test::RunWithoutSockets([] { return ::socket(AF_INET, SOCK_DGRAM, 0) >= 0 ? 0 : 2; }),
+            1000 + SIGSYS);
+  for (const Case& c : cases) {
+    SCOPED_TRACE(std::string(c.key) + " = " + c.value);
+    const int status = test::RunWithoutSockets([&] {
+      JointRigConfig config = Complete();
+      config.SetValue(c.key, c.value);
+      return Mentions(config.Problems(), c.expected) ? 0 : 1;
+    });
+    EXPECT_EQ(status, 0) << (status == 1000 + SIGSYS ? "a socket was made" : "not refused so");
+  }
+  // Unicast addresses (the loopback's, a private network's) pass.
+  for (const char* address : {"127.0.0.1", "192.168.1.1", "10.0.0.255"}) {
+    JointRigConfig config = Complete();
+    config.SetValue("netft.address", address);
+    const std::vector<std::string> p = config.Problems();
+    EXPECT_TRUE(p.empty()) << address << ": " << p.front();
+  }
 }
 
 TEST(JointRigConfig, KeysListEveryKeyWithItsValue) {
