@@ -1,1 +1,1 @@
-forcesync_library(forcesync_diagrams DEPS forcesync_control forcesync_plants forcesync_analysis forcesync_simulation forcesync_hardware_epos2)
+forcesync_library(forcesync_diagrams DEPS forcesync_control forcesync_plants forcesync_analysis forcesync_simulation)

@@ -20,7 +20,7 @@
 
 namespace forcesync::emulation {
 
-using hardware::epos2::DriveDemand;
+using devices::DriveDemand;
 using study::UsageError;
 using Clock = RigEmulator::Clock;
 
@@ -106,7 +106,7 @@ void RigEmulator::Setup(std::unique_ptr<hardware::can::CanTransport> bus) {
                      ": it must be a number of seconds > 0");
   const Endpoint netft = ParseEndpoint(options_.netft);
   try {
-    physics_ = std::make_unique<diagrams::SimulatedWristPhysics>(config.wrist);
+    physics_ = std::make_unique<SimulatedWristPhysics>(config.wrist);
   } catch (const std::exception& e) {
     throw UsageError(std::string("the simulated wrist: ") + e.what());
   }
@@ -139,18 +139,18 @@ void RigEmulator::Setup(std::unique_ptr<hardware::can::CanTransport> bus) {
             .Hex("code", code, 8);
       });
 
-  hardware::epos2::Epos2EmulatorConfig drive;
+  devices::Epos2EmulatorConfig drive;
   drive.node_id = config.node_id;
   drive.units = config.UnitConfig();
   try {
-    drive_ = std::make_unique<hardware::epos2::Epos2NodeEmulator>(
+    drive_ = std::make_unique<devices::Epos2NodeEmulator>(
         *injector_, drive, *physics_,
-        [this](const hardware::epos2::Epos2EmulatorEvent& e) { OnDriveEvent(e); });
+        [this](const devices::Epos2EmulatorEvent& e) { OnDriveEvent(e); });
   } catch (const std::exception& e) {
     throw UsageError(std::string("the emulated EPOS2: ") + e.what());
   }
 
-  hardware::netft::NetFtBoxEmulator::Options box;
+  devices::NetFtBoxEmulator::Options box;
   box.bind_host = netft.host;
   box.port = netft.port;
   box.rate_hz = config.netft_rate_hz;
@@ -160,7 +160,7 @@ void RigEmulator::Setup(std::unique_ptr<hardware::can::CanTransport> bus) {
   box.max_latency = std::chrono::microseconds(1000000);
   box.seed = config.netft_seed;
   try {
-    box_ = std::make_unique<hardware::netft::NetFtBoxEmulator>(box, [this](Clock::time_point) {
+    box_ = std::make_unique<devices::NetFtBoxEmulator>(box, [this](Clock::time_point) {
       return mapping_.WrenchOf(physics_->state().sensor_torque);
     });
   } catch (const std::exception& e) {
@@ -194,7 +194,7 @@ void RigEmulator::RequestStop() {
 
 // ------------------------------------------------------------------------------- drive events
 
-void RigEmulator::OnDriveEvent(const hardware::epos2::Epos2EmulatorEvent& e) {
+void RigEmulator::OnDriveEvent(const devices::Epos2EmulatorEvent& e) {
   {
     EmulatorEventLog::Line line(log_, e.time, "epos2", e.kind);
     line.Unsigned("node", e.node);
@@ -292,7 +292,7 @@ void RigEmulator::ApplyFault(const EmulatorFaultTimeline::Action& a, Clock::time
 // ------------------------------------------------------------------------------- logging
 
 void RigEmulator::LogBoxChanges(Clock::time_point now) {
-  const hardware::netft::NetFtBoxEmulator::Stats s = box_->stats();
+  const devices::NetFtBoxEmulator::Stats s = box_->stats();
   const auto& o = last_box_;
   auto count = [&](std::uint64_t now_count, std::uint64_t then, const char* kind) {
     if (now_count == then) return;

@@ -8,16 +8,16 @@
 #include <string>
 #include <vector>
 
-#include "diagrams/simulated_wrist_physics.h"
+#include "emulation/devices/epos2_node_emulator.h"
+#include "emulation/devices/netft_box_emulator.h"
 #include "emulation/emulator_event_log.h"
 #include "emulation/emulator_fault.h"
 #include "emulation/emulator_fault_timeline.h"
 #include "emulation/rig_emulator_config.h"
 #include "emulation/sdo_abort_injector.h"
+#include "emulation/simulated_wrist_physics.h"
 #include "hardware/can/can_transport.h"
 #include "hardware/can/slcan_adapter_transport.h"
-#include "hardware/epos2/epos2_node_emulator.h"
-#include "hardware/netft/netft_box_emulator.h"
 
 namespace forcesync::emulation {
 
@@ -53,8 +53,8 @@ struct RigEmulatorOutcome {
 
 /// Counters of a run (Run() fills them; read them after it returns).
 struct RigEmulatorStats {
-  hardware::epos2::Epos2EmulatorSnapshot drive;  ///< the node emulator's, at the end
-  hardware::netft::NetFtBoxEmulator::Stats netft;
+  devices::Epos2EmulatorSnapshot drive;  ///< the node emulator's, at the end
+  devices::NetFtBoxEmulator::Stats netft;
   hardware::can::CanTransportStats can;
   double world_time_s = 0.0;  ///< the world's clock at the end
   /// The world's clock minus the monotonic time since the world started, at the end [s]: how far
@@ -72,9 +72,9 @@ struct RigEmulatorStats {
 };
 
 /// The robot's rig as its controller sees it: one maxon EPOS2 on a CAN bus
-/// (hardware::epos2::Epos2NodeEmulator) and one ATI Net F/T box on UDP
-/// (hardware::netft::NetFtBoxEmulator) around the simulated wrist and its simulated human
-/// (diagrams::SimulatedWristPhysics: the world of `forcesync simulate --rig wrist`), with faults
+/// (devices::Epos2NodeEmulator) and one ATI Net F/T box on UDP
+/// (devices::NetFtBoxEmulator) around the simulated wrist and its simulated human
+/// (SimulatedWristPhysics: the world of `forcesync simulate --rig wrist`), with faults
 /// injected at chosen times and every protocol event logged as one JSON line. What
 /// `forcesync emulate --rig wrist` runs; docs/rig_emulator.md is its manual.
 ///
@@ -130,11 +130,11 @@ class RigEmulator {
   void RequestStop();
 
   const RigEmulatorStats& stats() const { return stats_; }
-  const diagrams::SimulatedWristPhysics& physics() const { return *physics_; }
+  const SimulatedWristPhysics& physics() const { return *physics_; }
 
  private:
   void Setup(std::unique_ptr<hardware::can::CanTransport> bus);
-  void OnDriveEvent(const hardware::epos2::Epos2EmulatorEvent& e);
+  void OnDriveEvent(const devices::Epos2EmulatorEvent& e);
   void StartWorld(Clock::time_point at, const char* why);
   void ApplyFault(const EmulatorFaultTimeline::Action& action, Clock::time_point now);
   void LogBoxChanges(Clock::time_point now);
@@ -148,12 +148,12 @@ class RigEmulator {
   std::unique_ptr<hardware::can::CanTransport> bus_;
   hardware::can::SlcanAdapterTransport* adapter_ = nullptr;  // bus_ when "slcan:pty"
   std::unique_ptr<SdoAbortInjector> injector_;
-  std::unique_ptr<diagrams::SimulatedWristPhysics> physics_;
-  std::unique_ptr<hardware::epos2::Epos2NodeEmulator> drive_;
-  std::unique_ptr<hardware::netft::NetFtBoxEmulator> box_;
+  std::unique_ptr<SimulatedWristPhysics> physics_;
+  std::unique_ptr<devices::Epos2NodeEmulator> drive_;
+  std::unique_ptr<devices::NetFtBoxEmulator> box_;
   NetFtAxisMapping mapping_;
   EmulatorFaultTimeline timeline_;
-  hardware::netft::NetFtBoxEmulator::Faults box_faults_;
+  devices::NetFtBoxEmulator::Faults box_faults_;
   int wake_fd_ = -1;
   std::atomic<bool> stop_{false};
 
@@ -165,7 +165,7 @@ class RigEmulator {
   Clock::time_point next_world_log_ = Clock::time_point::max();
   double last_sync_world_time_ = -1.0;  // world time of the last SYNC (its phase on the grid)
   // What was last logged, to log changes.
-  hardware::netft::NetFtBoxEmulator::Stats last_box_{};
+  devices::NetFtBoxEmulator::Stats last_box_{};
   hardware::can::CanTransportStats last_can_{};
   bool last_channel_open_ = false;
   std::uint32_t last_bitrate_ = 0;

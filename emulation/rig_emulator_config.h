@@ -7,9 +7,9 @@
 #include <vector>
 
 #include "diagrams/wrist_loop_config.h"
+#include "emulation/devices/netft_box_emulator.h"
 #include "emulation/netft_axis_mapping.h"
 #include "hardware/epos2/epos2_units.h"
-#include "hardware/netft/netft_box_emulator.h"
 #include "study/config_loader.h"
 
 namespace forcesync::emulation {

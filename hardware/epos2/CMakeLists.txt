@@ -1,2 +1,3 @@
-# The maxon EPOS2 drive (CiA 402 + EPOS2 firmware specification) and its node emulator.
+# The maxon EPOS2 drive (CiA 402 + EPOS2 firmware specification), master side only; its node
+# emulator is emulation/devices/ (forcesync_emulation_devices).
 forcesync_library(forcesync_hardware_epos2 DEPS forcesync_hardware_canopen)

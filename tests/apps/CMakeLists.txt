@@ -8,6 +8,7 @@ if(TARGET forcesync)
   target_compile_definitions(apps_tests PRIVATE FORCESYNC_BINARY="$<TARGET_FILE:forcesync>"
     FORCESYNC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(apps_tests PRIVATE forcesync_diagrams forcesync_study
+    forcesync_emulation_devices
     forcesync_test_emulate_process forcesync_test_directory forcesync_test_no_sockets
     nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
   add_dependencies(apps_tests forcesync)

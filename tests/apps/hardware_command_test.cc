@@ -27,11 +27,11 @@
 #include <vector>
 
 #include "diagrams/wrist_loop.h"
+#include "emulation/devices/epos2_node_emulator.h"
+#include "emulation/devices/ideal_joint_physics.h"
+#include "emulation/devices/netft_box_emulator.h"
 #include "hardware/can/can_transport.h"
 #include "hardware/can/virtual_can_bus.h"
-#include "hardware/epos2/epos2_node_emulator.h"
-#include "hardware/epos2/ideal_joint_physics.h"
-#include "hardware/netft/netft_box_emulator.h"
 #include "hardware/rig/joint_rig.h"
 #include "study/config_loader.h"
 #include "study/hardware_run.h"
@@ -230,18 +230,18 @@ class HardwareCommandOnLoopback : public HardwareCommand {
     drive_end_ =
         hardware::can::OpenCanTransport("cannelloni:127.0.0.1:" + std::to_string(master_port_) +
                                         "?local=" + std::to_string(can_port_));
-    hardware::epos2::Epos2EmulatorConfig ec;
+    emulation::devices::Epos2EmulatorConfig ec;
     ec.node_id = 1;
     ec.units = {.encoder_lines_per_revolution = 500,
                 .gear_ratio = 50,
                 .invert_direction = false,
                 .torque_constant_nm_per_a = 0.0259,
                 .gear_efficiency = 0.8};
-    emulator_ = std::make_unique<hardware::epos2::Epos2NodeEmulator>(*drive_end_, ec, physics_);
+    emulator_ = std::make_unique<emulation::devices::Epos2NodeEmulator>(*drive_end_, ec, physics_);
     thread_ = std::jthread([this](std::stop_token st) { emulator_->Run(st); });
-    hardware::netft::NetFtBoxEmulator::Options bo;
+    emulation::devices::NetFtBoxEmulator::Options bo;
     bo.port = 0;
-    box_ = std::make_unique<hardware::netft::NetFtBoxEmulator>(
+    box_ = std::make_unique<emulation::devices::NetFtBoxEmulator>(
         bo, [](Clock::time_point) { return hardware::netft::NetFtWrench{}; });
     box_thread_ = std::jthread([this] { box_->Run(); });
   }
@@ -259,14 +259,14 @@ class HardwareCommandOnLoopback : public HardwareCommand {
   }
 
   int can_port_ = 0, master_port_ = 0;
-  hardware::epos2::IdealJointPhysics physics_{{.time_constant_s = 0.004,
-                                               .inertia_kg_m2 = 0.01,
-                                               .torque_per_amp_nm = 0.0259 * 50 * 0.8,
-                                               .initial_position_rad = 0.0}};
+  emulation::devices::IdealJointPhysics physics_{{.time_constant_s = 0.004,
+                                                  .inertia_kg_m2 = 0.01,
+                                                  .torque_per_amp_nm = 0.0259 * 50 * 0.8,
+                                                  .initial_position_rad = 0.0}};
   std::unique_ptr<hardware::can::CanTransport> drive_end_;
-  std::unique_ptr<hardware::epos2::Epos2NodeEmulator> emulator_;
+  std::unique_ptr<emulation::devices::Epos2NodeEmulator> emulator_;
   std::jthread thread_;
-  std::unique_ptr<hardware::netft::NetFtBoxEmulator> box_;
+  std::unique_ptr<emulation::devices::NetFtBoxEmulator> box_;
   std::jthread box_thread_;
 };
 

@@ -20,7 +20,8 @@ if(TARGET forcesync)
   add_executable(emulate_cli_tests cli/emulate_command_test.cc)
   target_compile_options(emulate_cli_tests PRIVATE ${FORCESYNC_WARNINGS})
   target_compile_definitions(emulate_cli_tests PRIVATE FORCESYNC_BINARY="$<TARGET_FILE:forcesync>")
-  target_link_libraries(emulate_cli_tests PRIVATE forcesync_hardware_epos2 forcesync_hardware_netft forcesync_test_emulate_process
+  target_link_libraries(emulate_cli_tests PRIVATE forcesync_hardware_epos2 forcesync_hardware_netft
+    forcesync_test_emulate_process
     forcesync_test_directory nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
   add_dependencies(emulate_cli_tests forcesync)
   gtest_discover_tests(emulate_cli_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
@@ -30,3 +31,6 @@ if(TARGET forcesync)
     TEST_FILTER "*Slow*" WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
     PROPERTIES LABELS "slow" TIMEOUT 300 RUN_SERIAL TRUE)
 endif()
+
+# The device emulators (emulation/devices), each against its protocol's client from hardware/.
+add_subdirectory(devices)

@@ -11,16 +11,22 @@
 #include <mutex>
 #include <thread>
 
+#include "emulation/devices/epos2_node_emulator.h"
+#include "emulation/devices/ideal_joint_physics.h"
 #include "hardware/can/virtual_can_bus.h"
 #include "hardware/canopen/sdo_abort_code.h"
 #include "hardware/epos2/epos2_error_codes.h"
-#include "hardware/epos2/epos2_node_emulator.h"
 #include "hardware/epos2/epos2_objects.h"
-#include "hardware/epos2/ideal_joint_physics.h"
 #include "tests/support/counting_allocator.h"
 
 namespace forcesync::hardware::epos2 {
 namespace {
+
+using emulation::devices::DriveDemand;
+using emulation::devices::Epos2EmulatorConfig;
+using emulation::devices::Epos2EmulatorEvent;
+using emulation::devices::Epos2NodeEmulator;
+using emulation::devices::IdealJointPhysics;
 
 using Clock = std::chrono::steady_clock;
 using std::chrono::milliseconds;

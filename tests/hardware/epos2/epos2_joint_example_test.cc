@@ -14,12 +14,15 @@
 #include <sstream>
 #include <thread>
 
+#include "emulation/devices/epos2_node_emulator.h"
+#include "emulation/devices/ideal_joint_physics.h"
 #include "hardware/can/slcan_adapter_transport.h"
-#include "hardware/epos2/epos2_node_emulator.h"
-#include "hardware/epos2/ideal_joint_physics.h"
 
 namespace forcesync::hardware::epos2 {
 namespace {
+
+using emulation::devices::Epos2NodeEmulator;
+using emulation::devices::IdealJointPhysics;
 
 std::string ReadFile(const std::string& path) {
   std::ifstream in(path);

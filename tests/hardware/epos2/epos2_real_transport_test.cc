@@ -10,16 +10,19 @@
 #include <cstdio>
 #include <thread>
 
+#include "emulation/devices/epos2_node_emulator.h"
+#include "emulation/devices/ideal_joint_physics.h"
 #include "hardware/can/can_transport.h"
 #include "hardware/can/slcan_adapter_transport.h"
 #include "hardware/can/virtual_can_bus.h"
 #include "hardware/epos2/epos2_drive.h"
 #include "hardware/epos2/epos2_error_codes.h"
-#include "hardware/epos2/epos2_node_emulator.h"
-#include "hardware/epos2/ideal_joint_physics.h"
 
 namespace forcesync::hardware::epos2 {
 namespace {
+
+using emulation::devices::Epos2NodeEmulator;
+using emulation::devices::IdealJointPhysics;
 
 using Clock = std::chrono::steady_clock;
 using std::chrono::milliseconds;

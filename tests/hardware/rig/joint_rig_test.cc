@@ -16,11 +16,11 @@
 #include <mutex>
 #include <thread>
 
+#include "emulation/devices/epos2_node_emulator.h"
+#include "emulation/devices/ideal_joint_physics.h"
+#include "emulation/devices/netft_box_emulator.h"
 #include "hardware/can/virtual_can_bus.h"
 #include "hardware/epos2/epos2_error_codes.h"
-#include "hardware/epos2/epos2_node_emulator.h"
-#include "hardware/epos2/ideal_joint_physics.h"
-#include "hardware/netft/netft_box_emulator.h"
 #include "hardware/realtime/stop_request.h"
 #include "systems/framework/feedback_loop.h"
 #include "systems/framework/leaf_system.h"
@@ -111,19 +111,20 @@ class RigOnEmulators : public ::testing::Test {
                   .torque_per_amp_nm = 5.0,
                   .initial_position_rad = initial_angle}),
         drive_end_(bus_.Connect("epos2")) {
-    epos2::Epos2NodeEmulator::Log log;
+    emulation::devices::Epos2NodeEmulator::Log log;
     if (with_log)
-      log = [this](const epos2::Epos2EmulatorEvent& e) {
+      log = [this](const emulation::devices::Epos2EmulatorEvent& e) {
         if (e.kind == "sync" || e.kind == "rpdo" || e.kind == "tpdo") return;
         std::lock_guard lock(mutex_);
         kinds_.emplace_back(e.kind);
       };
-    emulator_ = std::make_unique<epos2::Epos2NodeEmulator>(
-        *drive_end_, epos2::Epos2EmulatorConfig{.node_id = 1, .units = Units()}, physics_, log);
+    emulator_ = std::make_unique<emulation::devices::Epos2NodeEmulator>(
+        *drive_end_, emulation::devices::Epos2EmulatorConfig{.node_id = 1, .units = Units()},
+        physics_, log);
     thread_ = std::jthread([this](std::stop_token st) { emulator_->Run(st); });
-    netft::NetFtBoxEmulator::Options bo;
+    emulation::devices::NetFtBoxEmulator::Options bo;
     bo.port = 0;
-    box_ = std::make_unique<netft::NetFtBoxEmulator>(bo, [this](Clock::time_point) {
+    box_ = std::make_unique<emulation::devices::NetFtBoxEmulator>(bo, [this](Clock::time_point) {
       return netft::NetFtWrench{{0.0, 0.0, force_z_.load()}, {0.0, 0.0, torque_z_.load()}};
     });
     box_thread_ = std::jthread([this] { box_->Run(); });
@@ -207,7 +208,7 @@ class RigOnEmulators : public ::testing::Test {
     EXPECT_EQ(r.fault_phase, "control");
     EXPECT_EQ(observer_.ticks, r.fault.tick + 1);  // every tick up to the fault was seen
     EXPECT_NE(r.message.find(safety::SafetyFaultCauseName(cause)), std::string::npos);
-    const epos2::Epos2EmulatorSnapshot s = emulator_->Snapshot();
+    const emulation::devices::Epos2EmulatorSnapshot s = emulator_->Snapshot();
     EXPECT_NE(s.state, epos2::Cia402State::kOperationEnabled);
     EXPECT_NE(rig_->drive().last_controlword(), epos2::controlword::kEnableOperation);
   }
@@ -217,12 +218,12 @@ class RigOnEmulators : public ::testing::Test {
   }
 
   can::VirtualCanBus bus_;
-  epos2::IdealJointPhysics physics_;
+  emulation::devices::IdealJointPhysics physics_;
   std::unique_ptr<can::CanTransport> drive_end_;
-  std::unique_ptr<epos2::Epos2NodeEmulator> emulator_;
+  std::unique_ptr<emulation::devices::Epos2NodeEmulator> emulator_;
   std::jthread thread_;
   std::atomic<double> torque_z_{0.0}, force_z_{0.0};
-  std::unique_ptr<netft::NetFtBoxEmulator> box_;
+  std::unique_ptr<emulation::devices::NetFtBoxEmulator> box_;
   std::jthread box_thread_;
   JointRigConfig config_;
   std::unique_ptr<JointRig> rig_;
@@ -268,7 +269,7 @@ TEST_F(RigOnEmulators, PreflightApproachTareControlAndAControlledStop) {
 TEST_F(RigOnEmulators, StalledSensorQuickStopsWithinTheConfiguredAge) {
   Set("limits.sensor_age", "0.02");
   AtTick(200, [this] {
-    netft::NetFtBoxEmulator::Faults f;
+    emulation::devices::NetFtBoxEmulator::Faults f;
     f.stall = true;
     box_->SetFaults(f);
   });
@@ -281,7 +282,7 @@ TEST_F(RigOnEmulators, StalledSensorQuickStopsWithinTheConfiguredAge) {
 
 TEST_F(RigOnEmulators, SaturatedSensor) {
   AtTick(200, [this] {
-    netft::NetFtBoxEmulator::Faults f;
+    emulation::devices::NetFtBoxEmulator::Faults f;
     f.saturate = true;
     box_->SetFaults(f);
   });
@@ -388,7 +389,7 @@ TEST_F(RigOnEmulators, ConsecutiveDeadlineMissesWhenTheDrivesAnswerComesLate) {
 
 TEST_F(RigOnEmulators, TenPercentRdtLossRunsOnAndIsCounted) {
   AtTick(1, [this] {
-    netft::NetFtBoxEmulator::Faults f;
+    emulation::devices::NetFtBoxEmulator::Faults f;
     f.drop_fraction = 0.1;
     box_->SetFaults(f);
   });

@@ -15,12 +15,12 @@
 #include <thread>
 #include <vector>
 
+#include "emulation/devices/epos2_node_emulator.h"
+#include "emulation/devices/ideal_joint_physics.h"
+#include "emulation/devices/netft_box_emulator.h"
 #include "hardware/can/virtual_can_bus.h"
 #include "hardware/canopen/canopen_master.h"
 #include "hardware/epos2/epos2_drive.h"
-#include "hardware/epos2/epos2_node_emulator.h"
-#include "hardware/epos2/ideal_joint_physics.h"
-#include "hardware/netft/netft_box_emulator.h"
 #include "systems/framework/diagram_builder.h"
 #include "systems/framework/event_executor.h"
 #include "systems/framework/feedback_loop.h"
@@ -91,9 +91,9 @@ class WorldOnEmulators : public ::testing::Test {
         master_(*master_end_, {.node_id = 0x7F,
                                .heartbeat_period = milliseconds(10),
                                .sdo_timeout = milliseconds(1000)}) {
-    emulator_ = std::make_unique<epos2::Epos2NodeEmulator>(
-        *drive_end_, epos2::Epos2EmulatorConfig{.node_id = 1, .units = Units()}, physics_,
-        [this](const epos2::Epos2EmulatorEvent& e) {
+    emulator_ = std::make_unique<emulation::devices::Epos2NodeEmulator>(
+        *drive_end_, emulation::devices::Epos2EmulatorConfig{.node_id = 1, .units = Units()},
+        physics_, [this](const emulation::devices::Epos2EmulatorEvent& e) {
           if (e.kind == "402-state") {
             std::lock_guard lock(mutex_);
             states_.push_back(e.value);
@@ -115,9 +115,9 @@ class WorldOnEmulators : public ::testing::Test {
     drive_->Configure();
     drive_->StartOperational();
     drive_->Enable();
-    netft::NetFtBoxEmulator::Options bo;
+    emulation::devices::NetFtBoxEmulator::Options bo;
     bo.port = 0;
-    box_ = std::make_unique<netft::NetFtBoxEmulator>(bo, [](Clock::time_point) {
+    box_ = std::make_unique<emulation::devices::NetFtBoxEmulator>(bo, [](Clock::time_point) {
       // 0.25 N m about z, 2 N along y: with the sensor 5 cm off the axis along x, the moment
       // about the joint is 0.25 + 0.05 · 2 = 0.35 N m (sensor_to_joint_mapping_test.cc).
       return netft::NetFtWrench{{0.0, 2.0, 1.0}, {0.0, 0.0, 0.25}};
@@ -152,13 +152,13 @@ class WorldOnEmulators : public ::testing::Test {
   }
 
   can::VirtualCanBus bus_;
-  epos2::IdealJointPhysics physics_;
+  emulation::devices::IdealJointPhysics physics_;
   std::unique_ptr<can::CanTransport> drive_end_, master_end_;
   canopen::CanOpenMaster master_;
-  std::unique_ptr<epos2::Epos2NodeEmulator> emulator_;
+  std::unique_ptr<emulation::devices::Epos2NodeEmulator> emulator_;
   std::jthread thread_;
   std::unique_ptr<epos2::Epos2Drive> drive_;
-  std::unique_ptr<netft::NetFtBoxEmulator> box_;
+  std::unique_ptr<emulation::devices::NetFtBoxEmulator> box_;
   std::jthread box_thread_;
   std::unique_ptr<netft::NetFtClient> client_;
   std::unique_ptr<JointTorqueSensor> sensor_;
@@ -242,7 +242,7 @@ TEST_F(WorldOnEmulators, TheSensorBlockGivesTheTaredTorqueAboutTheJointAxisWithI
   EXPECT_GE(age, 0.0);
   EXPECT_LT(age, 1.0);  // streaming at 1 kHz: young (bound generous for a loaded machine)
 
-  netft::NetFtBoxEmulator::Faults f;
+  emulation::devices::NetFtBoxEmulator::Faults f;
   f.saturate = true;
   box_->SetFaults(f);
   Ticks(executor, 100, 100);

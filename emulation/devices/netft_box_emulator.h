@@ -15,10 +15,13 @@
 #include "hardware/netft/netft_calibration.h"
 #include "hardware/netft/rdt_protocol.h"
 
-namespace forcesync::hardware::netft {
+namespace forcesync::emulation::devices {
 
-/// Plays an ATI Net F/T box on a UDP port: answers RDT requests (rdt_protocol.h) as the box does
-/// and streams records, so that NetFtClient — or any RDT program — can be run without the sensor.
+namespace netft = hardware::netft;
+
+/// Plays an ATI Net F/T box on a UDP port: answers RDT requests (hardware/netft/rdt_protocol.h) as
+/// the box does and streams records, so that netft::NetFtClient — or any RDT program — can be run
+/// without the sensor.
 ///
 /// - Start (0x0002, count N): streams to the requester's address and port, one record per period
 ///   (rate_hz), N records (0: until Stop); rdt_sequence restarts at 1 with each start request,
@@ -49,18 +52,18 @@ namespace forcesync::hardware::netft {
 class NetFtBoxEmulator {
  public:
   using Clock = std::chrono::steady_clock;
-  using WrenchSource = std::function<NetFtWrench(Clock::time_point)>;
+  using WrenchSource = std::function<netft::NetFtWrench(Clock::time_point)>;
 
   struct Options {
-    std::string bind_host = "127.0.0.1";  ///< numeric IPv4 address to listen on
-    std::uint16_t port = kRdtPort;        ///< 0: any free port (see port())
-    double rate_hz = 1000.0;              ///< RDT output rate, (0, 10000] (the box: up to 7000)
-    NetFtCalibration calibration;
-    NetFtWrench range = DefaultRange();              ///< per-axis saturation limits, each > 0
+    std::string bind_host = "127.0.0.1";   ///< numeric IPv4 address to listen on
+    std::uint16_t port = netft::kRdtPort;  ///< 0: any free port (see port())
+    double rate_hz = 1000.0;               ///< RDT output rate, (0, 10000] (the box: up to 7000)
+    netft::NetFtCalibration calibration;
+    netft::NetFtWrench range = DefaultRange();       ///< per-axis saturation limits, each > 0
     std::chrono::microseconds max_latency{1000000};  ///< largest Faults::latency, [0, 10 s]
     std::uint32_t seed = 1;
     /// ±500 N and ±20 N·m on every axis.
-    static NetFtWrench DefaultRange() { return {{500.0, 500.0, 500.0}, {20.0, 20.0, 20.0}}; }
+    static netft::NetFtWrench DefaultRange() { return {{500.0, 500.0, 500.0}, {20.0, 20.0, 20.0}}; }
   };
 
   struct Faults {
@@ -114,18 +117,18 @@ class NetFtBoxEmulator {
  private:
   struct Delayed {
     Clock::time_point send_at;
-    RdtRecord record;
+    netft::RdtRecord record;
     sockaddr_in to;
   };
 
   void ReadRequests(Clock::time_point now);
   void Produce(Clock::time_point due);
-  void Emit(const RdtRecord& record, Clock::time_point due);
-  void SendRecord(const RdtRecord& record, const sockaddr_in& to);
+  void Emit(const netft::RdtRecord& record, Clock::time_point due);
+  void SendRecord(const netft::RdtRecord& record, const sockaddr_in& to);
   void SendDue(Clock::time_point now);
   void ReleaseHeld(Clock::time_point now);
   // The source's wrench clamped to the range; sets *saturated when clamped.
-  NetFtWrench ClampedWrench(Clock::time_point t, bool* saturated);
+  netft::NetFtWrench ClampedWrench(Clock::time_point t, bool* saturated);
   double Uniform();
 
   Options options_;
@@ -147,11 +150,11 @@ class NetFtBoxEmulator {
   Clock::time_point next_due_{};
   bool stalled_ = false;  // a Service() pass saw Faults::stall while streaming; cleared on resume
   std::array<std::int32_t, 6> bias_{};
-  std::optional<RdtRecord> held_;
+  std::optional<netft::RdtRecord> held_;
   std::vector<Delayed> delayed_;  // ring, sized at construction
   std::size_t delayed_head_ = 0;
   std::size_t delayed_size_ = 0;
   std::mt19937 rng_;
 };
 
-}  // namespace forcesync::hardware::netft
+}  // namespace forcesync::emulation::devices

@@ -1,12 +1,12 @@
 // The ideal joint used behind the emulated drive in tests.
 
-#include "hardware/epos2/ideal_joint_physics.h"
+#include "emulation/devices/ideal_joint_physics.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-namespace forcesync::hardware::epos2 {
+namespace forcesync::emulation::devices {
 namespace {
 
 TEST(IdealJointPhysics, PositionDemandIsFollowedThroughAFirstOrderLag) {
@@ -38,4 +38,4 @@ TEST(IdealJointPhysics, VelocityDemandAndItsCurrent) {
 }
 
 }  // namespace
-}  // namespace forcesync::hardware::epos2
+}  // namespace forcesync::emulation::devices

@@ -1,7 +1,7 @@
 // NetFtClient against NetFtBoxEmulator on 127.0.0.1, the emulator served by its own thread (Run()),
 // and the emulator against requests written out by hand.
 
-#include "hardware/netft/netft_box_emulator.h"
+#include "emulation/devices/netft_box_emulator.h"
 
 #include <arpa/inet.h>
 #include <gmock/gmock.h>
@@ -17,9 +17,14 @@
 #include "hardware/netft/netft_client.h"
 #include "tests/support/counting_allocator.h"
 
-namespace forcesync::hardware::netft {
+namespace forcesync::emulation::devices {
 namespace {
 
+using hardware::netft::NetFtCalibration;
+using hardware::netft::NetFtClient;
+using hardware::netft::NetFtSample;
+using hardware::netft::NetFtStatusSeverity;
+using hardware::netft::NetFtWrench;
 using ::testing::HasSubstr;
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
@@ -386,4 +391,4 @@ TEST(NetFtBoxEmulatorTest, OptionsAndFaultsAreValidated) {
 }
 
 }  // namespace
-}  // namespace forcesync::hardware::netft
+}  // namespace forcesync::emulation::devices

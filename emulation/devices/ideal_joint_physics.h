@@ -1,8 +1,8 @@
 #pragma once
 
-#include "hardware/epos2/drive_physics.h"
+#include "emulation/devices/drive_physics.h"
 
-namespace forcesync::hardware::epos2 {
+namespace forcesync::emulation::devices {
 
 /// A simple joint for tests of the drive protocol, no simulator needed:
 /// - position demand: the angle follows through a first-order lag, τ q̇ = q_d − q;
@@ -34,4 +34,4 @@ class IdealJointPhysics final : public DrivePhysics {
   DriveDemand demand_;
 };
 
-}  // namespace forcesync::hardware::epos2
+}  // namespace forcesync::emulation::devices

@@ -1,4 +1,4 @@
-#include "hardware/netft/netft_box_emulator.h"
+#include "emulation/devices/netft_box_emulator.h"
 
 #include <arpa/inet.h>
 #include <poll.h>
@@ -16,7 +16,21 @@
 #include "hardware/netft/netft_status.h"
 #include "hardware/netft/udp_endpoint.h"
 
-namespace forcesync::hardware::netft {
+namespace forcesync::emulation::devices {
+
+using netft::EncodeRdtRecord;
+using netft::Ipv4Endpoint;
+using netft::kRdtRecordSize;
+using netft::kRdtRequestSize;
+using netft::LocalPort;
+using netft::NetFtError;
+using netft::NetFtWrench;
+using netft::OpenBoundUdpSocket;
+using netft::ParseRdtRequest;
+using netft::RdtCommand;
+using netft::RdtRecord;
+using netft::RdtRequest;
+namespace status_bit = netft::status_bit;
 namespace {
 
 constexpr int kMaxBurst = 100;  // records one Service() call may catch up before it skips ahead
@@ -330,4 +344,4 @@ void NetFtBoxEmulator::RequestStop() {
   (void)ignored;
 }
 
-}  // namespace forcesync::hardware::netft
+}  // namespace forcesync::emulation::devices

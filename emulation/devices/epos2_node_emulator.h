@@ -11,24 +11,28 @@
 #include <string>
 #include <string_view>
 
+#include "emulation/devices/drive_physics.h"
 #include "hardware/can/can_transport.h"
 #include "hardware/canopen/heartbeat_consumer.h"
 #include "hardware/canopen/nmt.h"
 #include "hardware/canopen/object_dictionary.h"
 #include "hardware/canopen/sdo_server.h"
 #include "hardware/epos2/cia402.h"
-#include "hardware/epos2/drive_physics.h"
 #include "hardware/epos2/epos2_config.h"
 #include "hardware/epos2/epos2_units.h"
 
-namespace forcesync::hardware::epos2 {
+namespace forcesync::emulation::devices {
+
+namespace can = hardware::can;
+namespace canopen = hardware::canopen;
+namespace epos2 = hardware::epos2;
 
 /// Identity and units of the emulated node.
 struct Epos2EmulatorConfig {
   std::uint8_t node_id = 1;  ///< 1..127
   /// Converts the joint's SI values to the drive's counts, rpm and mA (the same conversions the
   /// master uses; the encoder lines are also the default of 0x2210:01).
-  Epos2UnitConfig units;
+  epos2::Epos2UnitConfig units;
   std::string device_name = "EPOS2 70/10";   ///< 0x1008 (VISIBLE_STRING, read by segmented upload)
   std::uint32_t product_code = 0x00000000;   ///< 0x1018:02 (not the real product's code)
   std::uint32_t serial_number = 0x00000001;  ///< 0x1018:04
@@ -54,7 +58,7 @@ struct Epos2EmulatorEvent {
 struct Epos2EmulatorSnapshot {
   bool powered = false;
   canopen::NmtState nmt_state = canopen::NmtState::kBootUp;
-  Cia402State state = Cia402State::kNotReadyToSwitchOn;
+  epos2::Cia402State state = epos2::Cia402State::kNotReadyToSwitchOn;
   std::uint16_t statusword = 0;
   std::uint16_t controlword = 0;
   std::int8_t mode = 0;
@@ -145,7 +149,7 @@ class Epos2NodeEmulator {
   void Advance(Clock::time_point now);
   void UpdateActuals();
   void UpdateDemand();
-  void SetState(Cia402State s, Clock::time_point now, const char* why);
+  void SetState(epos2::Cia402State s, Clock::time_point now, const char* why);
   void EnterFault(std::uint16_t code, Clock::time_point now, const std::string& why);
   void SendEmcy(std::uint16_t code, std::uint8_t error_register, Clock::time_point now);
   void OnControlword(std::uint16_t cw, Clock::time_point now);
@@ -162,7 +166,7 @@ class Epos2NodeEmulator {
   mutable std::mutex mutex_;
   can::CanTransport& bus_;
   Epos2EmulatorConfig config_;
-  Epos2Units units_;
+  epos2::Epos2Units units_;
   DrivePhysics& physics_;
   Log log_;
   canopen::ObjectDictionary od_;
@@ -172,7 +176,7 @@ class Epos2NodeEmulator {
 
   bool powered_ = false;
   canopen::NmtState nmt_ = canopen::NmtState::kBootUp;
-  Cia402State state_ = Cia402State::kNotReadyToSwitchOn;
+  epos2::Cia402State state_ = epos2::Cia402State::kNotReadyToSwitchOn;
   std::uint16_t controlword_ = 0;
   DriveDemand demand_;
   Clock::time_point last_advance_{};
@@ -207,4 +211,4 @@ class Epos2NodeEmulator {
                 sdo_ignored_ = 0, heartbeats_sent_ = 0, emcys_sent_ = 0;
 };
 
-}  // namespace forcesync::hardware::epos2
+}  // namespace forcesync::emulation::devices

@@ -1,6 +1,6 @@
 #pragma once
 
-namespace forcesync::hardware::epos2 {
+namespace forcesync::emulation::devices {
 
 /// What the drive's power stage asks of the joint during one step, in joint-side SI units: the
 /// EPOS2 node emulator works out the demand from its mode, setpoints, profile and quick-stop ramp
@@ -25,8 +25,8 @@ struct DriveMeasurement {
 
 /// The physical joint behind an emulated drive: the EPOS2 node emulator calls Step() with the
 /// elapsed time and the demand of its power stage, and Measure() for what its encoder and current
-/// sensor would read. Implementations: IdealJointPhysics (tests), the lead's simulated wrist.
-/// Called from the emulator's thread only.
+/// sensor would read. Implementations: IdealJointPhysics (tests), emulation::SimulatedWristPhysics
+/// (the rig emulator's simulated wrist). Called from the emulator's thread only.
 class DrivePhysics {
  public:
   virtual ~DrivePhysics() = default;
@@ -35,4 +35,4 @@ class DrivePhysics {
   virtual DriveMeasurement Measure() const = 0;
 };
 
-}  // namespace forcesync::hardware::epos2
+}  // namespace forcesync::emulation::devices

@@ -1,10 +1,10 @@
-#include "hardware/epos2/ideal_joint_physics.h"
+#include "emulation/devices/ideal_joint_physics.h"
 
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-namespace forcesync::hardware::epos2 {
+namespace forcesync::emulation::devices {
 
 IdealJointPhysics::IdealJointPhysics(const Params& p) : params_(p) {
   if (!(p.time_constant_s > 0))
@@ -58,4 +58,4 @@ void IdealJointPhysics::Step(const DriveDemand& d, double dt) {
   state_.current_a = params_.inertia_kg_m2 * accel / params_.torque_per_amp_nm;
 }
 
-}  // namespace forcesync::hardware::epos2
+}  // namespace forcesync::emulation::devices

@@ -4,15 +4,15 @@
 #include <vector>
 
 #include "diagrams/wrist_loop_config.h"
-#include "hardware/epos2/drive_physics.h"
+#include "emulation/devices/drive_physics.h"
 #include "systems/framework/diagram.h"
 #include "systems/simulation/simulation_status.h"
 #include "systems/simulation/simulator.h"
 
-namespace forcesync::diagrams {
+namespace forcesync::emulation {
 
 /// The simulated wrist as the physical joint behind an emulated EPOS2: a
-/// hardware::epos2::DrivePhysics whose joint, motor, gear, drive regulators, human limb, intention
+/// devices::DrivePhysics whose joint, motor, gear, drive regulators, human limb, intention
 /// and torque sensor are the world of `forcesync simulate --rig wrist`, built by
 /// BuildWristWorldWithDemandKind (the same blocks and wiring as BuildWristWorld) and stepped by a
 /// Simulator with the config's integrator (rk4 at 50 µs by default).
@@ -49,7 +49,7 @@ namespace forcesync::diagrams {
 /// failing integrator) latches: status() tells why, the world stays at its last good instant and
 /// later steps do nothing. Step() allocates nothing. Not thread-safe: one thread steps it and
 /// reads it (the emulator's).
-class SimulatedWristPhysics final : public hardware::epos2::DrivePhysics {
+class SimulatedWristPhysics final : public devices::DrivePhysics {
  public:
   /// The world's signals after the last step, joint-side SI units, the paper's sign for τ.
   struct State {
@@ -62,22 +62,22 @@ class SimulatedWristPhysics final : public hardware::epos2::DrivePhysics {
     /// τ as the sensor measures it (sensor.* model, sampled at the controller's ticks) [N m]:
     /// the sample of the last tick before `time` (the tick at `time` itself is still pending).
     double sensor_torque = 0.0;
-    double true_torque = 0.0;  ///< τ of the limb [N m]; the hand applies −τ to the joint
-    double intention = 0.0;    ///< θ_h(t) [rad]
-    hardware::epos2::DriveDemand demand;  ///< the demand of the last step
+    double true_torque = 0.0;     ///< τ of the limb [N m]; the hand applies −τ to the joint
+    double intention = 0.0;       ///< θ_h(t) [rad]
+    devices::DriveDemand demand;  ///< the demand of the last step
   };
 
   /// Validates `config` (std::invalid_argument / systems::ParameterError naming the key) and
   /// builds the world. config.drive_mode and the controller's keys are not used.
-  explicit SimulatedWristPhysics(const WristLoopConfig& config);
+  explicit SimulatedWristPhysics(const diagrams::WristLoopConfig& config);
   ~SimulatedWristPhysics() override;
   SimulatedWristPhysics(const SimulatedWristPhysics&) = delete;
   SimulatedWristPhysics& operator=(const SimulatedWristPhysics&) = delete;
 
   /// dt_s > 0 (std::invalid_argument otherwise); see the class comment.
-  void Step(const hardware::epos2::DriveDemand& demand, double dt_s) override;
+  void Step(const devices::DriveDemand& demand, double dt_s) override;
   /// θ, θ̇ and i of the last step: what the drive's encoder and current sensor read.
-  hardware::epos2::DriveMeasurement Measure() const override;
+  devices::DriveMeasurement Measure() const override;
 
   /// The world's clock starts (idempotent).
   void Start() { started_ = true; }
@@ -85,7 +85,7 @@ class SimulatedWristPhysics final : public hardware::epos2::DrivePhysics {
   const State& state() const { return state_; }
   /// ok() unless a step failed (then the world is frozen at status().time).
   const systems::SimulationStatus& status() const { return status_; }
-  const WristLoopConfig& config() const { return config_; }
+  const diagrams::WristLoopConfig& config() const { return config_; }
   const systems::Diagram& world() const { return *world_; }
 
  private:
@@ -98,7 +98,7 @@ class SimulatedWristPhysics final : public hardware::epos2::DrivePhysics {
     double period, offset;
   };
 
-  WristLoopConfig config_;
+  diagrams::WristLoopConfig config_;
   std::unique_ptr<systems::Diagram> world_;
   std::unique_ptr<systems::Simulator> simulator_;
   systems::InputPort<double> setpoint_;
@@ -112,4 +112,4 @@ class SimulatedWristPhysics final : public hardware::epos2::DrivePhysics {
   systems::SimulationStatus status_;
 };
 
-}  // namespace forcesync::diagrams
+}  // namespace forcesync::emulation

@@ -1,4 +1,4 @@
-#include "diagrams/simulated_wrist_physics.h"
+#include "emulation/simulated_wrist_physics.h"
 
 #include <gtest/gtest.h>
 
@@ -11,10 +11,13 @@
 #include "diagrams/wrist_world.h"
 #include "tests/support/counting_allocator.h"
 
-namespace forcesync::diagrams {
+namespace forcesync::emulation {
 namespace {
 
-using hardware::epos2::DriveDemand;
+using devices::DriveDemand;
+using diagrams::RunWristCase;
+using diagrams::WristCaseResult;
+using diagrams::WristLoopConfig;
 
 DriveDemand::Kind KindOf(plants::Epos2OperatingMode mode) {
   switch (mode) {
@@ -243,4 +246,4 @@ TEST(SimulatedWristPhysicsTest, SteppingAllocatesNothing) {
 }
 
 }  // namespace
-}  // namespace forcesync::diagrams
+}  // namespace forcesync::emulation

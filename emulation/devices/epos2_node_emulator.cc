@@ -1,4 +1,4 @@
-#include "hardware/epos2/epos2_node_emulator.h"
+#include "emulation/devices/epos2_node_emulator.h"
 
 #include <poll.h>
 
@@ -15,7 +15,23 @@
 #include "hardware/epos2/epos2_error_codes.h"
 #include "hardware/epos2/epos2_objects.h"
 
-namespace forcesync::hardware::epos2 {
+namespace forcesync::emulation::devices {
+
+using epos2::Cia402Command;
+using epos2::Cia402CommandName;
+using epos2::Cia402State;
+using epos2::Cia402StateName;
+using epos2::DecodeControlword;
+using epos2::Epos2ErrorCodeText;
+using epos2::Epos2Mode;
+using epos2::Epos2ModeName;
+using epos2::Epos2StatuswordOf;
+using epos2::kEpos2DeviceType;
+using epos2::kMaxonVendorId;
+namespace controlword = epos2::controlword;
+namespace statusword = epos2::statusword;
+namespace object = epos2::object;
+namespace epos2_error = epos2::epos2_error;
 
 using canopen::Access;
 using canopen::DataType;
@@ -1012,4 +1028,4 @@ std::int64_t Epos2NodeEmulator::ObjectValue(ObjectAddress address) const {
   return od_.Get(address);
 }
 
-}  // namespace forcesync::hardware::epos2
+}  // namespace forcesync::emulation::devices

@@ -1,4 +1,4 @@
-#include "diagrams/simulated_wrist_physics.h"
+#include "emulation/simulated_wrist_physics.h"
 
 #include <cmath>
 #include <stdexcept>
@@ -10,10 +10,10 @@
 #include "systems/framework/leaf_system.h"
 #include "systems/framework/schedule.h"
 
-namespace forcesync::diagrams {
+namespace forcesync::emulation {
 
-using hardware::epos2::DriveDemand;
-using hardware::epos2::DriveMeasurement;
+using devices::DriveDemand;
+using devices::DriveMeasurement;
 
 namespace {
 
@@ -46,16 +46,16 @@ void CollectEventGrids(const systems::System& system, std::vector<Grid>* grids) 
 
 }  // namespace
 
-SimulatedWristPhysics::SimulatedWristPhysics(const WristLoopConfig& config)
-    : config_(config), world_(BuildWristWorldWithDemandKind(config)) {
-  setpoint_ = world_->GetInputPort<double>(joint_ports::kDriveSetpoint);
-  kind_ = world_->GetInputPort<plants::Epos2DemandKind>(kDriveDemandKind);
-  angle_ = world_->GetOutputPort<double>(joint_ports::kAngle);
-  velocity_ = world_->GetOutputPort<double>(joint_ports::kAngularVelocity);
+SimulatedWristPhysics::SimulatedWristPhysics(const diagrams::WristLoopConfig& config)
+    : config_(config), world_(diagrams::BuildWristWorldWithDemandKind(config)) {
+  setpoint_ = world_->GetInputPort<double>(diagrams::joint_ports::kDriveSetpoint);
+  kind_ = world_->GetInputPort<plants::Epos2DemandKind>(diagrams::kDriveDemandKind);
+  angle_ = world_->GetOutputPort<double>(diagrams::joint_ports::kAngle);
+  velocity_ = world_->GetOutputPort<double>(diagrams::joint_ports::kAngularVelocity);
   current_ = world_->GetOutputPort<double>("motor_current");
   voltage_ = world_->GetOutputPort<double>("motor_voltage");
   current_demand_ = world_->GetOutputPort<double>("current_demand");
-  sensor_torque_ = world_->GetOutputPort<double>(joint_ports::kExternalTorque);
+  sensor_torque_ = world_->GetOutputPort<double>(diagrams::joint_ports::kExternalTorque);
   true_torque_ = world_->GetOutputPort<double>("true_torque");
   intention_ = world_->GetOutputPort<double>("intention");
 
@@ -123,4 +123,4 @@ void SimulatedWristPhysics::ReadOutputs() {
   state_.intention = c.GetOutput(intention_);
 }
 
-}  // namespace forcesync::diagrams
+}  // namespace forcesync::emulation

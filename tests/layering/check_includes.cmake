@@ -1,0 +1,49 @@
+# The dependency rules of DESIGN.md for the hardware and emulation libraries, checked on the
+# sources' #include lines (run by ctest as HardwareEmulationLayering):
+#   hardware/{can,canopen,epos2,netft}  the stand-alone drivers: only hardware/ (no emulator code)
+#   hardware/*                          nothing of emulation/, diagrams/, plants/, control/,
+#                                       systems/simulation, study/, apps/
+#   emulation/devices                   the device emulators: hardware/ and emulation/devices/ only
+#   diagrams/                           no hardware/, no emulation/
+# and no file of an emulator (or of the physics behind one) under hardware/.
+# Usage: cmake -DROOT=<source dir> -P check_includes.cmake
+if(NOT ROOT)
+  message(FATAL_ERROR "check_includes.cmake: -DROOT=<source dir> is required")
+endif()
+
+set(violations "")
+# check(<glob relative to ROOT> <regex an include must match> <what is allowed>)
+function(check pattern allowed what)
+  file(GLOB_RECURSE files RELATIVE ${ROOT} ${ROOT}/${pattern}/*.h ${ROOT}/${pattern}/*.cc)
+  foreach(file ${files})
+    file(STRINGS ${ROOT}/${file} includes REGEX "^#include \"")
+    foreach(line ${includes})
+      string(REGEX REPLACE "^#include \"([^\"]*)\".*" "\\1" header "${line}")
+      if(NOT header MATCHES "${allowed}")
+        list(APPEND violations "${file} includes ${header}: ${pattern} may include ${what} only")
+      endif()
+    endforeach()
+  endforeach()
+  set(violations ${violations} PARENT_SCOPE)
+endfunction()
+
+foreach(driver can canopen epos2 netft)
+  check(hardware/${driver} "^hardware/(can|canopen|epos2|netft)/" "the drivers (hardware/can, canopen, epos2, netft)")
+endforeach()
+check(hardware "^(hardware|systems/framework)/" "hardware/ and systems/framework/")
+check(emulation/devices "^(hardware|emulation/devices)/" "hardware/ and emulation/devices/")
+check(diagrams "^(diagrams|control|plants|analysis|systems)/" "diagrams/, control/, plants/, analysis/ and systems/")
+
+# No emulator in the drivers' libraries: the emulators of the devices (and the physics behind
+# them) are emulation/devices'.
+file(GLOB_RECURSE emulators RELATIVE ${ROOT} ${ROOT}/hardware/*emulator* ${ROOT}/hardware/*physics*)
+foreach(file ${emulators})
+  list(APPEND violations "${file}: emulator code belongs in emulation/devices/, not hardware/")
+endforeach()
+
+list(LENGTH violations count)
+if(count GREATER 0)
+  list(JOIN violations "\n  " text)
+  message(FATAL_ERROR "layering: ${count} include(s) against the dependency rules:\n  ${text}")
+endif()
+message(STATUS "layering: the hardware drivers, the device emulators and diagrams/ keep their dependency rules")
