@@ -1,20 +1,15 @@
 #include "hardware/epos2/epos2_drive.h"
 
 #include <cmath>
-#include <cstdio>
 
 #include "hardware/canopen/cob_id.h"
 #include "hardware/canopen/data_type.h"
-#include "hardware/epos2/epos2_error_codes.h"
 #include "hardware/epos2/epos2_objects.h"
-#include "hardware/epos2/epos2_startup_sequence.h"
 
 namespace forcesync::hardware::epos2 {
 
 namespace {
-using canopen::MasterEventKind;
 using canopen::NmtCommand;
-using canopen::NmtState;
 
 const Epos2Config& Checked(const Epos2Config& c, const canopen::CanOpenMaster& master) {
   Validate(c);
@@ -33,10 +28,6 @@ const Epos2Config& Checked(const Epos2Config& c, const canopen::CanOpenMaster& m
         " ms is not allowed; it must exceed the master's heartbeat period (" +
         std::to_string(m.heartbeat_period.count()) + " ms)");
   return c;
-}
-
-std::int64_t Mask(std::int64_t v, int size) {
-  return size >= 8 ? v : (v & ((std::int64_t{1} << (8 * size)) - 1));
 }
 }  // namespace
 
@@ -323,145 +314,41 @@ bool Epos2Drive::profile_target_reached() const {
 
 // ---------------------------------------------------------------- blocking start-up
 
-template <class Done>
-void Epos2Drive::RunCycles(Done done, std::chrono::milliseconds timeout, const std::string& what) {
-  Clock::time_point next = Clock::now();
-  const Clock::time_point deadline = next + timeout;
-  for (;;) {
-    master_.RunUntil(next);
-    const Clock::time_point now = Clock::now();
-    Update(now);
-    if (done()) return;
-    if (now > deadline) {
-      std::string state = feedback_.status_count > 0
-                              ? std::string(Cia402StateName(feedback_.state))
-                              : std::string("unknown (no TPDO2 with the statusword received)");
-      throw Epos2Error(Where() + ": " + what + " did not complete within " +
-                       std::to_string(timeout.count()) + " ms; drive state: " + state);
-    }
-    if (!transition_.failure[0]) SendHoldSetpoint();
-    master_.SendSync();
-    next += config_.startup_sync_period;
-    if (next < now) next = now;
-  }
+void Epos2Drive::ForgetFeedback() {
+  feedback_ = Epos2Feedback{};
+  checked_sync_ = master_.syncs_sent();
+  missed_cycles_ = 0;
 }
 
-void Epos2Drive::RunTransition(Cia402State target, const std::string& what) {
-  RunCycles([&] { return feedback_.motion_count > 0 && feedback_.status_count > 0; },
-            config_.state_transition_timeout + std::chrono::milliseconds(100),
-            what + " (waiting for the first TPDO1 and TPDO2: is the node operational?)");
-  const Clock::time_point now = Clock::now();
-  switch (target) {
-    case Cia402State::kOperationEnabled:
-      RequestOperationEnabled(now);
-      break;
-    case Cia402State::kQuickStopActive:
-      RequestQuickStop(now);
-      break;
-    default:
-      if (fault_reset_pending_ || feedback_.state == Cia402State::kFault ||
-          feedback_.state == Cia402State::kFaultReactionActive)
-        RequestFaultReset(now);
-      else
-        RequestDisableVoltage(now);
-  }
-  RunCycles([&] { return transition_.status != Epos2Transition::Status::kInProgress; },
-            config_.state_transition_timeout + std::chrono::milliseconds(100), what);
-  if (transition_.status != Epos2Transition::Status::kSucceeded) {
-    std::string emcy;
-    const auto& st = master_.node_status(config_.node_id);
-    if (st.emcy_count > 0) emcy = "; last " + canopen::Describe(st.last_emcy, &Epos2ErrorCodeText);
-    throw Epos2Error(Where() + ": " + what + " failed: " + transition_.failure +
-                     " (state: " + std::string(Cia402StateName(feedback_.state)) + ")" + emcy);
-  }
+void Epos2Drive::Run(Epos2Operation::Kind kind) {
+  Epos2Operation op(*this, kind);
+  op.Begin(Clock::now());
+  // Poll as frames arrive and timers fall due (the master's and the operation's own: a SYNC
+  // cycle, a timeout), stepping the operation after every poll.
+  while (op.Step(Clock::now()) == Epos2Operation::Status::kInProgress)
+    master_.RunUntil([&] { return op.Step(Clock::now()) != Epos2Operation::Status::kInProgress; },
+                     op.wake_at());
+  if (op.status() == Epos2Operation::Status::kFailed)
+    throw Epos2Error(op.error(), op.sdo_abort_code());
 }
 
-void Epos2Drive::Enable() {
-  RunTransition(Cia402State::kOperationEnabled, "enable (402 operation enabled)");
+void Epos2Drive::Configure() {
+  Run(Epos2Operation::Kind::kBootWait);
+  Run(Epos2Operation::Kind::kConfiguration);
+  Run(Epos2Operation::Kind::kPdoMapping);
 }
 
-void Epos2Drive::Disable() {
-  RunTransition(Cia402State::kSwitchOnDisabled, "disable (402 switch on disabled)");
-}
+void Epos2Drive::StartOperational() { Run(Epos2Operation::Kind::kOperational); }
 
-void Epos2Drive::ResetFault() {
-  fault_reset_pending_ = true;
-  RunTransition(Cia402State::kSwitchOnDisabled, "fault reset");
-}
+void Epos2Drive::Enable() { Run(Epos2Operation::Kind::kEnable); }
+
+void Epos2Drive::Disable() { Run(Epos2Operation::Kind::kDisable); }
+
+void Epos2Drive::ResetFault() { Run(Epos2Operation::Kind::kFaultReset); }
 
 void Epos2Drive::Stop() {
   Disable();
   master_.SendNmt(NmtCommand::kEnterPreOperational, config_.node_id);
-}
-
-void Epos2Drive::Configure() {
-  const std::uint8_t node = config_.node_id;
-  const std::uint64_t boots = master_.node_status(node).boot_ups;
-  if (!master_.SendNmt(NmtCommand::kResetCommunication, node))
-    throw Epos2Error(Where() + ": the transport refused the NMT reset communication command");
-  if (!master_.RunUntil([&] { return master_.node_status(node).boot_ups > boots; },
-                        Clock::now() + config_.boot_timeout))
-    throw Epos2Error(
-        Where() + ": no boot-up message within " + std::to_string(config_.boot_timeout.count()) +
-        " ms after NMT reset communication (check power, wiring, bitrate and node id)");
-  auto read = [&](canopen::ObjectAddress a, bool is_signed) {
-    try {
-      return master_.ReadSdo(node, a, is_signed);
-    } catch (const canopen::SdoError& e) {
-      throw Epos2Error(Where() + ": " + e.what(), e.abort_code);
-    }
-  };
-  char text[160];
-  const auto type = read(object::kDeviceType, false);
-  if (type != kEpos2DeviceType) {
-    std::snprintf(
-        text, sizeof text,
-        ": device type (0x1000:00) is 0x%08llX; an EPOS2 reports 0x%08X (CiA 402 servo drive)",
-        static_cast<unsigned long long>(type), kEpos2DeviceType);
-    throw Epos2Error(Where() + text);
-  }
-  const auto vendor = read(object::kVendorId, false);
-  if (vendor != kMaxonVendorId) {
-    std::snprintf(text, sizeof text, ": vendor id (0x1018:01) is 0x%08llX; maxon's is 0x%08X",
-                  static_cast<unsigned long long>(vendor), kMaxonVendorId);
-    throw Epos2Error(Where() + text);
-  }
-  const auto lines = read(object::kEncoderPulseNumber, false);
-  if (lines != config_.units.encoder_lines_per_revolution)
-    throw Epos2Error(Where() + ": encoder resolution (0x2210:01) is " + std::to_string(lines) +
-                     " lines per revolution on the drive, but the configuration says " +
-                     std::to_string(config_.units.encoder_lines_per_revolution) +
-                     " (set the same value in both)");
-  for (const canopen::SdoWriteStep& step : Epos2StartupWrites(config_, master_.config().node_id)) {
-    try {
-      master_.WriteSdo(node, step.address, step.value, step.size);
-    } catch (const canopen::SdoError& e) {
-      throw Epos2Error(Where() + ": " + e.what() + " (start-up step: " + step.purpose + ")",
-                       e.abort_code);
-    }
-    const std::int64_t back = read(step.address, false);
-    if (Mask(back, step.size) != Mask(step.value, step.size)) {
-      std::snprintf(text, sizeof text, ": %s (%s) read back 0x%llX after writing 0x%llX",
-                    canopen::ToString(step.address).c_str(), step.purpose.c_str(),
-                    static_cast<unsigned long long>(Mask(back, step.size)),
-                    static_cast<unsigned long long>(Mask(step.value, step.size)));
-      throw Epos2Error(Where() + text);
-    }
-  }
-}
-
-void Epos2Drive::StartOperational() {
-  const std::uint8_t node = config_.node_id;
-  if (!master_.SendNmt(NmtCommand::kStart, node))
-    throw Epos2Error(Where() + ": the transport refused the NMT start command");
-  if (!master_.RunUntil(
-          [&] { return master_.node_status(node).nmt_state == NmtState::kOperational; },
-          Clock::now() + config_.boot_timeout))
-    throw Epos2Error(Where() + ": its heartbeat did not report operational within " +
-                     std::to_string(config_.boot_timeout.count()) + " ms after NMT start");
-  feedback_ = Epos2Feedback{};
-  checked_sync_ = master_.syncs_sent();
-  missed_cycles_ = 0;
 }
 
 }  // namespace forcesync::hardware::epos2

@@ -8,6 +8,7 @@
 #include "hardware/canopen/canopen_master.h"
 #include "hardware/epos2/cia402.h"
 #include "hardware/epos2/epos2_config.h"
+#include "hardware/epos2/epos2_operation.h"
 #include "hardware/epos2/epos2_pdo_layout.h"
 #include "hardware/epos2/epos2_units.h"
 
@@ -57,7 +58,8 @@ struct Epos2Transition {
 /// One maxon EPOS2 on a CANopen bus, driven as CiA 402 and the EPOS2 firmware specification
 /// prescribe, in joint-side SI units.
 ///
-/// Start-up (blocking, throws Epos2Error; for the program's set-up phase):
+/// Start-up (blocking, throws Epos2Error; for the program's set-up phase; each is an
+/// Epos2Operation run to its end, for callers whose own loop must stay in charge):
 ///   Configure()        NMT reset communication, wait for boot-up, check the identity (device type
 ///                      0x00020192, vendor 0xFB) and the encoder resolution (0x2210:01), write
 ///                      every object of Epos2StartupWrites() and read each back, configure the
@@ -92,7 +94,7 @@ class Epos2Drive final : public canopen::PdoListener {
   Epos2Drive(const Epos2Drive&) = delete;
   Epos2Drive& operator=(const Epos2Drive&) = delete;
 
-  // ---- start-up (blocking) ----
+  // ---- start-up (blocking: Epos2Operation kBootWait + kConfiguration + kPdoMapping, …) ----
   void Configure();
   void StartOperational();
   void Enable();
@@ -144,14 +146,17 @@ class Epos2Drive final : public canopen::PdoListener {
   void OnPdo(const can::CanFrame& frame, Clock::time_point now) override;
 
  private:
+  // The start-up operations drive the drive's state changes and its feedback.
+  friend class Epos2Operation;
   enum class ProfilePhase : std::uint8_t { kIdle, kTargetSent, kAwaitAck, kMoving };
   bool SendControlword(std::uint16_t cw);
   void StartTransition(Cia402State target, Clock::time_point now);
   void Fail(const char* why);
   bool SendHoldSetpoint();
-  template <class Done>
-  void RunCycles(Done done, std::chrono::milliseconds timeout, const std::string& what);
-  void RunTransition(Cia402State target, const std::string& what);
+  // Feedback of an earlier start is not the drive's now (NMT start: the PDOs begin afresh).
+  void ForgetFeedback();
+  // `kind` run to its end (the blocking start-up); Epos2Error if it fails.
+  void Run(Epos2Operation::Kind kind);
   std::string Where() const;
 
   canopen::CanOpenMaster& master_;

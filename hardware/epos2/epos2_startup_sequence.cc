@@ -9,6 +9,22 @@ namespace forcesync::hardware::epos2 {
 
 std::vector<canopen::SdoWriteStep> Epos2StartupWrites(const Epos2Config& c,
                                                       std::uint8_t master_node_id) {
+  std::vector<canopen::SdoWriteStep> w = Epos2ConfigurationWrites(c, master_node_id);
+  for (auto& step : Epos2PdoWrites(c)) w.push_back(std::move(step));
+  return w;
+}
+
+std::vector<canopen::SdoWriteStep> Epos2PdoWrites(const Epos2Config& c) {
+  Validate(c);
+  std::vector<canopen::SdoWriteStep> w;
+  const Epos2PdoLayout layout(c.node_id, c.mode, c.status_every_n_syncs);
+  for (const auto& pdo : layout.all())
+    for (auto& step : canopen::PdoConfigurationSteps(pdo)) w.push_back(std::move(step));
+  return w;
+}
+
+std::vector<canopen::SdoWriteStep> Epos2ConfigurationWrites(const Epos2Config& c,
+                                                            std::uint8_t master_node_id) {
   Validate(c);
   const Epos2Units u(c.units);
   std::vector<canopen::SdoWriteStep> w;
@@ -43,9 +59,6 @@ std::vector<canopen::SdoWriteStep> Epos2StartupWrites(const Epos2Config& c,
                (std::int64_t{master_node_id} << 16) | c.master_heartbeat_timeout.count(), 4,
                "consumer heartbeat time: fault if the master's heartbeat stops"});
   w.push_back({object::kCobIdSync, 0x80, 4, "COB-ID SYNC"});
-  const Epos2PdoLayout layout(c.node_id, c.mode, c.status_every_n_syncs);
-  for (const auto& pdo : layout.all())
-    for (auto& step : canopen::PdoConfigurationSteps(pdo)) w.push_back(std::move(step));
   return w;
 }
 

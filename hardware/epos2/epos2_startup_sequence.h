@@ -24,5 +24,10 @@ namespace forcesync::hardware::epos2 {
 ///   8. the eight PDOs (RPDO1..4, TPDO1..4).
 std::vector<canopen::SdoWriteStep> Epos2StartupWrites(const Epos2Config& config,
                                                       std::uint8_t master_node_id);
+/// Steps 1.–7. above: the configuration (Epos2Operation's kConfiguration).
+std::vector<canopen::SdoWriteStep> Epos2ConfigurationWrites(const Epos2Config& config,
+                                                            std::uint8_t master_node_id);
+/// Step 8. above: the PDOs (Epos2Operation's kPdoMapping).
+std::vector<canopen::SdoWriteStep> Epos2PdoWrites(const Epos2Config& config);
 
 }  // namespace forcesync::hardware::epos2

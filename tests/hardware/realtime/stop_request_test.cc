@@ -26,6 +26,7 @@ TEST(StopRequest, SigintAndSigtermSetTheFlagAndThePreviousHandlersComeBack) {
     EXPECT_EQ(stop.signal_number(), SIGINT);
     std::raise(SIGTERM);
     EXPECT_EQ(stop.signal_number(), SIGTERM);
+    EXPECT_EQ(stop.requests(), 2u);  // each request counted: the second one is the operator insisting
     EXPECT_EQ(g_previous_calls.load(), 0);  // ours, not the previous one
     EXPECT_THROW(StopRequest second, std::logic_error);
   }
@@ -35,8 +36,10 @@ TEST(StopRequest, SigintAndSigtermSetTheFlagAndThePreviousHandlersComeBack) {
   sigaction(SIGTERM, &saved_term, nullptr);
   StopRequest again;  // one may be made again after the first is gone
   EXPECT_FALSE(again.requested());
+  EXPECT_EQ(again.requests(), 0u);
   again.Request();
   EXPECT_TRUE(again.requested());
+  EXPECT_EQ(again.requests(), 1u);
 }
 
 }  // namespace
