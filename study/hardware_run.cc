@@ -318,8 +318,9 @@ hardware::rig::PreflightReport DryRunHardware(const HardwarePlan& plan, std::str
     if (error) *error = std::string("the rig could not be opened: ") + e.what();
     return {};
   }
+  hardware::realtime::StopRequest stop;  // Ctrl-C ends the check where it is, not the process
   hardware::rig::PreflightReport report =
-      rig.Preflight(plan.controller.config.StartAngle(), plan.reset_fault);
+      rig.Preflight(plan.controller.config.StartAngle(), plan.reset_fault, &stop);
   rig.Close();
   return report;
 }
@@ -329,8 +330,13 @@ hardware::rig::PreflightReport DryRunHardware(const HardwarePlan& plan, std::str
 nlohmann::json PreflightJson(const hardware::rig::PreflightReport& report) {
   nlohmann::json items = nlohmann::json::array();
   for (const auto& i : report.items)
-    items.push_back({{"name", i.name}, {"ok", i.ok}, {"detail", i.detail}});
+    items.push_back({{"name", i.name}, {"ok", i.ok}, {"detail", i.detail}, {"phase", i.phase}});
   return {{"ok", report.ok()}, {"items", items}, {"first_failure", report.FirstFailure()}};
+}
+
+nlohmann::json StopJson(const hardware::rig::RigStopRecord& s) {
+  if (!s.requested) return nullptr;
+  return {{"signal", s.signal}, {"phase", s.phase}, {"time", s.time_s}, {"action", s.action}};
 }
 
 nlohmann::json RigKeysJson(const JointRigConfig& rig) {
@@ -350,6 +356,15 @@ nlohmann::json HardwareReportJson(const RigRunReport& r) {
   nlohmann::json j;
   j["outcome"] = hardware::rig::RigRunOutcomeName(r.outcome);
   j["message"] = r.message;
+  j["phase"] = r.phase;
+  j["stop"] = StopJson(r.stop);
+  nlohmann::json phases = nlohmann::json::array();
+  for (const auto& p : r.phases)
+    phases.push_back({{"name", p.name},
+                      {"start", Finite(p.start_s)},
+                      {"duration", Finite(p.duration_s)},
+                      {"end", p.end}});
+  j["phases"] = phases;
   j["control_start_mono"] = r.control_start_monotonic_s;
   if (r.fault.cause != SafetyFaultCause::kNone)
     j["fault"] = {{"cause", hardware::safety::SafetyFaultCauseName(r.fault.cause)},
@@ -421,6 +436,8 @@ void WritePreflight(const HardwarePlan& plan, const hardware::rig::PreflightRepo
   j["command_line"] = plan.command_line;
   j["dry_run"] = true;
   j["error"] = error;
+  j["phase"] = report.phase;
+  j["stop"] = StopJson(report.stop);
   j["preflight"] = PreflightJson(report);
   j["rig"] = RigKeysJson(plan.rig);
   analysis::JsonSummary::WriteTo(j, plan.out / "preflight.json");

@@ -75,7 +75,8 @@ diagrams::WristLoop BuildHardwareWristLoop(const diagrams::WristLoopConfig& conf
 /// an outcome (kError) with its message, not an exception.
 HardwareRunResult RunHardware(const HardwarePlan& plan);
 
-/// `--dry-run`: opens the rig and runs the pre-flight check only.
+/// `--dry-run`: opens the rig and runs the pre-flight check only; Ctrl-C (SIGINT, SIGTERM) ends
+/// it in the phase it came in (report.stop).
 hardware::rig::PreflightReport DryRunHardware(const HardwarePlan& plan, std::string* error);
 
 /// Writes DIR/trajectory.csv, DIR/latency.csv, DIR/summary.json and the plots (as
@@ -92,6 +93,8 @@ void WritePreflight(const HardwarePlan& plan, const hardware::rig::PreflightRepo
 /// (with the targets p99 ≤ 200 µs and misses < 0.1 %), the counters, the supervisor's record.
 nlohmann::json HardwareReportJson(const hardware::rig::RigRunReport& report);
 nlohmann::json PreflightJson(const hardware::rig::PreflightReport& report);
+/// A stop request as the run saw it (null if none came): signal, phase, time, action.
+nlohmann::json StopJson(const hardware::rig::RigStopRecord& stop);
 /// Every rig key with its value.
 nlohmann::json RigKeysJson(const hardware::rig::JointRigConfig& rig);
 

@@ -121,6 +121,11 @@ int RunHardware(const HardwareOptions& o) {
       PrintError("hardware: " + error);
       return kExitRunFailed;
     }
+    if (report.stop.requested) {
+      PrintError("hardware: dry run stopped by the operator in phase \"" + report.stop.phase +
+                 "\": " + report.stop.action + "; wrote " + plan.out.string() + "/preflight.json");
+      return 128 + 2;  // SIGINT's convention, also for SIGTERM
+    }
     if (!report.ok()) {
       PrintError("hardware: pre-flight check failed: " + report.FirstFailure());
       return kExitPreflightFailed;

@@ -1,22 +1,25 @@
 #include "hardware/rig/joint_rig.h"
 
+#include <poll.h>
+
 #include <algorithm>
 #include <cmath>
+#include <csignal>
 #include <cstdarg>
 #include <cstdio>
-#include <numbers>
 #include <stdexcept>
 #include <string>
 
 #include "hardware/epos2/epos2_error_codes.h"
 #include "hardware/epos2/epos2_objects.h"
-#include "hardware/netft/netft_error.h"
 #include "hardware/netft/netft_status.h"
 #include "hardware/realtime/real_time_privileges.h"
 #include "hardware/world/hardware_joint_world.h"
 
 namespace forcesync::hardware::rig {
 
+using canopen::SdoSequence;
+using epos2::Epos2Operation;
 using realtime::TickResult;
 using realtime::TickTiming;
 using world::CommandDecision;
@@ -66,47 +69,45 @@ safety::SensorCondition ConditionOf(std::uint32_t status) {
   return safety::SensorCondition::kError;
 }
 
-const char* PhaseName(int phase) {
-  static const char* const names[] = {"idle", "approach", "tare", "control", "stop ramp"};
-  return names[phase];
-}
-
 // Minimum-jerk blend 0 → 1 over s ∈ [0, 1].
 double MinimumJerk(double s) {
   s = std::clamp(s, 0.0, 1.0);
   return s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
 }
 
-}  // namespace
-
-const char* RigRunOutcomeName(RigRunOutcome outcome) {
-  switch (outcome) {
-    case RigRunOutcome::kCompleted:
-      return "completed";
-    case RigRunOutcome::kOperatorStop:
-      return "operator_stop";
-    case RigRunOutcome::kFault:
-      return "fault";
-    case RigRunOutcome::kPreflightFailed:
-      return "preflight_failed";
-    case RigRunOutcome::kError:
-      return "error";
+// The pre-flight item a pre-flight phase decides.
+const char* ItemOf(RigPhase phase) {
+  switch (phase) {
+    case RigPhase::kLimits:
+      return "limits set";
+    case RigPhase::kOperational:
+      return "drive operational";
+    case RigPhase::kFaultCheck:
+      return "drive not in fault";
+    case RigPhase::kSensorStreaming:
+      return "sensor streaming";
+    case RigPhase::kJointPosition:
+      return "joint inside its limits";
+    default:
+      return "drive found and configured";
   }
-  return "?";
 }
 
-bool PreflightReport::ok() const {
-  if (items.empty()) return false;
-  for (const PreflightItem& i : items)
-    if (!i.ok) return false;
-  return true;
+const char* EndName(bool done, bool skipped, bool failed, bool stopped) {
+  return done ? "done" : skipped ? "skipped" : failed ? "failed" : stopped ? "stopped" : "fault";
 }
 
-std::string PreflightReport::FirstFailure() const {
-  for (const PreflightItem& i : items)
-    if (!i.ok) return i.name + ": " + i.detail;
-  return items.empty() ? "the pre-flight check did not run" : "";
+bool InFault(epos2::Cia402State s) {
+  return s == epos2::Cia402State::kFault || s == epos2::Cia402State::kFaultReactionActive;
 }
+
+std::string SignalName(int signal) {
+  if (signal == SIGINT) return "SIGINT";
+  if (signal == SIGTERM) return "SIGTERM";
+  return signal == 0 ? "a stop request" : "signal " + std::to_string(signal);
+}
+
+}  // namespace
 
 JointRig::JointRig(const JointRigConfig& config)
     : config_(Checked(config)),
@@ -135,6 +136,8 @@ void JointRig::Open(std::unique_ptr<can::CanTransport> transport) {
   drive_ = std::move(drive);
   client_ = std::move(client);
   sensor_ = std::move(sensor);
+  joints_.clear();
+  joints_.push_back({drive_.get(), nullptr});
 }
 
 std::unique_ptr<systems::Diagram> JointRig::BuildWorld() {
@@ -147,185 +150,661 @@ double JointRig::HoldSetpoint() const {
                                                                    : 0.0;
 }
 
-// ------------------------------------------------------------------------------ pre-flight
+// ------------------------------------------------------------------------------ the loop of phases
 
-bool JointRig::CheckPreflight(PreflightReport* report, double start, bool reset_fault) {
-  auto add = [&](std::string name, bool ok, std::string detail) {
-    report->items.push_back({std::move(name), ok, std::move(detail)});
-    return ok;
-  };
-  const safety::SafetyLimits& l = config_.limits;
-  if (!add("limits set", true,
-           Format("angle [%.4f, %.4f] rad, |velocity| %.3g rad/s, braking %.3g rad/s^2, |current| "
-                  "%.3g A, |torque| %.3g N m (= %.3g N x %.3g m unless set), |force| %.3g N, "
-                  "setpoint rate %.3g %s, sensor age %.3g s, %d consecutive deadline misses",
-                  l.angle_min_rad, l.angle_max_rad, l.velocity_rad_s, l.braking_deceleration_rad_s2,
-                  l.current_a, l.EffectiveExternalTorque(), l.contact_force_n,
-                  l.contact_lever_arm_m, l.contact_force_n, l.setpoint_rate,
-                  safety::SetpointRateUnit(config_.SetpointKind()), l.sensor_age_s,
-                  l.deadline_misses)))
-    return false;
-
-  const std::uint8_t node = config_.drive.node_id;
-  // A drive left in fault keeps its 402 state through the NMT reset communication that starts
-  // the configuration, but not its error history: 0x1003 is in the communication profile area,
-  // which that reset returns to its power-on values (CiA 301). So the last error is read first,
-  // while it is still there (by SDO, which works in pre-operational and operational; a drive that
-  // does not answer is left to the configuration's own, clearer, error).
-  std::uint16_t error_before_reset = 0;
-  try {
-    const auto sw =
-        static_cast<std::uint16_t>(master_->ReadSdo(node, epos2::object::kStatusword, false));
-    const epos2::Cia402State state = epos2::DecodeStatusword(sw);
-    if (state == epos2::Cia402State::kFault || state == epos2::Cia402State::kFaultReactionActive)
-      error_before_reset = static_cast<std::uint16_t>(
-          master_->ReadSdo(node, canopen::ObjectAddress{0x1003, 1}, false) & 0xFFFF);
-  } catch (const std::exception&) {
-  }
-  try {
-    drive_->Configure();
-  } catch (const std::exception& e) {
-    return add("drive found and configured", false, e.what());
-  }
-  std::string name;
-  try {
-    name = master_->ReadSdoString(node, epos2::object::kDeviceName);
-  } catch (const std::exception&) {
-    name = "(device name not readable)";
-  }
-  add("drive found and configured", true,
-      Format("node %u \"%s\" on %s: identity checked, %s, every start-up object written and read "
-             "back, PDOs mapped",
-             node, name.c_str(), config_.can_uri.c_str(),
-             std::string(epos2::Epos2ModeName(config_.drive.mode)).c_str()));
-
-  try {
-    drive_->StartOperational();
-  } catch (const std::exception& e) {
-    return add("drive operational", false, e.what());
-  }
-  add("drive operational", true, "NMT operational, heartbeat received");
-
-  // The drive's 402 state, read by SDO (nothing moves).
-  try {
-    const auto sw =
-        static_cast<std::uint16_t>(master_->ReadSdo(node, epos2::object::kStatusword, false));
-    epos2::Cia402State state = epos2::DecodeStatusword(sw);
-    if (state == epos2::Cia402State::kFault || state == epos2::Cia402State::kFaultReactionActive) {
-      std::uint16_t code = error_before_reset;
-      bool known = code != 0;
-      if (!known) {
-        try {
-          code = static_cast<std::uint16_t>(
-              master_->ReadSdo(node, canopen::ObjectAddress{0x1003, 1}, false) & 0xFFFF);
-          known = true;
-        } catch (const std::exception&) {
-        }
-      }
-      const std::string last =
-          known ? Format("0x%04X %s", code, Text(epos2::Epos2ErrorCodeText(code))) : "unknown";
-      if (!reset_fault)
-        return add("drive not in fault", false,
-                   "the drive is in fault (last error " + last +
-                       "): find and remove the cause, then run again with --reset-fault (a "
-                       "restart after a fault is an explicit act)");
-      drive_->ResetFault();
-      add("drive not in fault", true,
-          "the drive was in fault (last error " + last + "); reset as asked (--reset-fault)");
-    } else {
-      add("drive not in fault", true,
-          Format("state \"%s\" (statusword 0x%04X)", Text(epos2::Cia402StateName(state)), sw));
-    }
-  } catch (const std::exception& e) {
-    return add("drive not in fault", false, e.what());
-  }
-
-  // The sensor streams, with a healthy status.
-  try {
-    const Clock::time_point begin = Clock::now();
-    const auto timeout = std::chrono::duration_cast<Clock::duration>(
-        std::chrono::duration<double>(config_.netft_start_timeout_s));
-    client_->StartStreaming();
-    sensor_->MarkStreamingStart(begin);
-    Clock::time_point next_request = begin + std::chrono::milliseconds(50);
-    while (!client_->has_sample() && Clock::now() - begin < timeout) {
-      master_->RunUntil(std::min(next_request, begin + timeout));  // keeps the heartbeat going
-      client_->Poll(std::chrono::microseconds(0));
-      if (!client_->has_sample() && Clock::now() >= next_request) {
-        client_->StartStreaming();  // a start request is one datagram and may be lost
-        next_request += std::chrono::milliseconds(50);
-      }
-    }
-    if (!client_->has_sample())
-      return add("sensor streaming", false,
-                 Format("no record from the Net F/T at %s within %.3g s of the streaming request "
-                        "(%llu socket errors: is the box on, at this address, on this network?)",
-                        client_->endpoint().c_str(), config_.netft_start_timeout_s,
-                        static_cast<unsigned long long>(client_->stats().socket_errors)));
-    // Let a few records come to judge the status on a settled stream.
-    master_->RunUntil(Clock::now() + std::chrono::milliseconds(20));
-    sensor_->Update(Clock::now());
-    const std::uint32_t status = sensor_->reading().status;
-    if (ConditionOf(status) != safety::SensorCondition::kOk)
-      return add("sensor streaming", false,
-                 "the Net F/T reports status 0x" + Format("%08X", status) + ": " +
-                     netft::DescribeNetFtStatus(status));
-    add("sensor streaming", true,
-        Format("records from %s, status healthy, |F| = %.3f N, tau = %.4f N m (untared)",
-               client_->endpoint().c_str(), sensor_->reading().force_n,
-               sensor_->reading().torque_nm));
-  } catch (const std::exception& e) {
-    return add("sensor streaming", false, e.what());
-  }
-
-  // The joint inside its limits, and its distance to the controller's start.
-  double angle = 0;
-  try {
-    angle = drive_->units().CountsToPosition(
-        master_->ReadSdo(node, epos2::object::kPositionActual, true));
-  } catch (const std::exception& e) {
-    return add("joint inside its limits", false, e.what());
-  }
-  if (angle < l.angle_min_rad || angle > l.angle_max_rad)
-    return add("joint inside its limits", false,
-               Format("the joint is at %.4f rad, outside [%.4f, %.4f] rad: move it inside by hand "
-                      "(drive disabled) before the run",
-                      angle, l.angle_min_rad, l.angle_max_rad));
-  add("joint inside its limits", true,
-      Format("at %.4f rad, inside [%.4f, %.4f] rad", angle, l.angle_min_rad, l.angle_max_rad));
-
-  if (start < l.angle_min_rad || start > l.angle_max_rad)
-    return add("start angle reachable", false,
-               Format("the controller starts at %.4f rad, outside the angle limits [%.4f, %.4f] "
-                      "rad",
-                      start, l.angle_min_rad, l.angle_max_rad));
-  if (config_.SetpointKind() == safety::SetpointKind::kPosition) {
-    add("start angle reachable", true,
-        Format("the joint will move %.4f rad to the controller's start angle %.4f rad at <= %.3g "
-               "rad/s",
-               start - angle, start, config_.approach_speed_rad_s));
-  } else if (std::abs(angle - start) > config_.start_tolerance_rad) {
-    return add("start angle reachable", false,
-               Format("the joint is at %.4f rad, %.4f rad from the controller's start angle %.4f "
-                      "rad, more than start.tolerance = %.4f rad: in %s mode the rig does not "
-                      "move it there; move it by hand (drive disabled)",
-                      angle, angle - start, start, config_.start_tolerance_rad,
-                      safety::SetpointKindName(config_.SetpointKind())));
-  } else {
-    add("start angle reachable", true,
-        Format("the joint is %.4f rad from the controller's start angle", angle - start));
-  }
-  return true;
+double JointRig::SinceRunStart(Clock::time_point t) const {
+  return std::chrono::duration<double>(t - run_start_).count();
 }
 
-PreflightReport JointRig::Preflight(double start_angle_rad, bool reset_fault) {
-  PreflightReport report;
-  if (!is_open()) {
-    report.items.push_back({"rig open", false, "JointRig::Open() was not called"});
-    return report;
+bool JointRig::StopRequested(RigPhase phase) const {
+  if (stop_ == nullptr) return false;
+  // The stop ramp and the stop are the answer to a request: only a further one acts there.
+  if (phase == RigPhase::kRamp || phase == RigPhase::kStop)
+    return stop_->requests() > stop_requests_at_phase_start_;
+  return stop_->requested();
+}
+
+void JointRig::RunPhases(RigPhase first, RigPhase last) {
+  for (RigPhase p = first; p != RigPhase::kNone;) {
+    const PhaseEnd end = RunPhase(p);
+    if (p == last && (end == PhaseEnd::kDone || end == PhaseEnd::kSkipped)) break;
+    p = Next(p, end);
   }
-  preflight_passed_ = CheckPreflight(&report, start_angle_rad, reset_fault);
-  return report;
+}
+
+RigPhase JointRig::Next(RigPhase p, PhaseEnd end) const {
+  switch (end) {
+    case PhaseEnd::kFault:
+      return p == RigPhase::kStop ? RigPhase::kNone : RigPhase::kStop;  // watch the quick stop
+    case PhaseEnd::kFailed:
+      return enabled_ && p != RigPhase::kStop ? RigPhase::kStop : RigPhase::kNone;
+    case PhaseEnd::kStopped:
+      if (p == RigPhase::kRamp) return RigPhase::kStop;  // cut short: watch the quick stop
+      // Once enabled, the controlled stop; before, nothing moves that would need stopping.
+      return enabled_ && p != RigPhase::kStop ? RigPhase::kRamp : RigPhase::kNone;
+    case PhaseEnd::kDone:
+    case PhaseEnd::kSkipped:
+      break;
+  }
+  // The privileges and the pre-flight's phases follow one another in their (RigPhase's) order.
+  if (p >= RigPhase::kPrivileges && p < RigPhase::kJointPosition)
+    return static_cast<RigPhase>(static_cast<int>(p) + 1);
+  const bool tare_disabled = config_.tare_when == JointRigConfig::TareWhen::kDisabled;
+  switch (p) {
+    case RigPhase::kJointPosition:
+      return tare_disabled ? RigPhase::kTare : RigPhase::kEnable;
+    case RigPhase::kTare:
+      return enabled_ ? RigPhase::kControl : RigPhase::kEnable;
+    case RigPhase::kEnable:
+      return RigPhase::kApproach;
+    case RigPhase::kApproach:
+      return tare_disabled ? RigPhase::kControl : RigPhase::kTare;
+    case RigPhase::kControl:
+      return RigPhase::kRamp;
+    case RigPhase::kRamp:
+      return RigPhase::kStop;
+    default:  // kStop, and kNone
+      return RigPhase::kNone;
+  }
+}
+
+JointRig::PhaseEnd JointRig::RunPhase(RigPhase phase) {
+  phase_ = phase;
+  phase_start_ = Clock::now();
+  stop_requests_at_phase_start_ = stop_ != nullptr ? stop_->requests() : 0;
+  PhaseEnd end = PhaseEnd::kStopped;
+  // A request that came before the phase: nothing of it is begun.
+  if (!StopRequested(phase)) {
+    try {
+      switch (Enter(phase, phase_start_)) {
+        case Progress::kDone:
+          end = PhaseEnd::kDone;
+          break;
+        case Progress::kSkipped:
+          end = PhaseEnd::kSkipped;
+          break;
+        case Progress::kFailed:
+          end = PhaseEnd::kFailed;
+          break;
+        case Progress::kContinue:
+          end = IsPeriodic(phase) ? RunPeriodicPhase(phase) : RunEventDrivenPhase(phase);
+          break;
+      }
+    } catch (const std::exception& e) {
+      if (IsPreflight(phase))
+        AddItem(phase, ItemOf(phase), false, e.what());
+      else
+        Failure(RigRunOutcome::kError, std::string(RigPhaseName(phase)) + ": " + e.what());
+      end = PhaseEnd::kFailed;
+    }
+  }
+  for (RigJoint& j : joints_) j.operation.reset();  // an operation left by a stop is abandoned
+  const Clock::time_point now = Clock::now();
+
+  // What the phase's end leaves to be recorded or done.
+  if (phase == RigPhase::kTare && end != PhaseEnd::kStopped) end = FinishTare(end);
+  if (phase == RigPhase::kControl && control_start_ != Clock::time_point{}) {
+    report_.control_start_monotonic_s =
+        std::chrono::duration<double>(control_start_.time_since_epoch()).count();
+    report_.controller_time_s = context_->time();
+  }
+  if (phase == RigPhase::kRamp && end == PhaseEnd::kDone)
+    AddEvent(ControlTime(now),
+             Format("setpoint ramped from %.6g to hold %.6g %s over %.3g s", phase_start_value_,
+                    phase_end_value_, safety::SetpointUnit(config_.SetpointKind()),
+                    config_.stop_ramp_s));
+  if (phase == RigPhase::kJointPosition && end == PhaseEnd::kDone && loop_ != nullptr)
+    PrepareLoop();
+  if (end == PhaseEnd::kStopped) NoteStop(phase, now);
+  if (end == PhaseEnd::kFault && fault_phase_[0] == '\0') fault_phase_ = RigPhaseName(phase).data();
+  if ((end == PhaseEnd::kFailed || end == PhaseEnd::kStopped) && ended_in_.empty())
+    ended_in_ = std::string(RigPhaseName(phase));
+  report_.phases.push_back({std::string(RigPhaseName(phase)), SinceRunStart(phase_start_),
+                            std::chrono::duration<double>(now - phase_start_).count(),
+                            EndName(end == PhaseEnd::kDone, end == PhaseEnd::kSkipped,
+                                    end == PhaseEnd::kFailed, end == PhaseEnd::kStopped)});
+  last_phase_ = phase;
+  phase_ = RigPhase::kNone;
+  return end;
+}
+
+JointRig::PhaseEnd JointRig::RunEventDrivenPhase(RigPhase phase) {
+  for (;;) {
+    const Clock::time_point now = Clock::now();
+    master_->Poll(now);
+    wake_at_ = Clock::time_point::max();
+    switch (Step(phase, now)) {
+      case Progress::kContinue:
+        break;
+      case Progress::kDone:
+        return PhaseEnd::kDone;
+      case Progress::kSkipped:
+        return PhaseEnd::kSkipped;
+      case Progress::kFailed:
+        return PhaseEnd::kFailed;
+    }
+    if (StopRequested(phase)) return PhaseEnd::kStopped;
+    WaitForWork(std::min({master_->NextDeadline(), wake_at_, Clock::now() + kLongestWait}),
+                phase == RigPhase::kSensorStreaming);
+  }
+}
+
+void JointRig::WaitForWork(Clock::time_point until, bool sensor) {
+  const Clock::time_point now = Clock::now();
+  if (until <= now) return;
+  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(until - now).count();
+  timespec ts{static_cast<time_t>(ns / 1000000000), static_cast<long>(ns % 1000000000)};
+  pollfd fds[2] = {{transport_->fd(), POLLIN, 0}, {client_->fd(), POLLIN, 0}};
+  // A signal ends the wait at once (EINTR): the stop request is looked at right after.
+  ::ppoll(fds, sensor ? 2 : 1, &ts, nullptr);
+}
+
+JointRig::PhaseEnd JointRig::RunPeriodicPhase(RigPhase phase) {
+  realtime::RealTimeRunner runner({std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                      std::chrono::duration<double>(config_.period_s))},
+                                  phase == RigPhase::kControl ? record_.get() : nullptr);
+  tick_end_ = PhaseEnd::kDone;
+  const Clock::time_point start = Clock::now() + std::chrono::microseconds(200);
+  if (phase == RigPhase::kControl) control_start_ = start;
+  runner.Run(*this, start);
+  return tick_end_;
+}
+
+void JointRig::NoteStop(RigPhase phase, Clock::time_point now) {
+  const std::string name(RigPhaseName(phase));
+  std::string action;
+  if (IsPreflight(phase) || phase == RigPhase::kPrivileges) {
+    action = "nothing was enabled: the run ended in the pre-flight";
+  } else if (phase == RigPhase::kEnable) {
+    // The enable's last controlword may have switched the power stage on: off again, at once.
+    for (RigJoint& j : joints_) j.drive->RequestDisableVoltage(now);
+    master_->Flush();
+    action = "the enable was cut short: disable voltage sent, nothing moved";
+  } else if (phase == RigPhase::kTare && !enabled_) {
+    action = "nothing was enabled: the run ended in the tare";
+  } else if (phase == RigPhase::kRamp) {
+    action =
+        "the stop ramp was cut short: quick stop sent, the drive brakes on its quick stop "
+        "ramp (0x6085) and switches off";
+  } else if (phase == RigPhase::kStop) {
+    action = "the stop's wait was cut short: the drive was left to switch off by itself";
+  } else {
+    action = "controlled stop: the setpoint ramped to hold over stop.ramp, then the drive disabled";
+  }
+  RigStopRecord& s = report_.stop;
+  if (!s.requested) {
+    s.requested = true;
+    s.signal = stop_ != nullptr ? stop_->signal_number() : 0;
+    s.phase = name;
+    s.time_s = SinceRunStart(now);
+    s.action = action;
+  } else {
+    s.action += "; a further request in phase \"" + name + "\": " + action;
+  }
+  AddEvent(ControlTime(now),
+           "stop requested (" + SignalName(s.signal) + ") in phase \"" + name + "\": " + action);
+}
+
+// ------------------------------------------------------------------------------ the phases
+
+JointRig::Progress JointRig::Enter(RigPhase phase, Clock::time_point now) {
+  read_stage_ = 0;
+  const double T = config_.period_s;
+  switch (phase) {
+    case RigPhase::kNone:
+      return Progress::kDone;
+    case RigPhase::kPrivileges:
+      report_.privileges = realtime::RealTimePrivileges::Request(config_.realtime);
+      privileges_requested_ = true;
+      if (config_.require_realtime && !report_.privileges.complete()) {
+        Failure(RigRunOutcome::kPreflightFailed,
+                "real-time privileges refused (realtime.require is true): " +
+                    report_.privileges.Refused());
+        return Progress::kFailed;
+      }
+      return Progress::kDone;
+    case RigPhase::kLimits: {
+      const safety::SafetyLimits& l = config_.limits;
+      AddItem(phase, "limits set", true,
+              Format("angle [%.4f, %.4f] rad, |velocity| %.3g rad/s, braking %.3g rad/s^2, "
+                     "|current| %.3g A, |torque| %.3g N m (= %.3g N x %.3g m unless set), |force| "
+                     "%.3g N, setpoint rate %.3g %s, sensor age %.3g s, %d consecutive deadline "
+                     "misses",
+                     l.angle_min_rad, l.angle_max_rad, l.velocity_rad_s,
+                     l.braking_deceleration_rad_s2, l.current_a, l.EffectiveExternalTorque(),
+                     l.contact_force_n, l.contact_lever_arm_m, l.contact_force_n, l.setpoint_rate,
+                     safety::SetpointRateUnit(config_.SetpointKind()), l.sensor_age_s,
+                     l.deadline_misses));
+      return Progress::kDone;
+    }
+    case RigPhase::kBootWait:
+      // A drive left in fault keeps its 402 state through the NMT reset communication that
+      // starts the configuration, but not its error history: 0x1003 is in the communication
+      // profile area, which that reset returns to its power-on values (CiA 301). So the last
+      // error is read first, while it is still there (a drive that does not answer is left to
+      // the boot wait's own, clearer, error).
+      error_before_reset_ = 0;
+      StartReads({SdoSequence::Read(epos2::object::kStatusword)}, now);
+      return Progress::kContinue;
+    case RigPhase::kFaultCheck:
+      StartReads({SdoSequence::Read(epos2::object::kStatusword)}, now);
+      return Progress::kContinue;
+    case RigPhase::kSensorStreaming:
+      sensor_deadline_ = now + std::chrono::duration_cast<Clock::duration>(
+                                   std::chrono::duration<double>(config_.netft_start_timeout_s));
+      client_->StartStreaming();
+      sensor_->MarkStreamingStart(now);
+      sensor_next_request_ = now + std::chrono::milliseconds(50);
+      sensor_settled_at_ = Clock::time_point::max();
+      return Progress::kContinue;
+    case RigPhase::kJointPosition:
+      StartReads({SdoSequence::Read(epos2::object::kPositionActual, true)}, now);
+      return Progress::kContinue;
+    case RigPhase::kTare:
+      // The joint held still, nobody touching the handle: before enabling when asked
+      // (tare.when = disabled: the joint at rest by itself), else while the drive holds it.
+      tare_powered_ = enabled_;
+      phase_end_value_ =
+          config_.SetpointKind() == safety::SetpointKind::kPosition ? start_angle_rad_ : 0.0;
+      phase_duration_s_ = config_.tare_duration_s;
+      phase_ticks_ = std::max(1L, static_cast<long>(std::llround(config_.tare_duration_s / T)));
+      return Progress::kContinue;
+    case RigPhase::kApproach:
+      return EnterApproach();
+    case RigPhase::kControl:
+      AddEvent(0, Format("control loop: %ld ticks of %.6g s, %s pacing", control_ticks_, T,
+                         std::string(RigPacingName(config_.pacing)).c_str()));
+      if (observer_ != nullptr) observer_->ControlLoopStarts();
+      phase_ticks_ = std::max(1L, control_ticks_);
+      return Progress::kContinue;
+    case RigPhase::kRamp:
+      phase_start_value_ = last_sent_setpoint_;
+      phase_end_value_ = HoldSetpoint();
+      phase_duration_s_ = config_.stop_ramp_s;
+      phase_ticks_ = static_cast<long>(std::llround(config_.stop_ramp_s / T)) + 1;
+      return Progress::kContinue;
+    case RigPhase::kStop:
+      // After a fault (or the operator's quick stop) the drive brakes by itself: watch it; else
+      // disable it.
+      watch_stop_ = supervisor_.tripped() || quick_stop_sent_;
+      watch_next_sync_ = now;
+      return Progress::kContinue;
+    case RigPhase::kSdoConfiguration:
+    case RigPhase::kPdoMapping:
+    case RigPhase::kOperational:
+    case RigPhase::kEnable:
+      return Progress::kContinue;  // the drives' operations begin at the first step
+  }
+  return Progress::kDone;
+}
+
+JointRig::Progress JointRig::Step(RigPhase phase, Clock::time_point now) {
+  switch (phase) {
+    case RigPhase::kBootWait:
+      return StepBootWait(now);
+    case RigPhase::kSdoConfiguration:
+      return StepSdoConfiguration(now);
+    case RigPhase::kPdoMapping: {
+      const Progress p = StepDrives(Epos2Operation::Kind::kPdoMapping, now);
+      if (p == Progress::kFailed) AddItem(phase, ItemOf(phase), false, drive_error_);
+      if (p == Progress::kDone)
+        AddItem(phase, ItemOf(phase), true,
+                Format("node %u \"%s\" on %s: identity checked, %s, every start-up object written "
+                       "and read back, PDOs mapped",
+                       config_.drive.node_id, device_name_.c_str(), config_.can_uri.c_str(),
+                       std::string(epos2::Epos2ModeName(config_.drive.mode)).c_str()));
+      return p;
+    }
+    case RigPhase::kOperational: {
+      const Progress p = StepDrives(Epos2Operation::Kind::kOperational, now);
+      if (p == Progress::kFailed) AddItem(phase, ItemOf(phase), false, drive_error_);
+      if (p == Progress::kDone)
+        AddItem(phase, ItemOf(phase), true, "NMT operational, heartbeat received");
+      return p;
+    }
+    case RigPhase::kFaultCheck:
+      return StepFaultCheck(now);
+    case RigPhase::kSensorStreaming:
+      return StepSensorStreaming(now);
+    case RigPhase::kJointPosition:
+      return StepJointPosition(now);
+    case RigPhase::kEnable: {
+      const Progress p = StepDrives(Epos2Operation::Kind::kEnable, now);
+      if (p == Progress::kFailed) {
+        Failure(RigRunOutcome::kPreflightFailed, "enable failed: " + drive_error_);
+        // Whatever the enable reached (switched on: the power stage may be on), off again.
+        for (RigJoint& j : joints_) j.drive->RequestDisableVoltage(now);
+      }
+      return p == Progress::kDone ? FinishEnable(now) : p;
+    }
+    case RigPhase::kStop:
+      return StepStop(now);
+    default:
+      return Progress::kDone;
+  }
+}
+
+JointRig::Progress JointRig::StepDrives(Epos2Operation::Kind kind, Clock::time_point now) {
+  bool all_done = true;
+  for (RigJoint& j : joints_) {
+    if (!j.operation) {
+      j.operation = std::make_unique<Epos2Operation>(*j.drive, kind);
+      j.operation->Begin(now);
+    }
+    switch (j.operation->Step(now)) {
+      case Epos2Operation::Status::kFailed:
+        drive_error_ = j.operation->error();
+        return Progress::kFailed;
+      case Epos2Operation::Status::kDone:
+        break;
+      default:
+        all_done = false;
+        wake_at_ = std::min(wake_at_, j.operation->wake_at());
+    }
+  }
+  if (!all_done) return Progress::kContinue;
+  for (RigJoint& j : joints_) j.operation.reset();
+  return Progress::kDone;
+}
+
+void JointRig::StartReads(std::vector<SdoSequence::Item> steps, Clock::time_point now) {
+  reads_ = std::make_unique<SdoSequence>(*master_, config_.drive.node_id, std::move(steps));
+  reads_->Begin(now);
+}
+
+JointRig::Progress JointRig::StepBootWait(Clock::time_point now) {
+  if (read_stage_ < 2) {
+    const SdoSequence::Status s = reads_->Step(now);
+    if (s == SdoSequence::Status::kInProgress) return Progress::kContinue;
+    if (read_stage_ == 0 && s == SdoSequence::Status::kDone &&
+        InFault(epos2::DecodeStatusword(static_cast<std::uint16_t>(reads_->value(0))))) {
+      StartReads({SdoSequence::Read({0x1003, 1})}, now);
+      read_stage_ = 1;
+      return Progress::kContinue;
+    }
+    if (read_stage_ == 1 && s == SdoSequence::Status::kDone)
+      error_before_reset_ = static_cast<std::uint16_t>(reads_->value(0) & 0xFFFF);
+    read_stage_ = 2;
+  }
+  configuration_begun_ = true;  // the NMT reset communication goes out now
+  const Progress p = StepDrives(Epos2Operation::Kind::kBootWait, now);
+  if (p == Progress::kFailed)
+    AddItem(RigPhase::kBootWait, ItemOf(RigPhase::kBootWait), false, drive_error_);
+  return p;
+}
+
+JointRig::Progress JointRig::StepSdoConfiguration(Clock::time_point now) {
+  if (read_stage_ == 0) {
+    const Progress p = StepDrives(Epos2Operation::Kind::kConfiguration, now);
+    if (p == Progress::kFailed)
+      AddItem(RigPhase::kSdoConfiguration, ItemOf(RigPhase::kSdoConfiguration), false,
+              drive_error_);
+    if (p != Progress::kDone) return p;
+    StartReads({SdoSequence::ReadString(epos2::object::kDeviceName)}, now);
+    read_stage_ = 1;
+  }
+  const SdoSequence::Status s = reads_->Step(now);
+  if (s == SdoSequence::Status::kInProgress) return Progress::kContinue;
+  device_name_ = s == SdoSequence::Status::kDone ? reads_->text(0) : "(device name not readable)";
+  return Progress::kDone;
+}
+
+JointRig::Progress JointRig::StepFaultCheck(Clock::time_point now) {
+  const RigPhase phase = RigPhase::kFaultCheck;
+  if (read_stage_ == 0) {  // the drive's 402 state, read by SDO (nothing moves)
+    const SdoSequence::Status s = reads_->Step(now);
+    if (s == SdoSequence::Status::kInProgress) return Progress::kContinue;
+    if (s == SdoSequence::Status::kFailed) {
+      AddItem(phase, ItemOf(phase), false, reads_->error());
+      return Progress::kFailed;
+    }
+    fault_statusword_ = static_cast<std::uint16_t>(reads_->value(0));
+    const epos2::Cia402State state = epos2::DecodeStatusword(fault_statusword_);
+    if (!InFault(state)) {
+      AddItem(phase, ItemOf(phase), true,
+              Format("state \"%s\" (statusword 0x%04X)", Text(epos2::Cia402StateName(state)),
+                     fault_statusword_));
+      return Progress::kDone;
+    }
+    fault_last_error_ = error_before_reset_ != 0
+                            ? Format("0x%04X %s", error_before_reset_,
+                                     Text(epos2::Epos2ErrorCodeText(error_before_reset_)))
+                            : std::string();
+    read_stage_ = 2;
+    if (error_before_reset_ == 0) {
+      StartReads({SdoSequence::Read({0x1003, 1})}, now);
+      read_stage_ = 1;
+    }
+  }
+  if (read_stage_ == 1) {
+    const SdoSequence::Status s = reads_->Step(now);
+    if (s == SdoSequence::Status::kInProgress) return Progress::kContinue;
+    if (s == SdoSequence::Status::kDone) {
+      const auto code = static_cast<std::uint16_t>(reads_->value(0) & 0xFFFF);
+      fault_last_error_ = Format("0x%04X %s", code, Text(epos2::Epos2ErrorCodeText(code)));
+    }
+    read_stage_ = 2;
+  }
+  const std::string last = fault_last_error_.empty() ? "unknown" : fault_last_error_;
+  if (!reset_fault_) {
+    AddItem(phase, ItemOf(phase), false,
+            "the drive is in fault (last error " + last +
+                "): find and remove the cause, then run again with --reset-fault (a restart "
+                "after a fault is an explicit act)");
+    return Progress::kFailed;
+  }
+  const Progress p = StepDrives(Epos2Operation::Kind::kFaultReset, now);
+  if (p == Progress::kFailed) AddItem(phase, ItemOf(phase), false, drive_error_);
+  if (p == Progress::kDone)
+    AddItem(phase, ItemOf(phase), true,
+            "the drive was in fault (last error " + last + "); reset as asked (--reset-fault)");
+  return p;
+}
+
+JointRig::Progress JointRig::StepSensorStreaming(Clock::time_point now) {
+  const RigPhase phase = RigPhase::kSensorStreaming;
+  client_->Poll(std::chrono::microseconds(0));
+  if (!client_->has_sample()) {
+    if (now >= sensor_deadline_) {
+      AddItem(phase, ItemOf(phase), false,
+              Format("no record from the Net F/T at %s within %.3g s of the streaming request "
+                     "(%llu socket errors: is the box on, at this address, on this network?)",
+                     client_->endpoint().c_str(), config_.netft_start_timeout_s,
+                     static_cast<unsigned long long>(client_->stats().socket_errors)));
+      return Progress::kFailed;
+    }
+    if (now >= sensor_next_request_) {
+      client_->StartStreaming();  // a start request is one datagram and may be lost
+      sensor_next_request_ += std::chrono::milliseconds(50);
+    }
+    wake_at_ = std::min(sensor_next_request_, sensor_deadline_);
+    return Progress::kContinue;
+  }
+  // Let a few records come to judge the status on a settled stream.
+  if (sensor_settled_at_ == Clock::time_point::max())
+    sensor_settled_at_ = now + std::chrono::milliseconds(20);
+  if (now < sensor_settled_at_) {
+    wake_at_ = sensor_settled_at_;
+    return Progress::kContinue;
+  }
+  sensor_->Update(now);
+  const std::uint32_t status = sensor_->reading().status;
+  if (ConditionOf(status) != safety::SensorCondition::kOk) {
+    AddItem(phase, ItemOf(phase), false,
+            "the Net F/T reports status 0x" + Format("%08X", status) + ": " +
+                netft::DescribeNetFtStatus(status));
+    return Progress::kFailed;
+  }
+  AddItem(phase, ItemOf(phase), true,
+          Format("records from %s, status healthy, |F| = %.3f N, tau = %.4f N m (untared)",
+                 client_->endpoint().c_str(), sensor_->reading().force_n,
+                 sensor_->reading().torque_nm));
+  return Progress::kDone;
+}
+
+JointRig::Progress JointRig::StepJointPosition(Clock::time_point now) {
+  const RigPhase phase = RigPhase::kJointPosition;
+  const SdoSequence::Status s = reads_->Step(now);
+  if (s == SdoSequence::Status::kInProgress) return Progress::kContinue;
+  if (s == SdoSequence::Status::kFailed) {
+    AddItem(phase, "joint inside its limits", false, reads_->error());
+    return Progress::kFailed;
+  }
+  const safety::SafetyLimits& l = config_.limits;
+  const double angle = drive_->units().CountsToPosition(reads_->value(0));
+  const double start = start_angle_rad_;
+  if (angle < l.angle_min_rad || angle > l.angle_max_rad) {
+    AddItem(phase, "joint inside its limits", false,
+            Format("the joint is at %.4f rad, outside [%.4f, %.4f] rad: move it inside by hand "
+                   "(drive disabled) before the run",
+                   angle, l.angle_min_rad, l.angle_max_rad));
+    return Progress::kFailed;
+  }
+  AddItem(phase, "joint inside its limits", true,
+          Format("at %.4f rad, inside [%.4f, %.4f] rad", angle, l.angle_min_rad, l.angle_max_rad));
+  if (start < l.angle_min_rad || start > l.angle_max_rad) {
+    AddItem(phase, "start angle reachable", false,
+            Format("the controller starts at %.4f rad, outside the angle limits [%.4f, %.4f] rad",
+                   start, l.angle_min_rad, l.angle_max_rad));
+    return Progress::kFailed;
+  }
+  if (config_.SetpointKind() == safety::SetpointKind::kPosition) {
+    AddItem(phase, "start angle reachable", true,
+            Format("the joint will move %.4f rad to the controller's start angle %.4f rad at <= "
+                   "%.3g rad/s",
+                   start - angle, start, config_.approach_speed_rad_s));
+  } else if (std::abs(angle - start) > config_.start_tolerance_rad) {
+    AddItem(phase, "start angle reachable", false,
+            Format("the joint is at %.4f rad, %.4f rad from the controller's start angle %.4f "
+                   "rad, more than start.tolerance = %.4f rad: in %s mode the rig does not move "
+                   "it there; move it by hand (drive disabled)",
+                   angle, angle - start, start, config_.start_tolerance_rad,
+                   safety::SetpointKindName(config_.SetpointKind())));
+    return Progress::kFailed;
+  } else {
+    AddItem(phase, "start angle reachable", true,
+            Format("the joint is %.4f rad from the controller's start angle", angle - start));
+  }
+  preflight_passed_ = true;
+  return Progress::kDone;
+}
+
+JointRig::Progress JointRig::FinishEnable(Clock::time_point now) {
+  enabled_ = true;
+  AddEvent(-1, "drive enabled (operation enabled), holding its position");
+  supervisor_.SetReference(HoldSetpoint());
+  master_->Poll(now);
+  DrainMasterEvents(-1);
+  // Events of the start-up (the boot-up after NMT reset, the fault reset's EMCY 0x0000) are not
+  // the run's.
+  emcy_count_ = 0;
+  heartbeat_losses_ = 0;
+  boot_up_seen_ = false;
+  seen_count_ = 0;
+  missed_cycles_at_start_ = drive_->missed_cycles();
+  rejected_at_start_ = drive_->rejected_setpoints();
+  return Progress::kDone;
+}
+
+JointRig::Progress JointRig::EnterApproach() {
+  // Position mode: move to the controller's start angle unless the first command is a step the
+  // setpoint rate allows anyway.
+  if (config_.SetpointKind() != safety::SetpointKind::kPosition) return Progress::kSkipped;
+  const double T = config_.period_s;
+  const double from = drive_->feedback().position_rad;
+  const double distance = std::abs(start_angle_rad_ - from);
+  if (distance <= 0.5 * config_.limits.setpoint_rate * T) {
+    AddEvent(-1, Format("no approach: the joint is %.6f rad from the start angle %.4f rad",
+                        distance, start_angle_rad_));
+    return Progress::kSkipped;
+  }
+  // Minimum jerk peaks at 1.875 × the mean speed.
+  phase_duration_s_ = std::max(0.2, 1.875 * distance / config_.approach_speed_rad_s);
+  phase_start_value_ = from;
+  phase_end_value_ = start_angle_rad_;
+  AddEvent(-1, Format("approach: %.4f -> %.4f rad over %.3f s", from, start_angle_rad_,
+                      phase_duration_s_));
+  phase_ticks_ = static_cast<long>(std::llround((phase_duration_s_ + 0.1) / T)) + 1;
+  return Progress::kContinue;
+}
+
+JointRig::PhaseEnd JointRig::FinishTare(PhaseEnd end) {
+  report_.tare_bias = tare_.Bias();
+  report_.tare_spread = tare_.Spread();
+  report_.tare_samples = tare_.samples();
+  if (end != PhaseEnd::kDone) return end;
+  std::string problem = tare_.Check(config_.tare);
+  if (problem.empty() && tare_max_velocity_ > config_.tare_max_velocity_rad_s)
+    problem = Format(
+        "the joint moved at up to %.4f rad/s during the tare, above tare.max_velocity = %.4f "
+        "rad/s: it was not held still",
+        tare_max_velocity_, config_.tare_max_velocity_rad_s);
+  const double bias_torque = world::TorqueAboutJointAxis(config_.mapping, report_.tare_bias);
+  report_.tare_joint_torque_nm = bias_torque;
+  if (!problem.empty()) {
+    AddItem(RigPhase::kTare, "tare", false, problem);
+    return PhaseEnd::kFailed;
+  }
+  AddItem(RigPhase::kTare, "tare", true,
+          Format("drive %s; bias F = [%.3f, %.3f, %.3f] N, T = [%.4f, %.4f, %.4f] N m (%.5f N m "
+                 "about the joint) from %ld records (spread %.4f)",
+                 tare_powered_ ? "holding the joint" : "disabled", report_.tare_bias.force_N[0],
+                 report_.tare_bias.force_N[1], report_.tare_bias.force_N[2],
+                 report_.tare_bias.torque_Nm[0], report_.tare_bias.torque_Nm[1],
+                 report_.tare_bias.torque_Nm[2], bias_torque, report_.tare_samples,
+                 report_.tare_spread));
+  sensor_->SetBias(report_.tare_bias);
+  sensor_->Update(Clock::now());
+  return PhaseEnd::kDone;
+}
+
+JointRig::Progress JointRig::StepStop(Clock::time_point now) {
+  if (watch_stop_) {
+    // The drive brakes on its quick stop ramp and switches off; watch it (SYNCs keep its TPDO2
+    // coming) for at most a second, then leave it as it is: no fault reset, no re-enable.
+    drive_->Update(now);
+    const epos2::Cia402State s = drive_->state();
+    if (s == epos2::Cia402State::kSwitchOnDisabled || s == epos2::Cia402State::kFault ||
+        now - phase_start_ >= std::chrono::seconds(1)) {
+      AddEvent(ControlTime(now),
+               "the drive reached \"" + std::string(Text(epos2::Cia402StateName(s))) + "\" " +
+                   Format("%.0f ms after the quick stop",
+                          std::chrono::duration<double, std::milli>(now - phase_start_).count()));
+      enabled_ = false;
+      return Progress::kDone;
+    }
+    if (now >= watch_next_sync_) {
+      master_->SendSync();
+      watch_next_sync_ = std::max(watch_next_sync_ + std::chrono::milliseconds(1), now);
+    }
+    wake_at_ = watch_next_sync_;
+    return Progress::kContinue;
+  }
+  const Progress p = StepDrives(Epos2Operation::Kind::kDisable, now);
+  if (p == Progress::kContinue) return p;
+  AddEvent(ControlTime(now), p == Progress::kDone
+                                 ? std::string("drive disabled (switch on disabled)")
+                                 : "disable failed: " + drive_error_);
+  enabled_ = false;
+  return Progress::kDone;  // a disable that failed is recorded, not a failure of the run
+}
+
+// ------------------------------------------------------------------------------ items, failures
+
+bool JointRig::AddItem(RigPhase phase, std::string name, bool ok, std::string detail) {
+  report_.preflight.items.push_back(
+      {std::move(name), ok, std::move(detail), std::string(RigPhaseName(phase))});
+  if (!ok)
+    Failure(RigRunOutcome::kPreflightFailed,
+            "pre-flight check failed: " + report_.preflight.FirstFailure());
+  return ok;
+}
+
+void JointRig::Failure(RigRunOutcome outcome, std::string message) {
+  if (failed_) return;  // the first failure is the run's
+  failed_ = true;
+  failure_outcome_ = outcome;
+  failure_message_ = std::move(message);
 }
 
 // ------------------------------------------------------------------------------ the tick
@@ -452,7 +931,7 @@ void JointRig::BeginCycle(const TickTiming& timing, Clock::time_point now) {
   // tick) and are watched by every other check; their misses are counted (sync_timeouts), not
   // held against the limit.
   consecutive_misses_ =
-      phase_ != Phase::kControl
+      phase_ != RigPhase::kControl
           ? 0
           : timing.consecutive_misses + (sync_missed_ && !timing.deadline_missed ? 1 : 0);
   const double age = sensor_->reading().age_s;
@@ -483,104 +962,6 @@ void JointRig::SendPhaseSetpoint(double time_s, double setpoint) {
   Sent(d, accepted);
 }
 
-TickResult JointRig::Tick(const TickTiming& timing) {
-  TickResult result;
-  tick_ = timing.tick;
-  const double T = config_.period_s;
-  tick_time_s_ = static_cast<double>(timing.tick) * T;
-  BeginCycle(timing, timing.woke);
-  if (stop_ != nullptr && stop_->requested()) stop_requested_ = true;
-
-  switch (phase_) {
-    case Phase::kControl: {
-      try {
-        const systems::EventStatus status = executor_->Tick(tick_time_s_);
-        if (!status.ok) {
-          supervisor_.Trip(safety::SafetyFaultCause::kNonFinite, tick_, tick_time_s_,
-                           status.message.c_str());
-          QuickStop(tick_time_s_);
-        }
-      } catch (const std::exception& e) {
-        supervisor_.Trip(safety::SafetyFaultCause::kRunError, tick_, tick_time_s_, e.what());
-        QuickStop(tick_time_s_);
-      }
-      if (observer_ != nullptr) observer_->OnTick(*context_);
-      // The last tick is k = phase_ticks_ − 1 (t = duration); a stop request ends it at this one.
-      result.finished = supervisor_.tripped() || stop_requested_ || tick_ + 1 >= phase_ticks_;
-      break;
-    }
-    case Phase::kApproach:
-    case Phase::kRamp: {
-      const double s = phase_duration_s_ > 0 ? tick_time_s_ / phase_duration_s_ : 1.0;
-      const double blend = phase_ == Phase::kApproach ? MinimumJerk(s) : std::clamp(s, 0.0, 1.0);
-      SendPhaseSetpoint(tick_time_s_,
-                        phase_start_value_ + (phase_end_value_ - phase_start_value_) * blend);
-      result.finished = supervisor_.tripped() || tick_ + 1 >= phase_ticks_ ||
-                        (phase_ == Phase::kApproach && stop_requested_);
-      break;
-    }
-    case Phase::kTare: {
-      if (tare_powered_) SendPhaseSetpoint(tick_time_s_, phase_end_value_);
-      const world::JointTorqueReading& r = sensor_->reading();
-      if (r.has_sample && r.rdt_sequence != tare_last_sequence_) {
-        tare_.Add(sensor_->raw());
-        tare_last_sequence_ = r.rdt_sequence;
-      }
-      tare_max_velocity_ =
-          std::max(tare_max_velocity_, std::abs(drive_->feedback().velocity_rad_s));
-      result.finished = supervisor_.tripped() || stop_requested_ || tick_ + 1 >= phase_ticks_;
-      break;
-    }
-    case Phase::kIdle:
-      result.finished = true;
-      break;
-  }
-  EndCycle();
-  if (supervisor_.tripped() && fault_phase_[0] == '\0')
-    fault_phase_ = PhaseName(static_cast<int>(phase_));
-  result.command_sent = Clock::now();
-  result.deadline_missed = sync_missed_;
-  return result;
-}
-
-void JointRig::RunPhase(Phase phase, long ticks, realtime::TickLatencyRecord* record) {
-  phase_ = phase;
-  phase_ticks_ = std::max(1L, ticks);
-  realtime::RealTimeRunner runner({std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                      std::chrono::duration<double>(config_.period_s))},
-                                  record);
-  const Clock::time_point start = Clock::now() + std::chrono::microseconds(200);
-  if (phase == Phase::kControl) control_start_ = start;
-  runner.Run(*this, start);
-  phase_ = Phase::kIdle;
-}
-
-// ------------------------------------------------------------------------------ the run
-
-void JointRig::AddEvent(RigRunReport* report, double time_s, std::string what) {
-  report->events.push_back({time_s, std::move(what)});
-}
-
-void JointRig::WatchDriveStop(RigRunReport* report) {
-  // The drive brakes on its quick stop ramp and switches off; watch it (SYNCs keep its TPDO2
-  // coming) for at most a second, then leave it as it is: no fault reset, no re-enable.
-  const Clock::time_point begin = Clock::now();
-  Clock::time_point next = begin;
-  while (Clock::now() - begin < std::chrono::seconds(1)) {
-    master_->RunUntil(next);
-    drive_->Update(Clock::now());
-    const epos2::Cia402State s = drive_->state();
-    if (s == epos2::Cia402State::kSwitchOnDisabled || s == epos2::Cia402State::kFault) break;
-    master_->SendSync();
-    next += std::chrono::milliseconds(1);
-  }
-  report->final_drive_state = Text(epos2::Cia402StateName(drive_->state()));
-  AddEvent(report, std::chrono::duration<double>(Clock::now() - control_start_).count(),
-           "the drive reached \"" + report->final_drive_state + "\" " +
-               Format("%.0f ms after the quick stop",
-                      std::chrono::duration<double, std::milli>(Clock::now() - begin).count()));
-}
-
 void JointRig::Fill(RigRunReport* r) {
   r->fault = supervisor_.fault();
   r->fault_phase = fault_phase_;
@@ -600,8 +981,137 @@ void JointRig::Fill(RigRunReport* r) {
                        " from node " + std::to_string(config_.drive.node_id);
     if (e.kind == canopen::MasterEventKind::kEmcy)
       what += Format(" (EMCY 0x%04X %s)", e.code, Text(epos2::Epos2ErrorCodeText(e.code)));
-    AddEvent(r, e.time_s, std::move(what));
+    r->events.push_back({e.time_s, std::move(what)});
   }
+}
+
+void JointRig::AddEvent(double time_s, std::string what) {
+  report_.events.push_back({time_s, std::move(what)});
+}
+
+double JointRig::ControlTime(Clock::time_point now) const {
+  return control_start_ == Clock::time_point{}
+             ? -1.0
+             : std::chrono::duration<double>(now - control_start_).count();
+}
+
+TickResult JointRig::Tick(const TickTiming& timing) {
+  tick_ = timing.tick;
+  tick_time_s_ = static_cast<double>(timing.tick) * config_.period_s;
+  BeginCycle(timing, timing.woke);
+  Progress progress = Progress::kDone;
+  switch (phase_) {
+    case RigPhase::kControl:
+      progress = TickControl();
+      break;
+    case RigPhase::kApproach:
+    case RigPhase::kRamp:
+      progress = TickProfile();
+      break;
+    case RigPhase::kTare:
+      progress = TickTare();
+      break;
+    default:
+      break;
+  }
+  EndCycle();
+  TickResult result;
+  result.finished = true;
+  if (supervisor_.tripped()) {
+    if (fault_phase_[0] == '\0') fault_phase_ = RigPhaseName(phase_).data();
+    tick_end_ = PhaseEnd::kFault;
+  } else if (StopRequested(phase_)) {
+    // A further request during the stop ramp: the operator insists; the quick stop is the
+    // drive's own fastest stop. Elsewhere the phase ends here and the controlled stop follows.
+    if (phase_ == RigPhase::kRamp) QuickStop(tick_time_s_);
+    tick_end_ = PhaseEnd::kStopped;
+  } else if (progress == Progress::kDone) {
+    tick_end_ = PhaseEnd::kDone;
+  } else {
+    result.finished = false;
+  }
+  result.command_sent = Clock::now();
+  result.deadline_missed = sync_missed_;
+  return result;
+}
+
+JointRig::Progress JointRig::TickControl() {
+  try {
+    const systems::EventStatus status = executor_->Tick(tick_time_s_);
+    if (!status.ok) {
+      supervisor_.Trip(safety::SafetyFaultCause::kNonFinite, tick_, tick_time_s_,
+                       status.message.c_str());
+      QuickStop(tick_time_s_);
+    }
+  } catch (const std::exception& e) {
+    supervisor_.Trip(safety::SafetyFaultCause::kRunError, tick_, tick_time_s_, e.what());
+    QuickStop(tick_time_s_);
+  }
+  if (observer_ != nullptr) observer_->OnTick(*context_);
+  // The last tick is k = phase_ticks_ − 1 (t = duration).
+  return tick_ + 1 >= phase_ticks_ ? Progress::kDone : Progress::kContinue;
+}
+
+JointRig::Progress JointRig::TickProfile() {
+  const double s = phase_duration_s_ > 0 ? tick_time_s_ / phase_duration_s_ : 1.0;
+  const double blend = phase_ == RigPhase::kApproach ? MinimumJerk(s) : std::clamp(s, 0.0, 1.0);
+  SendPhaseSetpoint(tick_time_s_,
+                    phase_start_value_ + (phase_end_value_ - phase_start_value_) * blend);
+  return tick_ + 1 >= phase_ticks_ ? Progress::kDone : Progress::kContinue;
+}
+
+JointRig::Progress JointRig::TickTare() {
+  if (tare_powered_) SendPhaseSetpoint(tick_time_s_, phase_end_value_);
+  const world::JointTorqueReading& r = sensor_->reading();
+  if (r.has_sample && r.rdt_sequence != tare_last_sequence_) {
+    tare_.Add(sensor_->raw());
+    tare_last_sequence_ = r.rdt_sequence;
+  }
+  tare_max_velocity_ = std::max(tare_max_velocity_, std::abs(drive_->feedback().velocity_rad_s));
+  return tick_ + 1 >= phase_ticks_ ? Progress::kDone : Progress::kContinue;
+}
+
+// ------------------------------------------------------------------------------ the run
+
+void JointRig::BeginRun(realtime::StopRequest* stop, double start_angle_rad, bool reset_fault) {
+  report_ = RigRunReport{};
+  failed_ = false;
+  failure_outcome_ = RigRunOutcome::kError;
+  failure_message_.clear();
+  ended_in_.clear();
+  last_phase_ = RigPhase::kNone;
+  preflight_passed_ = false;
+  record_.reset();
+  control_start_ = Clock::time_point{};
+  stop_ = stop;
+  start_angle_rad_ = start_angle_rad;
+  reset_fault_ = reset_fault;
+  run_start_ = Clock::now();
+}
+
+void JointRig::PrepareLoop() {
+  // The loop's context; the controller and the world start at t = 0.
+  context_ = loop_->CreateDefaultContext();
+  executor_ = std::make_unique<systems::EventExecutor>(context_.get());
+  control_ticks_ = static_cast<long>(std::llround(duration_s_ / config_.period_s)) + 1;
+  record_ = std::make_unique<realtime::TickLatencyRecord>(control_ticks_ + 16);
+  if (observer_ != nullptr) observer_->Begin(*context_, control_ticks_);
+}
+
+PreflightReport JointRig::Preflight(double start_angle_rad, bool reset_fault,
+                                    realtime::StopRequest* stop) {
+  if (!is_open()) {
+    PreflightReport report;
+    report.items.push_back({"rig open", false, "JointRig::Open() was not called", ""});
+    return report;
+  }
+  BeginRun(stop, start_angle_rad, reset_fault);
+  loop_ = nullptr;
+  RunPhases(RigPhase::kLimits, RigPhase::kJointPosition);
+  PreflightReport report = report_.preflight;
+  report.phase = ended_in_.empty() ? std::string(RigPhaseName(last_phase_)) : ended_in_;
+  report.stop = report_.stop;
+  return report;
 }
 
 RigRunReport JointRig::Run(const systems::Diagram& loop, double start_angle_rad, double duration_s,
@@ -610,220 +1120,66 @@ RigRunReport JointRig::Run(const systems::Diagram& loop, double start_angle_rad,
   if (!is_open()) throw std::logic_error("JointRig::Run() before Open()");
   if (!(duration_s >= 0 && std::isfinite(duration_s)))
     throw std::invalid_argument("JointRig::Run(): duration must be finite and >= 0");
-  RigRunReport report;
-  stop_ = stop;
+  BeginRun(stop, start_angle_rad, reset_fault);
+  loop_ = &loop;
   observer_ = observer;
-  const double T = config_.period_s;
-  auto elapsed = [&] {
-    return control_start_ == Clock::time_point{}
-               ? 0.0
-               : std::chrono::duration<double>(Clock::now() - control_start_).count();
-  };
+  duration_s_ = duration_s;
+  privileges_requested_ = false;
+  RunPhases(RigPhase::kPrivileges, RigPhase::kStop);
+  Conclude();
+  if (privileges_requested_) realtime::RealTimePrivileges::Release(report_.privileges);
+  return report_;
+}
 
-  report.privileges = realtime::RealTimePrivileges::Request(config_.realtime);
-  struct Release {
-    const realtime::RealTimePrivilegeReport& r;
-    ~Release() { realtime::RealTimePrivileges::Release(r); }
-  } release{report.privileges};
-  if (config_.require_realtime && !report.privileges.complete()) {
-    report.outcome = RigRunOutcome::kPreflightFailed;
-    report.message =
-        "real-time privileges refused (realtime.require is true): " + report.privileges.Refused();
-    return report;
+void JointRig::Conclude() {
+  RigRunReport& r = report_;
+  const bool past_preflight = record_ != nullptr && preflight_passed_;
+  if (past_preflight) {
+    r.latency = record_->Summarize();
+    r.control_ticks = r.latency.ticks;
+    r.wake_up_ns = record_->wake_up_ns();
+    r.compute_ns = record_->compute_ns();
+    r.command_ns = record_->command_ns();
   }
-
-  report.preflight = Preflight(start_angle_rad, reset_fault);
-  if (!report.preflight.ok()) {
-    report.outcome = RigRunOutcome::kPreflightFailed;
-    report.message = "pre-flight check failed: " + report.preflight.FirstFailure();
-    return report;
+  if (supervisor_.tripped()) {
+    const safety::SafetyFault& f = supervisor_.fault();
+    const bool in_ramp = std::string_view(fault_phase_) == RigPhaseName(RigPhase::kRamp);
+    r.outcome = RigRunOutcome::kFault;
+    r.message =
+        std::string(in_ramp ? "safety fault during the controlled stop (" : "safety fault (") +
+        safety::SafetyFaultCauseName(f.cause) + "): " + f.message;
+    AddEvent(f.time_s, std::string("fault latched: ") + safety::SafetyFaultCauseName(f.cause) +
+                           ": " + f.message);
+    AddEvent(quick_stop_time_s_, Format("quick stop sent in tick %ld (t = %.4f s)",
+                                        quick_stop_tick_, quick_stop_time_s_));
+    r.phase = fault_phase_;
+  } else if (failed_) {
+    r.outcome = failure_outcome_;
+    r.message = failure_message_;
+    r.phase = ended_in_;
+  } else if (r.stop.requested) {
+    r.outcome = RigRunOutcome::kOperatorStop;
+    r.message =
+        "stopped by the operator (" + SignalName(r.stop.signal) + ") in phase \"" + r.stop.phase +
+        "\"" +
+        (r.controller_time_s > 0 ? Format(" at t = %.3f s", r.controller_time_s) : std::string()) +
+        ": " + r.stop.action;
+    r.phase = r.stop.phase;
+  } else {
+    r.outcome = RigRunOutcome::kCompleted;
+    r.message =
+        Format("completed %.3f s: setpoint ramped to hold, drive disabled", r.controller_time_s);
+    r.phase = std::string(RigPhaseName(last_phase_));
   }
-
-  // The loop's context; the controller and the world start at t = 0.
-  std::unique_ptr<systems::Context> context = loop.CreateDefaultContext();
-  systems::EventExecutor executor(context.get());
-  context_ = context.get();
-  executor_ = &executor;
-  const long control_ticks = static_cast<long>(std::llround(duration_s / T)) + 1;
-  realtime::TickLatencyRecord record(control_ticks + 16);
-  if (observer_ != nullptr) observer_->Begin(*context_, control_ticks);
-
-  // The tare: the joint held still, nobody touching the handle; before enabling when asked
-  // (tare.when = disabled: the joint at rest by itself), else once the drive holds it.
-  auto tare = [&]() -> bool {
-    tare_powered_ = enabled_;
-    phase_end_value_ =
-        config_.SetpointKind() == safety::SetpointKind::kPosition ? start_angle_rad : 0.0;
-    phase_duration_s_ = config_.tare_duration_s;
-    RunPhase(Phase::kTare, static_cast<long>(std::llround(config_.tare_duration_s / T)), nullptr);
-    report.tare_bias = tare_.Bias();
-    report.tare_spread = tare_.Spread();
-    report.tare_samples = tare_.samples();
-    if (supervisor_.tripped() || stop_requested_) return true;  // handled below
-    std::string problem = tare_.Check(config_.tare);
-    if (problem.empty() && tare_max_velocity_ > config_.tare_max_velocity_rad_s)
-      problem = Format(
-          "the joint moved at up to %.4f rad/s during the tare, above "
-          "tare.max_velocity = %.4f rad/s: it was not held still",
-          tare_max_velocity_, config_.tare_max_velocity_rad_s);
-    const double bias_torque = world::TorqueAboutJointAxis(config_.mapping, report.tare_bias);
-    report.tare_joint_torque_nm = bias_torque;
-    report.preflight.items.push_back(
-        {"tare", problem.empty(),
-         problem.empty()
-             ? Format("drive %s; bias F = [%.3f, %.3f, %.3f] N, T = [%.4f, %.4f, %.4f] N m "
-                      "(%.5f N m about the joint) from %ld records (spread %.4f)",
-                      tare_powered_ ? "holding the joint" : "disabled", report.tare_bias.force_N[0],
-                      report.tare_bias.force_N[1], report.tare_bias.force_N[2],
-                      report.tare_bias.torque_Nm[0], report.tare_bias.torque_Nm[1],
-                      report.tare_bias.torque_Nm[2], bias_torque, report.tare_samples,
-                      report.tare_spread)
-             : problem});
-    if (!problem.empty()) {
-      report.outcome = RigRunOutcome::kPreflightFailed;
-      report.message = "pre-flight check failed: tare: " + problem;
-      Fill(&report);
-      Close();
-      report.final_drive_state = Text(epos2::Cia402StateName(drive_->state()));
-      return false;
-    }
-    sensor_->SetBias(report.tare_bias);
-    sensor_->Update(Clock::now());
-    return true;
-  };
-  if (config_.tare_when == JointRigConfig::TareWhen::kDisabled && !tare()) return report;
-
-  if (!stop_requested_) {
+  if (past_preflight) {
+    Fill(&r);
+    r.final_drive_state = Text(epos2::Cia402StateName(drive_->state()));
+    master_->SendNmt(canopen::NmtCommand::kEnterPreOperational, config_.drive.node_id);
     try {
-      drive_->Enable();
-      enabled_ = true;
-    } catch (const std::exception& e) {
-      report.outcome = RigRunOutcome::kPreflightFailed;
-      report.message = std::string("enable failed: ") + e.what();
-      Fill(&report);
-      return report;
-    }
-    AddEvent(&report, -1, "drive enabled (operation enabled), holding its position");
-    supervisor_.SetReference(HoldSetpoint());
-    master_->RunUntil(Clock::now());
-    DrainMasterEvents(-1);
-    // Events of the start-up (the boot-up after NMT reset, the fault reset's EMCY 0x0000) are
-    // not the run's.
-    emcy_count_ = 0;
-    heartbeat_losses_ = 0;
-    boot_up_seen_ = false;
-    seen_count_ = 0;
-    missed_cycles_at_start_ = drive_->missed_cycles();
-    rejected_at_start_ = drive_->rejected_setpoints();
-  }
-
-  // Position mode: move to the controller's start angle unless the first command is a step the
-  // setpoint rate allows anyway.
-  if (!stop_requested_ && config_.SetpointKind() == safety::SetpointKind::kPosition) {
-    const double from = drive_->feedback().position_rad;
-    const double distance = std::abs(start_angle_rad - from);
-    if (distance > 0.5 * config_.limits.setpoint_rate * T) {
-      // Minimum jerk peaks at 1.875 × the mean speed.
-      phase_duration_s_ = std::max(0.2, 1.875 * distance / config_.approach_speed_rad_s);
-      phase_start_value_ = from;
-      phase_end_value_ = start_angle_rad;
-      AddEvent(&report, -1,
-               Format("approach: %.4f -> %.4f rad over %.3f s", from, start_angle_rad,
-                      phase_duration_s_));
-      RunPhase(Phase::kApproach, static_cast<long>(std::llround((phase_duration_s_ + 0.1) / T)) + 1,
-               nullptr);
-    } else {
-      AddEvent(&report, -1,
-               Format("no approach: the joint is %.6f rad from the start angle %.4f rad", distance,
-                      start_angle_rad));
+      client_->StopStreaming();
+    } catch (const std::exception&) {
     }
   }
-
-  if (!supervisor_.tripped() && !stop_requested_ &&
-      config_.tare_when == JointRigConfig::TareWhen::kEnabled && !tare())
-    return report;
-
-  // The control loop.
-  if (!supervisor_.tripped() && !stop_requested_) {
-    AddEvent(&report, 0,
-             Format("control loop: %ld ticks of %.6g s, %s pacing", control_ticks, T,
-                    std::string(RigPacingName(config_.pacing)).c_str()));
-    if (observer_ != nullptr) observer_->ControlLoopStarts();
-    RunPhase(Phase::kControl, control_ticks, &record);
-    report.control_start_monotonic_s =
-        std::chrono::duration<double>(control_start_.time_since_epoch()).count();
-    report.control_ticks = record.Summarize().ticks;
-    report.controller_time_s = context_->time();
-  }
-  report.latency = record.Summarize();
-  report.wake_up_ns = record.wake_up_ns();
-  report.compute_ns = record.compute_ns();
-  report.command_ns = record.command_ns();
-
-  if (supervisor_.tripped()) {
-    const safety::SafetyFault& f = supervisor_.fault();
-    report.outcome = RigRunOutcome::kFault;
-    report.message =
-        std::string("safety fault (") + safety::SafetyFaultCauseName(f.cause) + "): " + f.message;
-    AddEvent(
-        &report, f.time_s,
-        std::string("fault latched: ") + safety::SafetyFaultCauseName(f.cause) + ": " + f.message);
-    AddEvent(
-        &report, quick_stop_time_s_,
-        Format("quick stop sent in tick %ld (t = %.4f s)", quick_stop_tick_, quick_stop_time_s_));
-    WatchDriveStop(&report);
-    Fill(&report);
-    master_->SendNmt(canopen::NmtCommand::kEnterPreOperational, config_.drive.node_id);
-    client_->StopStreaming();
-    return report;
-  }
-
-  // A controlled stop: ramp to hold, then disable.
-  const bool operator_stop = stop_requested_;
-  if (operator_stop)
-    AddEvent(&report, elapsed(),
-             Format("stop requested (signal %d): controlled stop",
-                    stop != nullptr ? stop->signal_number() : 0));
-  phase_start_value_ = last_sent_setpoint_;
-  phase_end_value_ = HoldSetpoint();
-  phase_duration_s_ = config_.stop_ramp_s;
-  stop_requested_ = false;
-  RunPhase(Phase::kRamp, static_cast<long>(std::llround(config_.stop_ramp_s / T)) + 1, nullptr);
-  if (supervisor_.tripped()) {
-    const safety::SafetyFault& f = supervisor_.fault();
-    report.outcome = RigRunOutcome::kFault;
-    report.message = std::string("safety fault during the controlled stop (") +
-                     safety::SafetyFaultCauseName(f.cause) + "): " + f.message;
-    AddEvent(&report, f.time_s, report.message);
-    WatchDriveStop(&report);
-    Fill(&report);
-    master_->SendNmt(canopen::NmtCommand::kEnterPreOperational, config_.drive.node_id);
-    client_->StopStreaming();
-    return report;
-  }
-  AddEvent(
-      &report, elapsed(),
-      Format("setpoint ramped from %.6g to hold %.6g %s over %.3g s", phase_start_value_,
-             phase_end_value_, safety::SetpointUnit(config_.SetpointKind()), config_.stop_ramp_s));
-  try {
-    drive_->Disable();
-    AddEvent(&report, elapsed(), "drive disabled (switch on disabled)");
-  } catch (const std::exception& e) {
-    AddEvent(&report, elapsed(), std::string("disable failed: ") + e.what());
-  }
-  enabled_ = false;
-  report.final_drive_state = Text(epos2::Cia402StateName(drive_->state()));
-  Fill(&report);
-  report.outcome = operator_stop ? RigRunOutcome::kOperatorStop : RigRunOutcome::kCompleted;
-  report.message =
-      operator_stop
-          ? Format("stopped by the operator at t = %.3f s: setpoint ramped to hold, drive disabled",
-                   report.controller_time_s)
-          : Format("completed %.3f s: setpoint ramped to hold, drive disabled",
-                   report.controller_time_s);
-  master_->SendNmt(canopen::NmtCommand::kEnterPreOperational, config_.drive.node_id);
-  client_->StopStreaming();
-  return report;
 }
 
 void JointRig::Close() {
@@ -834,8 +1190,7 @@ void JointRig::Close() {
   }
   try {
     const epos2::Cia402State s = drive_->state();
-    if (s != epos2::Cia402State::kFault && s != epos2::Cia402State::kFaultReactionActive &&
-        !supervisor_.tripped() && preflight_passed_) {
+    if (!InFault(s) && !supervisor_.tripped() && preflight_passed_) {
       if (enabled_) drive_->Disable();
       enabled_ = false;
       // A clean end: the drive stops watching our heartbeat (0x1016:01 = 0), or it faults with
@@ -843,8 +1198,17 @@ void JointRig::Close() {
       // which would make the reset a habit instead of an act. The next start writes it again.
       // After a fault the watch stays: if this process dies, the drive stops by itself.
       master_->WriteSdo(config_.drive.node_id, epos2::object::kConsumerHeartbeatTime, 0, 4);
+      master_->SendNmt(canopen::NmtCommand::kEnterPreOperational, config_.drive.node_id);
+    } else if (!preflight_passed_ && configuration_begun_ && !supervisor_.tripped()) {
+      // A pre-flight that began the configuration and did not pass (it failed, or a stop request
+      // ended it): the configuration written so far — the watch of our heartbeat among it — goes
+      // back to the drive's own values by one NMT command, with nothing to wait for. The 402 state
+      // stays as it was (a drive in fault stays in fault).
+      master_->SendNmt(canopen::NmtCommand::kResetCommunication, config_.drive.node_id);
+      configuration_begun_ = false;
+    } else {
+      master_->SendNmt(canopen::NmtCommand::kEnterPreOperational, config_.drive.node_id);
     }
-    master_->SendNmt(canopen::NmtCommand::kEnterPreOperational, config_.drive.node_id);
     master_->Flush();
   } catch (const std::exception&) {
   }

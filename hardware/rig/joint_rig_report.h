@@ -16,11 +16,35 @@ struct PreflightItem {
   std::string name;  ///< "drive found", "drive configured", "sensor streaming", …
   bool ok = false;
   std::string detail;  ///< what was found (or why it failed)
+  std::string phase;   ///< the phase that decided it (RigPhaseName: "boot wait", "tare", …)
+};
+
+/// A stop request (Ctrl-C, SIGTERM, or StopRequest::Request()) as a run saw it.
+struct RigStopRecord {
+  bool requested = false;
+  int signal = 0;       ///< SIGINT 2, SIGTERM 15; 0 when the caller asked (Request())
+  std::string phase;    ///< the phase it came in
+  double time_s = 0.0;  ///< when the rig saw it, since the run (or the check) began [s]
+  /// What the rig did about it: "nothing was enabled: …", "controlled stop: …", "quick stop: …".
+  std::string action;
+};
+
+/// One phase of a run as it went, for the record.
+struct RigPhaseRecord {
+  std::string name;         ///< RigPhaseName
+  double start_s = 0.0;     ///< since the run began [s]
+  double duration_s = 0.0;  ///< [s]
+  /// "done", "skipped" (nothing to do), "failed", "stopped" (a stop request), "fault" (the
+  /// safety supervisor tripped).
+  std::string end;
 };
 
 /// The pre-flight check, item by item, in the order they ran (a failed item ends the check).
 struct PreflightReport {
   std::vector<PreflightItem> items;
+  /// The phase the check ended in (RigPhaseName; "joint position" when it passed).
+  std::string phase;
+  RigStopRecord stop;  ///< a stop request ended it (stop.requested)
   bool ok() const;
   /// "name: detail" of the first failed item ("" if none).
   std::string FirstFailure() const;
@@ -51,6 +75,11 @@ struct RigRunReport {
   /// The phase it was detected in: "approach", "tare", "control" or "stop ramp"; the fault's time
   /// counts from that phase's start (the control loop's is the controller's time).
   std::string fault_phase;
+  /// The phase the run ended in: the one a failure, a fault or a stop request ended, or the last
+  /// one ("stop") of a completed run.
+  std::string phase;
+  RigStopRecord stop;                  ///< a stop request, if one came (stop.requested)
+  std::vector<RigPhaseRecord> phases;  ///< every phase the run went through, in order
   bool quick_stop_sent = false;
   long quick_stop_tick = -1;      ///< the tick the quick stop went out in
   std::string final_drive_state;  ///< the drive's state after the stop

@@ -16,13 +16,19 @@ if(TARGET forcesync)
   # separate property arguments. "cli" comes from the directory property instead.
   set_property(DIRECTORY APPEND PROPERTY LABELS cli)
   gtest_discover_tests(apps_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
-    TEST_FILTER "-*Slow*:HardwareAgainstEmulate.*"
+    TEST_FILTER "-*Slow*:HardwareAgainstEmulate.*:HardwareStop.*"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
     PROPERTIES LABELS unit TIMEOUT 120)
   gtest_discover_tests(apps_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
     TEST_FILTER "*Slow*-HardwareAgainstEmulate.*"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
     PROPERTIES LABELS slow TIMEOUT 600)
+  # Ctrl-C in each phase of `forcesync hardware` against `forcesync emulate` (a few seconds each):
+  # the phase is hit by timing against the wall clock, so each runs alone.
+  gtest_discover_tests(apps_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+    TEST_FILTER "HardwareStop.*"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+    PROPERTIES LABELS unit TIMEOUT 120 RUN_SERIAL TRUE)
   # `forcesync hardware` against `forcesync emulate` at 1 kHz for each case's full length (≈ 15,
   # 80 and 15 s per transport) and the heartbeat test: two processes keeping deadlines against
   # the wall clock, so each runs alone.

@@ -38,6 +38,7 @@ using namespace forcesync;
 using forcesync::test::EmulateProcess;
 using forcesync::test::ForcesyncProcess;
 using forcesync::test::FreeUdpPort;
+using forcesync::test::ReadJsonFile;
 using forcesync::test::ReadWholeFile;
 using nlohmann::json;
 
@@ -54,15 +55,6 @@ constexpr double kWindow = 0.01 / 0.8;
 double LoopGain(const std::string& controller) {
   const double gamma_k_h = 0.36 * 2.0;
   return controller == "learning" ? 2.0 * (1.0 + gamma_k_h) / gamma_k_h : 2.0;
-}
-
-json ReadJson(const fs::path& p) {
-  try {
-    return json::parse(ReadWholeFile(p));
-  } catch (const json::exception& e) {
-    ADD_FAILURE() << p << ": " << e.what();
-    return json::object();
-  }
 }
 
 class HardwareAgainstEmulate : public ::testing::Test {
@@ -172,7 +164,7 @@ class HardwareAgainstEmulate : public ::testing::Test {
           FORCESYNC_BINARY, HardwareArgs(run / "hw", scenario, controller, e.endpoints), run);
       EXPECT_EQ(e.process->Stop(SIGTERM), 0) << e.process->Stderr();
       ASSERT_TRUE(fs::exists(run / "hw/summary.json")) << h.err;
-      const json summary = ReadJson(run / "hw/summary.json");
+      const json summary = ReadJsonFile(run / "hw/summary.json");
       const json& hw = summary["hardware"];
       if (h.status != 0) {
         const std::string cause = hw["fault"].is_object() ? hw["fault"].value("cause", "") : "";
@@ -287,7 +279,7 @@ TEST_F(HardwareAgainstEmulate, TheDriveFaultsByItselfWhenOurHeartbeatStops) {
   // Our side: a fault with its cause, the data so far kept.
   EXPECT_NE(status, 0) << hardware.Stderr();
   ASSERT_TRUE(fs::exists(run / "hw/summary.json")) << hardware.Stderr();
-  const json summary = ReadJson(run / "hw/summary.json");
+  const json summary = ReadJsonFile(run / "hw/summary.json");
   const json& hw = summary["hardware"];
   EXPECT_EQ(hw["outcome"], "fault") << hw.dump(1).substr(0, 2000);
   ASSERT_TRUE(hw["fault"].is_object());

@@ -30,6 +30,15 @@ std::string ReadWholeFile(const fs::path& path) {
   return s.str();
 }
 
+nlohmann::json ReadJsonFile(const fs::path& path) {
+  try {
+    return nlohmann::json::parse(ReadWholeFile(path));
+  } catch (const nlohmann::json::exception& e) {
+    ADD_FAILURE() << path << ": " << e.what();
+    return nlohmann::json::object();
+  }
+}
+
 ArgumentVector::ArgumentVector(const std::string& binary, const std::vector<std::string>& args)
     : strings_{binary} {
   strings_.insert(strings_.end(), args.begin(), args.end());

@@ -92,6 +92,10 @@ ProcessOutcome RunToEnd(const std::string& binary, const std::vector<std::string
 /// Reads a whole file ("" if it cannot be read).
 std::string ReadWholeFile(const std::filesystem::path& path);
 
+/// A JSON file (summary.json, preflight.json) parsed; an empty object and an ADD_FAILURE naming
+/// the file if it cannot be.
+nlohmann::json ReadJsonFile(const std::filesystem::path& path);
+
 /// `binary args…` as the null-terminated argv of posix_spawn / execv (the strings held here).
 class ArgumentVector {
  public:

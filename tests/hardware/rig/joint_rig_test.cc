@@ -206,6 +206,11 @@ class RigOnEmulators : public ::testing::Test {
     EXPECT_TRUE(r.quick_stop_sent);
     EXPECT_EQ(r.quick_stop_tick, r.fault.tick);
     EXPECT_EQ(r.fault_phase, "control");
+    EXPECT_EQ(r.phase, "control");  // the run ended where the fault was latched
+    EXPECT_FALSE(r.stop.requested);
+    ASSERT_GE(r.phases.size(), 2u);
+    EXPECT_EQ(r.phases[r.phases.size() - 2].end, "fault");  // control, then the stop watched
+    EXPECT_EQ(r.phases.back().name, "stop");
     EXPECT_EQ(observer_.ticks, r.fault.tick + 1);  // every tick up to the fault was seen
     EXPECT_NE(r.message.find(safety::SafetyFaultCauseName(cause)), std::string::npos);
     const emulation::devices::Epos2EmulatorSnapshot s = emulator_->Snapshot();
@@ -264,6 +269,22 @@ TEST_F(RigOnEmulators, PreflightApproachTareControlAndAControlledStop) {
   EXPECT_TRUE(disabled);
   // The joint followed the command: at the end of the ramp it holds near the last setpoint.
   EXPECT_NEAR(emulator_->Snapshot().measurement.position_rad, Sine(0.5), 0.01);
+  // Every phase, in order, each done; the run ended in the last one.
+  std::vector<std::string> phases;
+  for (const RigPhaseRecord& p : r.phases) {
+    phases.push_back(p.name);
+    EXPECT_EQ(p.end, "done") << p.name;
+    EXPECT_GE(p.duration_s, 0.0);
+  }
+  EXPECT_EQ(phases,
+            (std::vector<std::string>{"real-time privileges", "limits", "boot wait",
+                                      "SDO configuration", "PDO mapping", "operational",
+                                      "fault check", "sensor streaming", "joint position", "enable",
+                                      "approach", "tare", "control", "stop ramp", "stop"}));
+  EXPECT_EQ(r.phase, "stop");
+  EXPECT_FALSE(r.stop.requested);
+  EXPECT_EQ(r.preflight.items.front().phase, "limits");
+  EXPECT_EQ(r.preflight.items.back().phase, "tare");
 }
 
 TEST_F(RigOnEmulators, StalledSensorQuickStopsWithinTheConfiguredAge) {
@@ -419,12 +440,101 @@ TEST_F(RigOnEmulators, CtrlCIsAControlledStop) {
   AtTick(500, [&stop] { stop.Request(); });
   const RigRunReport r = RunFor(10.0, &Sine, -1, &stop);
   ASSERT_EQ(r.outcome, RigRunOutcome::kOperatorStop) << r.message;
+  EXPECT_EQ(r.stop.phase, "control");
+  EXPECT_EQ(r.phase, "control");
+  EXPECT_NE(r.stop.action.find("controlled stop"), std::string::npos) << r.stop.action;
   EXPECT_FALSE(r.quick_stop_sent);
   EXPECT_EQ(r.final_drive_state, "switch on disabled");
   EXPECT_LT(r.controller_time_s, 10.0);
   bool ramped = false;
   for (const RigEvent& e : r.events) ramped = ramped || e.what.find("ramped") != std::string::npos;
   EXPECT_TRUE(ramped);
+  EXPECT_FALSE(Logged("fault"));
+}
+
+// A stop request before the drive is enabled ends the run in the phase it came: here the boot
+// wait of a node nothing answers as (the emulated drive is node 1), whose 10 s timeout it does
+// not wait out. Nothing was enabled, so nothing is stopped; no fault is made up.
+TEST_F(RigOnEmulators, AStopRequestInTheBootWaitEndsTheRunThere) {
+  Set("epos2.node_id", "2");
+  Set("epos2.boot_timeout", "10");
+  Set("can.sdo_timeout", "0.05");
+  realtime::StopRequest stop;
+  Clock::time_point requested{};
+  std::jthread operator_([&] {
+    std::this_thread::sleep_for(milliseconds(300));
+    requested = Clock::now();
+    stop.Request();
+  });
+  const RigRunReport r = RunFor(5.0, &Sine, -1, &stop);
+  const Clock::time_point returned = Clock::now();
+  operator_.join();
+  const auto after = returned - requested;
+  ASSERT_EQ(r.outcome, RigRunOutcome::kOperatorStop) << r.message;
+  EXPECT_EQ(r.phase, "boot wait");
+  EXPECT_EQ(r.stop.phase, "boot wait");
+  EXPECT_NE(r.stop.action.find("nothing was enabled"), std::string::npos) << r.stop.action;
+  EXPECT_NE(r.message.find("in phase \"boot wait\""), std::string::npos) << r.message;
+  // Generous for a loaded machine; the rig looks at the request at least every 10 ms.
+  EXPECT_LT(after, milliseconds(2000));
+  EXPECT_EQ(r.fault.cause, SafetyFaultCause::kNone);
+  EXPECT_FALSE(r.quick_stop_sent);
+  EXPECT_EQ(observer_.ticks, 0);
+  ASSERT_FALSE(r.phases.empty());
+  EXPECT_EQ(r.phases.back().name, "boot wait");
+  EXPECT_EQ(r.phases.back().end, "stopped");
+}
+
+// The pre-flight on its own (a dry run) stops in the phase the request came: the configuration,
+// each SDO answer 20 ms late.
+TEST_F(RigOnEmulators, AStopRequestEndsThePreflightInItsPhase) {
+  emulator_->SetResponseLatency(milliseconds(20));
+  OpenRig();
+  realtime::StopRequest stop;
+  std::jthread operator_([&] {
+    const auto until = Clock::now() + std::chrono::seconds(10);
+    while (!Logged("sdo-download") && Clock::now() < until)
+      std::this_thread::sleep_for(milliseconds(2));
+    stop.Request();
+  });
+  const PreflightReport p = rig_->Preflight(kStart, false, &stop);
+  EXPECT_FALSE(p.ok());
+  EXPECT_TRUE(p.stop.requested);
+  EXPECT_EQ(p.stop.phase, "SDO configuration");
+  EXPECT_EQ(p.phase, "SDO configuration");
+  EXPECT_EQ(p.FirstFailure(), "stopped by the operator in phase \"SDO configuration\"");
+  EXPECT_NE(emulator_->Snapshot().state, epos2::Cia402State::kOperationEnabled);
+}
+
+// A stop request in the control loop is a controlled stop; a further one during its stop ramp
+// (made 5 s long) cuts the ramp short with the drive's quick stop — the operator's, not a fault.
+TEST_F(RigOnEmulators, AFurtherStopRequestCutsTheStopRampShortWithAQuickStop) {
+  Set("stop.ramp", "5");
+  realtime::StopRequest stop;
+  std::atomic<bool> first{false};
+  AtTick(200, [&] {
+    stop.Request();
+    first = true;
+  });
+  std::jthread operator_([&] {
+    const auto until = Clock::now() + std::chrono::seconds(20);
+    while (!first && Clock::now() < until) std::this_thread::sleep_for(milliseconds(2));
+    std::this_thread::sleep_for(milliseconds(500));  // into the ramp
+    stop.Request();
+  });
+  const RigRunReport r = RunFor(10.0, &Sine, -1, &stop);
+  ASSERT_EQ(r.outcome, RigRunOutcome::kOperatorStop) << r.message;
+  EXPECT_EQ(r.stop.phase, "control");
+  EXPECT_NE(r.stop.action.find("a further request in phase \"stop ramp\""), std::string::npos)
+      << r.stop.action;
+  EXPECT_TRUE(r.quick_stop_sent);
+  EXPECT_EQ(r.fault.cause, SafetyFaultCause::kNone);
+  std::vector<std::string> ends;
+  for (const RigPhaseRecord& p : r.phases) ends.push_back(p.name + ":" + p.end);
+  ASSERT_GE(ends.size(), 3u);
+  EXPECT_EQ(std::vector<std::string>(ends.end() - 3, ends.end()),
+            (std::vector<std::string>{"control:stopped", "stop ramp:stopped", "stop:done"}));
+  EXPECT_EQ(r.final_drive_state, "switch on disabled");
   EXPECT_FALSE(Logged("fault"));
 }
 
