@@ -39,7 +39,7 @@ inline constexpr char kDriveDemandKind[] = "drive_demand_kind";
 /// the state machine of an emulated EPOS2 does; config.drive_mode is not used. The motion
 /// regulator restarts from zero when the kind changes, power off demands no current at once, and
 /// a current demand goes straight to the current regulator (Epos2MotionRegulator with
-/// demand_kind_input). For the rig emulator (diagrams/simulated_wrist_physics.h).
+/// demand_kind_input). For the rig emulator (emulation/simulated_wrist_physics.h).
 std::unique_ptr<systems::Diagram> BuildWristWorldWithDemandKind(const WristConfig& config);
 
 }  // namespace forcesync::diagrams

@@ -9,9 +9,9 @@
 #include "config/config_request.h"
 #include "config/key_table.h"
 #include "diagrams/wrist_config.h"
+#include "emulation/devices/netft_box_emulator.h"
 #include "emulation/netft_axis_mapping.h"
 #include "hardware/epos2/epos2_units.h"
-#include "hardware/netft/netft_box_emulator.h"
 
 namespace forcesync::emulation {
 

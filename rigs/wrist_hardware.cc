@@ -82,9 +82,9 @@ class JointRigSetup final : public study::HardwareSetup {
     return rig_->Run(*loop.diagram, controller.StartPosition(), controller.EffectiveDuration(),
                      reset_fault, observer, stop);
   }
-  hardware::rig::PreflightReport Preflight(const diagrams::RigConfig& controller,
-                                           bool reset_fault) override {
-    return rig_->Preflight(controller.StartPosition(), reset_fault);
+  hardware::rig::PreflightReport Preflight(const diagrams::RigConfig& controller, bool reset_fault,
+                                           hardware::realtime::StopRequest* stop) override {
+    return rig_->Preflight(controller.StartPosition(), reset_fault, stop);
   }
   void Close() override {
     if (rig_) rig_->Close();

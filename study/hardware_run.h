@@ -75,7 +75,8 @@ diagrams::ClosedLoop BuildHardwareLoop(const HardwarePlan& plan);
 /// not an exception.
 HardwareRunResult RunHardware(HardwarePlan& plan);
 
-/// `--dry-run`: opens the robot and runs the pre-flight check only.
+/// `--dry-run`: opens the robot and runs the pre-flight check only; Ctrl-C (SIGINT, SIGTERM)
+/// ends it in the phase it came in (report.stop).
 hardware::rig::PreflightReport DryRunHardware(HardwarePlan& plan, std::string* error);
 
 /// Writes DIR/trajectory.csv, DIR/latency.csv, DIR/summary.json and the plots (the rig's, as
@@ -92,5 +93,7 @@ void WritePreflight(const HardwarePlan& plan, const hardware::rig::PreflightRepo
 /// (with the targets p99 ≤ 200 µs and misses < 0.1 %), the counters, the supervisor's record.
 nlohmann::json HardwareReportJson(const hardware::rig::RigRunReport& report);
 nlohmann::json PreflightJson(const hardware::rig::PreflightReport& report);
+/// A stop request as the run saw it (null if none came): signal, phase, time, action.
+nlohmann::json StopJson(const hardware::rig::RigStopRecord& stop);
 
 }  // namespace forcesync::study

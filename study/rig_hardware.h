@@ -57,9 +57,10 @@ class HardwareSetup {
                                           const diagrams::RigConfig& controller, bool reset_fault,
                                           hardware::rig::RigTickObserver* observer,
                                           hardware::realtime::StopRequest* stop) = 0;
-  /// The pre-flight check alone (`--dry-run`).
+  /// The pre-flight check alone (`--dry-run`); a request on `stop` ends it in its phase.
   virtual hardware::rig::PreflightReport Preflight(const diagrams::RigConfig& controller,
-                                                   bool reset_fault) = 0;
+                                                   bool reset_fault,
+                                                   hardware::realtime::StopRequest* stop) = 0;
   /// Leaves the robot safe and closes the transports; never throws.
   virtual void Close() = 0;
 };

@@ -9,6 +9,7 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
+#include <signal.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -26,17 +27,18 @@
 #include <vector>
 
 #include "diagrams/wrist_controller.h"
+#include "emulation/devices/epos2_node_emulator.h"
+#include "emulation/devices/ideal_joint_physics.h"
+#include "emulation/devices/netft_box_emulator.h"
 #include "hardware/can/can_transport.h"
 #include "hardware/can/virtual_can_bus.h"
-#include "hardware/epos2/epos2_node_emulator.h"
-#include "hardware/epos2/ideal_joint_physics.h"
-#include "hardware/netft/netft_box_emulator.h"
 #include "hardware/rig/joint_rig.h"
 #include "rigs/wrist_rig.h"
 #include "study/config_loader.h"
 #include "study/hardware_run.h"
 #include "systems/framework/diagram.h"
 #include "tests/support/emulate_process.h"
+#include "tests/support/no_sockets.h"
 #include "tests/support/test_directory.h"
 
 namespace {
@@ -160,6 +162,47 @@ INSTANTIATE_TEST_SUITE_P(
                   "netft.address: no record from the Net F/T at 127.0.0.1:"}),
     [](const auto& info) { return std::string(info.param.name); });
 
+// What cannot be the drive or the box is refused when the rig file is checked: status 2, one
+// line, nothing written — and the process runs where socket(2) kills it, so nothing was even
+// tried towards the address (a test must not send off this machine's loopback).
+struct NotADevice {
+  const char* name;
+  const char* set;
+  const char* expected;
+};
+
+class NotADeviceInTheRigFile : public HardwareCommand,
+                               public ::testing::WithParamInterface<NotADevice> {};
+
+TEST_P(NotADeviceInTheRigFile, IsRefusedWithStatus2BeforeAnySocketAndWritesNothing) {
+  const NotADevice& d = GetParam();
+  const test::ProcessOutcome o = test::RunToEndWithoutSockets(
+      FORCESYNC_BINARY,
+      {"hardware", "--config", rig_file_.string(), "--dry-run", "--out", (dir_ / "out").string(),
+       "--set", "can.uri=cannelloni:127.0.0.1:20000", "--set", d.set},
+      dir_);
+  EXPECT_NE(o.status, 1000 + SIGSYS) << "a socket was made before the refusal";
+  EXPECT_EQ(o.status, 2) << o.err;
+  EXPECT_EQ(CountLines(o.err), 1) << o.err;
+  EXPECT_NE(o.err.find(d.expected), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find(std::string("set by --set ") + d.set), std::string::npos) << o.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out")) << "nothing is half-written";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    HardwareCommand, NotADeviceInTheRigFile,
+    ::testing::Values(
+        // examples/rigs/emulated_wrist.yaml's master is node 127.
+        NotADevice{"drive_with_the_masters_node_id", "epos2.node_id=127",
+                   "epos2.node_id = 127 is not allowed: it is can.master_node_id"},
+        NotADevice{"multicast_sensor", "netft.address=224.0.0.1",
+                   "netft.address = 224.0.0.1 is not allowed: a multicast address"},
+        NotADevice{"unspecified_sensor", "netft.address=0.0.0.0",
+                   "netft.address = 0.0.0.0 is not allowed: an unspecified address"},
+        NotADevice{"broadcast_sensor", "netft.address=255.255.255.255",
+                   "netft.address = 255.255.255.255 is not allowed: the broadcast address"}),
+    [](const auto& info) { return std::string(info.param.name); });
+
 TEST_F(HardwareCommand, AMissingUsbCanAdapterIsOneLineAndStatus2) {
   const Outcome o =
       Run({"hardware", "--config", rig_file_.string(), "--out", (dir_ / "out").string(),
@@ -187,18 +230,18 @@ class HardwareCommandOnLoopback : public HardwareCommand {
     drive_end_ =
         hardware::can::OpenCanTransport("cannelloni:127.0.0.1:" + std::to_string(master_port_) +
                                         "?local=" + std::to_string(can_port_));
-    hardware::epos2::Epos2EmulatorConfig ec;
+    emulation::devices::Epos2EmulatorConfig ec;
     ec.node_id = 1;
     ec.units = {.encoder_lines_per_revolution = 500,
                 .gear_ratio = 50,
                 .invert_direction = false,
                 .torque_constant_nm_per_a = 0.0259,
                 .gear_efficiency = 0.8};
-    emulator_ = std::make_unique<hardware::epos2::Epos2NodeEmulator>(*drive_end_, ec, physics_);
+    emulator_ = std::make_unique<emulation::devices::Epos2NodeEmulator>(*drive_end_, ec, physics_);
     thread_ = std::jthread([this](std::stop_token st) { emulator_->Run(st); });
-    hardware::netft::NetFtBoxEmulator::Options bo;
+    emulation::devices::NetFtBoxEmulator::Options bo;
     bo.port = 0;
-    box_ = std::make_unique<hardware::netft::NetFtBoxEmulator>(
+    box_ = std::make_unique<emulation::devices::NetFtBoxEmulator>(
         bo, [](Clock::time_point) { return hardware::netft::NetFtWrench{}; });
     box_thread_ = std::jthread([this] { box_->Run(); });
   }
@@ -216,14 +259,14 @@ class HardwareCommandOnLoopback : public HardwareCommand {
   }
 
   int can_port_ = 0, master_port_ = 0;
-  hardware::epos2::IdealJointPhysics physics_{{.time_constant_s = 0.004,
-                                               .inertia_kg_m2 = 0.01,
-                                               .torque_per_amp_nm = 0.0259 * 50 * 0.8,
-                                               .initial_position_rad = 0.0}};
+  emulation::devices::IdealJointPhysics physics_{{.time_constant_s = 0.004,
+                                                  .inertia_kg_m2 = 0.01,
+                                                  .torque_per_amp_nm = 0.0259 * 50 * 0.8,
+                                                  .initial_position_rad = 0.0}};
   std::unique_ptr<hardware::can::CanTransport> drive_end_;
-  std::unique_ptr<hardware::epos2::Epos2NodeEmulator> emulator_;
+  std::unique_ptr<emulation::devices::Epos2NodeEmulator> emulator_;
   std::jthread thread_;
-  std::unique_ptr<hardware::netft::NetFtBoxEmulator> box_;
+  std::unique_ptr<emulation::devices::NetFtBoxEmulator> box_;
   std::jthread box_thread_;
 };
 

@@ -27,3 +27,10 @@ target_compile_options(forcesync_test_udp_port PRIVATE ${FORCESYNC_WARNINGS})
 add_library(forcesync_test_builtin_rigs OBJECT builtin_rigs.cc)
 target_compile_options(forcesync_test_builtin_rigs PRIVATE ${FORCESYNC_WARNINGS})
 target_link_libraries(forcesync_test_builtin_rigs PUBLIC forcesync_rigs)
+
+# Code and programs run where socket(2) kills them (tests/support/no_sockets.h): refusals that
+# must come before anything is opened.
+add_library(forcesync_test_no_sockets STATIC no_sockets.cc)
+target_include_directories(forcesync_test_no_sockets PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_options(forcesync_test_no_sockets PRIVATE ${FORCESYNC_WARNINGS})
+target_link_libraries(forcesync_test_no_sockets PUBLIC forcesync_test_emulate_process)

@@ -1,4 +1,4 @@
-#include "diagrams/simulated_wrist_physics.h"
+#include "emulation/simulated_wrist_physics.h"
 
 #include <gtest/gtest.h>
 
@@ -13,12 +13,13 @@
 #include "study/loop_run.h"
 #include "tests/support/counting_allocator.h"
 
-namespace forcesync::diagrams {
+namespace forcesync::emulation {
 namespace {
 
 const rigs::WristRig kWrist;
 
-using hardware::epos2::DriveDemand;
+using devices::DriveDemand;
+using diagrams::WristConfig;
 
 DriveDemand::Kind KindOf(plants::Epos2OperatingMode mode) {
   switch (mode) {
@@ -36,7 +37,7 @@ struct ReplayError {
   double angle = 0, velocity = 0, current = 0, torque = 0;
 };
 
-// Runs `simulate --rig wrist`'s closed loop (RunWristCase), then feeds the drive setpoints it
+// Runs `simulate --rig wrist`'s closed loop (study::RunLoop), then feeds the drive setpoints it
 // logged, tick by tick, to SimulatedWristPhysics as the demand of its drive mode, and compares the
 // joint's motion row by row. Rows are at the controller's ticks (log period = controller period):
 // row k holds the setpoint the controller computed at t_k, which the world's regulator reads at
@@ -248,4 +249,4 @@ TEST(SimulatedWristPhysicsTest, SteppingAllocatesNothing) {
 }
 
 }  // namespace
-}  // namespace forcesync::diagrams
+}  // namespace forcesync::emulation
