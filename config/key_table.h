@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -30,6 +31,8 @@ struct KeyInfo {
   std::string allowed;  ///< "point-to-point | periodic", "> 0 s"
   std::string used_by;  ///< who reads it and when: "all", "learning", "nn; sensor.noise > 0"
   bool required = false;
+  /// A numeric key's value (NaN for the others, and when unset): summaries print it as a number.
+  double number = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// What a KeyTable::Set did: the key's canonical name, and a warning when a deprecated spelling
@@ -170,7 +173,8 @@ class KeyTable {
     std::vector<KeyInfo> out;
     for (const KeyEntry<Config>& e : entries_)
       if (e.replaced_by.empty())
-        out.push_back({e.key, e.get(config), e.help, e.allowed, e.UsedByText(), e.required});
+        out.push_back({e.key, e.get(config), e.help, e.allowed, e.UsedByText(), e.required,
+                       e.number ? e.number(config) : std::numeric_limits<double>::quiet_NaN()});
     return out;
   }
   const std::vector<KeyEntry<Config>>& entries() const { return entries_; }

@@ -43,6 +43,22 @@ double ParseNumber(std::string_view key, std::string_view text) {
   return v;
 }
 
+double ParseFiniteNumber(std::string_view key, std::string_view text) {
+  const double v = ParseNumber(key, text);
+  if (!std::isfinite(v))
+    throw std::invalid_argument(std::string(key) + ": '" + std::string(text) +
+                                "' is not a finite number");
+  return v;
+}
+
+std::optional<double> NumberIn(std::string_view text) {
+  double v = 0.0;
+  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (text.empty() || ec != std::errc() || ptr != text.data() + text.size() || !std::isfinite(v))
+    return std::nullopt;
+  return v;
+}
+
 std::int64_t ParseWhole(std::string_view key, std::string_view text, std::int64_t lo,
                         std::int64_t hi) {
   std::int64_t v = 0;

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -29,6 +30,10 @@ std::string FormatShort(double v);
 
 /// The whole of `text` as a double; std::invalid_argument "<key>: '<text>' is not a number".
 double ParseNumber(std::string_view key, std::string_view text);
+/// The same, finite: also "<key>: '<text>' is not a finite number" for inf and nan.
+double ParseFiniteNumber(std::string_view key, std::string_view text);
+/// `text` as a finite double if the whole of it is one (a value that may be a number or a name).
+std::optional<double> NumberIn(std::string_view text);
 /// A whole number in [lo, hi]; std::invalid_argument "<key>: '<text>' is not a whole number" or
 /// "<key> = <text> is out of range; allowed: <lo> to <hi>".
 std::int64_t ParseWhole(std::string_view key, std::string_view text, std::int64_t lo,

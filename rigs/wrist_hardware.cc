@@ -1,9 +1,8 @@
 #include "rigs/wrist_hardware.h"
 
-#include <cstdlib>
-
 #include "diagrams/wrist_config.h"
 #include "hardware/rig/joint_rig_config.h"
+#include "study/run_output.h"
 
 namespace forcesync::rigs {
 namespace {
@@ -27,15 +26,9 @@ class JointRigSetup final : public study::HardwareSetup {
  public:
   bool HasKey(std::string_view key) const override { return JointRigConfig::IsKey(key); }
   config::KeyAssignment SetValue(std::string_view key, std::string_view value) override {
-    config_.SetValue(key, value);
-    return {std::string(key), ""};
+    return config_.SetValue(key, value);
   }
-  std::vector<config::KeyInfo> KeyInfos() const override {
-    std::vector<config::KeyInfo> out;
-    for (const auto& k : config_.Keys())
-      out.push_back({k.key, k.value, k.help, "", "", k.required});
-    return out;
-  }
+  std::vector<config::KeyInfo> KeyInfos() const override { return config_.Keys(); }
   std::vector<std::string> Problems(const diagrams::RigConfig& controller) override {
     const diagrams::WristConfig& c = diagrams::AsWrist(controller);
     config_.SetDriveMode(DriveModeOf(c.drive_mode));
@@ -50,13 +43,7 @@ class JointRigSetup final : public study::HardwareSetup {
            std::string(hardware::rig::RigPacingName(config_.pacing)) + " pacing)";
   }
   nlohmann::json KeysJson() const override {
-    nlohmann::json j = nlohmann::json::object();
-    for (const auto& k : config_.Keys()) {
-      char* end = nullptr;
-      const double v = std::strtod(k.value.c_str(), &end);
-      const bool number = !k.value.empty() && end == k.value.c_str() + k.value.size();
-      j[k.key] = number ? nlohmann::json(v) : nlohmann::json(k.value);
-    }
+    nlohmann::json j = study::KeyValuesJson(config_.Keys());
     j["epos2.mode"] = std::string(hardware::epos2::Epos2ModeName(config_.drive.mode));
     return j;
   }

@@ -117,18 +117,19 @@ nlohmann::json MetricsJson(const RigDefinition& rig, const RunResult& r) {
   return m;
 }
 
-nlohmann::json ParametersJson(const diagrams::RigConfig& config) {
+nlohmann::json KeyValuesJson(const std::vector<config::KeyInfo>& keys) {
   nlohmann::json p = nlohmann::json::object();
-  for (const config::KeyInfo& info : config.KeyInfos()) {
-    char* end = nullptr;
-    const double v = std::strtod(info.value.c_str(), &end);
-    const bool number = !info.value.empty() && end == info.value.c_str() + info.value.size();
-    if (number && std::isfinite(v))
-      p[info.key] = v;
+  for (const config::KeyInfo& info : keys) {
+    if (std::isfinite(info.number))
+      p[info.key] = info.number;
     else
       p[info.key] = info.value;
   }
   return p;
+}
+
+nlohmann::json ParametersJson(const diagrams::RigConfig& config) {
+  return KeyValuesJson(config.KeyInfos());
 }
 
 nlohmann::json StatisticsJson(const RunResult& r, double total_wall_time) {

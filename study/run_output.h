@@ -38,6 +38,8 @@ nlohmann::json MetricsJson(const RigDefinition& rig, const RunResult& result);
 /// Every key of the config with its value (a number when the text is a finite number, else the
 /// text).
 nlohmann::json ParametersJson(const diagrams::RigConfig& config);
+/// {key: value} of `keys`: a finite numeric value as a number, anything else as its text.
+nlohmann::json KeyValuesJson(const std::vector<config::KeyInfo>& keys);
 /// The simulator's counters, the wall time and the real-time factor (simulated s per wall s).
 nlohmann::json StatisticsJson(const RunResult& result, double total_wall_time);
 /// {"outcome", "ok", "time", "message", "block", "port"}.

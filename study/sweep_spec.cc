@@ -9,11 +9,13 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <optional>
 #include <set>
 #include <sstream>
 
 #include "config/renamed_keys.h"
+#include "config/value_text.h"
 #include "study/run_output.h"
 #include "study/usage_error.h"
 
@@ -56,25 +58,24 @@ class Parser {
     return node.Scalar();
   }
 
+  // The key system's parsers (config/value_text.h), with the file and line in front.
   double Number(const YAML::Node& node, const std::string& where) const {
     const std::string text = Scalar(node, where);
-    double v = 0.0;
-    const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-    if (ec != std::errc() || ptr != text.data() + text.size() || !std::isfinite(v))
-      Fail(LineOf(node), where + ": '" + text + "' is not a finite number");
-    return v;
+    try {
+      return config::ParseFiniteNumber(where, text);
+    } catch (const std::invalid_argument& e) {
+      Fail(LineOf(node), e.what());
+    }
   }
 
-  long Count(const YAML::Node& node, const std::string& where, long lo, long hi) const {
+  std::int64_t Count(const YAML::Node& node, const std::string& where, std::int64_t lo,
+                     std::int64_t hi) const {
     const std::string text = Scalar(node, where);
-    long v = 0;
-    const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-    if (ec != std::errc() || ptr != text.data() + text.size())
-      Fail(LineOf(node), where + ": '" + text + "' is not a whole number");
-    if (v < lo || v > hi)
-      Fail(LineOf(node), where + " = " + text + " is out of range; allowed: " + std::to_string(lo) +
-                             " to " + std::to_string(hi));
-    return v;
+    try {
+      return config::ParseWhole(where, text, lo, hi);
+    } catch (const std::invalid_argument& e) {
+      Fail(LineOf(node), e.what());
+    }
   }
 
   std::pair<double, double> Pair(const YAML::Node& node, const std::string& where) const {
@@ -139,12 +140,10 @@ class Parser {
         const std::string text = Scalar(v, where + ": a value");
         axis.values.push_back(text);
         axis.value_lines.push_back(LineOf(v));
-        double d = 0;
-        const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), d);
-        if (ec != std::errc() || ptr != text.data() + text.size() || !std::isfinite(d))
-          axis.numeric = false;
+        if (const std::optional<double> d = config::NumberIn(text))
+          axis.numbers.push_back(*d);
         else
-          axis.numbers.push_back(d);
+          axis.numeric = false;
       }
       if (!axis.numeric) axis.numbers.clear();
     } else if (node.IsMap()) {
@@ -174,10 +173,10 @@ class Parser {
         double v = lin ? a + (b - a) * s : a * std::pow(b / a, s);
         if (i == n - 1) v = b;
         // 12 significant digits: 0.001 rather than 0.0010000000000000002 from a log range.
-        const std::string text = Printf("%.12g", v);
+        const std::string text = config::FormatNumber(v);
         axis.values.push_back(text);
         axis.value_lines.push_back(line);
-        axis.numbers.push_back(std::strtod(text.c_str(), nullptr));
+        axis.numbers.push_back(*config::NumberIn(text));
       }
     } else {
       Fail(line, where + ": expected a list [v1, v2, ...] or a range {lin: [a, b], count: n}");
@@ -295,12 +294,8 @@ class Parser {
           if (k == "runs") {
             spec.monte_carlo.runs = Count(m->second, "monte_carlo: runs", 1, 10000000);
           } else if (k == "seed") {
-            const std::string s = Scalar(m->second, "monte_carlo: seed");
-            std::uint64_t seed = 0;
-            const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), seed);
-            if (ec != std::errc() || ptr != s.data() + s.size())
-              Fail(kl, "monte_carlo: seed: '" + s + "' is not a whole number >= 0");
-            spec.monte_carlo.seed = seed;
+            spec.monte_carlo.seed = static_cast<std::uint64_t>(
+                Count(m->second, "monte_carlo: seed", 0, std::numeric_limits<std::int64_t>::max()));
           } else if (k == "parameters") {
             if (!m->second.IsMap())
               Fail(kl, "monte_carlo: parameters: expected a map KEY: distribution");

@@ -4,4 +4,4 @@
 # loop diagram is ticked), never on the simulator.
 forcesync_library(forcesync_hardware_rig DEPS forcesync_hardware_world forcesync_hardware_safety
   forcesync_hardware_realtime forcesync_hardware_epos2 forcesync_hardware_netft
-  forcesync_hardware_can forcesync_framework)
+  forcesync_hardware_can forcesync_framework forcesync_config)

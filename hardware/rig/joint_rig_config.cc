@@ -22,55 +22,14 @@ namespace forcesync::hardware::rig {
 
 namespace {
 
+using C = JointRigConfig;
+using config::FormatNumber;
+
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string Number(double v) {
-  if (std::isnan(v)) return "";
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.12g", v);
-  return buffer;
+std::string Seconds(std::chrono::milliseconds ms) {
+  return FormatNumber(static_cast<double>(ms.count()) / 1000.0);
 }
-
-double ParseNumber(std::string_view key, std::string_view text) {
-  double v = 0;
-  const char* begin = text.data();
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(begin, end, v);
-  if (ec != std::errc() || ptr != end || !std::isfinite(v))
-    throw std::invalid_argument(std::string(key) + ": \"" + std::string(text) +
-                                "\" is not a finite number");
-  return v;
-}
-
-long ParseWhole(std::string_view key, std::string_view text, long lo, long hi) {
-  const double v = ParseNumber(key, text);
-  if (v != std::floor(v) || v < static_cast<double>(lo) || v > static_cast<double>(hi))
-    throw std::invalid_argument(std::string(key) + " = " + std::string(text) +
-                                " is not allowed: a whole number in " + std::to_string(lo) +
-                                " .. " + std::to_string(hi));
-  return static_cast<long>(v);
-}
-
-bool ParseBool(std::string_view key, std::string_view text) {
-  if (text == "true" || text == "yes" || text == "on" || text == "1") return true;
-  if (text == "false" || text == "no" || text == "off" || text == "0") return false;
-  throw std::invalid_argument(std::string(key) + ": \"" + std::string(text) +
-                              "\" is not allowed: true | false");
-}
-
-// A time key in seconds that the device holds in whole milliseconds.
-std::chrono::milliseconds ParseMilliseconds(std::string_view key, std::string_view text, long lo_ms,
-                                            long hi_ms) {
-  const double s = ParseNumber(key, text);
-  const double ms = s * 1000.0;
-  if (std::abs(ms - std::round(ms)) > 1e-6 || std::round(ms) < lo_ms || std::round(ms) > hi_ms)
-    throw std::invalid_argument(std::string(key) + " = " + std::string(text) +
-                                " s is not allowed: a whole number of milliseconds in " +
-                                Number(lo_ms / 1000.0) + " .. " + Number(hi_ms / 1000.0) + " s");
-  return std::chrono::milliseconds(static_cast<long>(std::round(ms)));
-}
-
-std::string Seconds(std::chrono::milliseconds ms) { return Number(ms.count() / 1000.0); }
 
 // Why `host` (numeric IPv4) cannot be one device's own address, or "" if it can: a datagram sent
 // there would reach every host, a group, or none. Decided from the address alone, before any
@@ -87,303 +46,282 @@ std::string NotADeviceAddress(const std::string& host) {
   return "";
 }
 
-struct Entry {
-  const char* key;
-  const char* help;
-  bool required;
-  std::function<void(JointRigConfig&, std::string_view key, std::string_view value)> set;
-  std::function<std::string(const JointRigConfig&)> get;
-};
-
-#define NUMBER_KEY(KEY, HELP, REQUIRED, FIELD)                          \
-  Entry {                                                               \
-    KEY, HELP, REQUIRED,                                                \
-        [](JointRigConfig& c, std::string_view k, std::string_view v) { \
-          c.FIELD = ParseNumber(k, v);                                  \
-        },                                                              \
-        [](const JointRigConfig& c) { return Number(c.FIELD); }         \
-  }
-
-const std::vector<Entry>& Table() {
-  static const std::vector<Entry> table = {
-      {"can.uri",
-       "the CAN bus: socketcan:IFACE | slcan:DEVICE[?bitrate=N] | cannelloni:HOST:PORT[?local=L]",
-       true,
-       [](JointRigConfig& c, std::string_view k, std::string_view v) {
-         try {
-           can::ParseCanUri(v);
-         } catch (const std::invalid_argument& e) {
-           throw std::invalid_argument(std::string(k) + ": " + e.what());
-         }
-         c.can_uri = std::string(v);
-       },
-       [](const JointRigConfig& c) { return c.can_uri; }},
-      {"can.master_node_id", "the master's own node id (its heartbeat is 0x700 + it), 1..127",
-       false,
-       [](JointRigConfig& c, std::string_view k, std::string_view v) {
-         c.master_node_id = static_cast<std::uint8_t>(ParseWhole(k, v, 1, 127));
-       },
-       [](const JointRigConfig& c) { return std::to_string(c.master_node_id); }},
-      {"can.master_heartbeat_period", "the master's heartbeat period [s] (whole ms)", false,
-       [](JointRigConfig& c, std::string_view k, std::string_view v) {
-         c.master_heartbeat_period = ParseMilliseconds(k, v, 1, 65535);
-       },
-       [](const JointRigConfig& c) { return Seconds(c.master_heartbeat_period); }},
-      {"can.sdo_timeout", "timeout of each SDO confirmation at start-up [s] (whole ms)", false,
-       [](JointRigConfig& c, std::string_view k, std::string_view v) {
-         c.sdo_timeout = ParseMilliseconds(k, v, 1, 60000);
-       },
-       [](const JointRigConfig& c) { return Seconds(c.sdo_timeout); }},
-
-      {"epos2.node_id", "the EPOS2's node id (its DIP switches), 1..127", false,
-       [](JointRigConfig& c, std::string_view k, std::string_view v) {
-         c.drive.node_id = static_cast<std::uint8_t>(ParseWhole(k, v, 1, 127));
-       },
-       [](const JointRigConfig& c) { return std::to_string(c.drive.node_id); }},
-      {"epos2.encoder_lines", "encoder lines per MOTOR revolution (0x2210:01; 4 qc per line)", true,
-       [](JointRigConfig& c, std::string_view k, std::string_view v) {
-         c.drive.units.encoder_lines_per_revolution = ParseWhole(k, v, 16, 2500000);
-       },
-       [](const JointRigConfig& c) {
-         return c.drive.units.encoder_lines_per_revolution > 0
-                    ? std::to_string(c.drive.units.encoder_lines_per_revolution)
-                    : std::string();
-       }},
-      NUMBER_KEY("epos2.gear_ratio", "motor revolutions per joint revolution (the transmission)",
-                 true, drive.units.gear_ratio),
-      NUMBER_KEY("epos2.torque_constant", "motor torque constant k_t [N m/A]", true,
-                 drive.units.torque_constant_nm_per_a),
-      NUMBER_KEY("epos2.gear_efficiency", "transmission efficiency (0, 1]", true,
-                 drive.units.gear_efficiency),
-      {"epos2.invert_direction", "true if a positive joint angle is a negative motor angle", false,
-       [](JointRigConfig& c, std::string_view k, std::string_view v) {
-         c.drive.units.invert_direction = ParseBool(k, v);
-       },
-       [](const JointRigConfig& c) {
-         return std::string(c.drive.units.invert_direction ? "true" : "false");
-       }},
-      NUMBER_KEY("epos2.continuous_current_limit",
-                 "the drive's continuous current limit 0x6410:01 [A]", true,
-                 drive.continuous_current_limit_a),
-      NUMBER_KEY("epos2.output_current_limit",
-                 "the drive's peak current limit 0x6410:02 [A] (<= 2 x continuous)", true,
-                 drive.output_current_limit_a),
-      NUMBER_KEY("epos2.max_following_error",
-                 "position modes: the drive faults beyond it 0x6065 [rad]", true,
-                 drive.max_following_error_rad),
-      NUMBER_KEY("epos2.max_velocity", "the drive's velocity limit 0x607F [rad/s, joint]", true,
-                 drive.max_velocity_rad_s),
-      NUMBER_KEY("epos2.quick_stop_deceleration", "quick stop ramp 0x6085 [rad/s^2, joint]", true,
-                 drive.quick_stop_deceleration_rad_s2),
-      NUMBER_KEY("epos2.profile_velocity", "profile moves 0x6081 [rad/s]; unset = max_velocity / 2",
-                 false, drive.profile_velocity_rad_s),
-      NUMBER_KEY("epos2.profile_acceleration", "profile moves 0x6083 [rad/s^2]", false,
-                 drive.profile_acceleration_rad_s2),
-      NUMBER_KEY("epos2.profile_deceleration", "profile moves 0x6084 [rad/s^2]", false,
-                 drive.profile_deceleration_rad_s2),
-      {"epos2.heartbeat_period", "the drive's heartbeat 0x1017 [s] (whole ms)", false,
-       [](JointRigConfig& c, std::string_view k, std::string_view v) {
-         c.drive.drive_heartbeat_period = ParseMilliseconds(k, v, 1, 65535);
-       },
-       [](const JointRigConfig& c) { return Seconds(c.drive.drive_heartbeat_period); }},
-      {"epos2.heartbeat_timeout", "the master reports the drive lost after this [s] (whole ms)",
-       false,
-       [](JointRigConfig& c, std::string_view k, std::string_view v) {
-         c.drive.drive_heartbeat_timeout = ParseMilliseconds(k, v, 1, 65535);
-       },
-       [](const JointRigConfig& c) { return Seconds(c.drive.drive_heartbeat_timeout); }},
-      {"epos2.master_heartbeat_timeout",
-       "the drive faults when the master's heartbeat stops this long 0x1016 [s] (whole ms)", false,
-       [](JointRigConfig& c, std::string_view k, std::string_view v) {
-         c.drive.master_heartbeat_timeout = ParseMilliseconds(k, v, 1, 65535);
-       },
-       [](const JointRigConfig& c) { return Seconds(c.drive.master_heartbeat_timeout); }},
-      {"epos2.status_every_n_syncs", "TPDO2 (statusword, current) every n-th SYNC, 1..240", false,
-       [](JointRigConfig& c, std::string_view k, std::string_view v) {
-         c.drive.status_every_n_syncs = static_cast<std::uint8_t>(ParseWhole(k, v, 1, 240));
-       },
-       [](const JointRigConfig& c) { return std::to_string(c.drive.status_every_n_syncs); }},
-      {"epos2.state_transition_timeout", "longest 402 state change [s] (whole ms)", false,
-       [](JointRigConfig& c, std::string_view k, std::string_view v) {
-         c.drive.state_transition_timeout = ParseMilliseconds(k, v, 1, 60000);
-       },
-       [](const JointRigConfig& c) { return Seconds(c.drive.state_transition_timeout); }},
-      {"epos2.boot_timeout", "longest wait for the boot-up after NMT reset [s] (whole ms)", false,
-       [](JointRigConfig& c, std::string_view k, std::string_view v) {
-         c.drive.boot_timeout = ParseMilliseconds(k, v, 1, 60000);
-       },
-       [](const JointRigConfig& c) { return Seconds(c.drive.boot_timeout); }},
-
-      {"netft.address", "the Net F/T box's numeric IPv4 address", true,
-       [](JointRigConfig& c, std::string_view k, std::string_view v) {
-         in_addr a{};
-         const std::string text(v);
-         if (inet_pton(AF_INET, text.c_str(), &a) != 1)
-           throw std::invalid_argument(std::string(k) + ": \"" + text +
-                                       "\" is not a numeric IPv4 address (a.b.c.d)");
-         c.netft_address = text;
-       },
-       [](const JointRigConfig& c) { return c.netft_address; }},
-      {"netft.port", "the box's RDT port (49152)", false,
-       [](JointRigConfig& c, std::string_view k, std::string_view v) {
-         c.netft_port = static_cast<std::uint16_t>(ParseWhole(k, v, 1, 65535));
-       },
-       [](const JointRigConfig& c) { return std::to_string(c.netft_port); }},
-      {"netft.local_port", "our UDP port (0: any free one)", false,
-       [](JointRigConfig& c, std::string_view k, std::string_view v) {
-         c.netft_local_port = static_cast<std::uint16_t>(ParseWhole(k, v, 0, 65535));
-       },
-       [](const JointRigConfig& c) { return std::to_string(c.netft_local_port); }},
-      NUMBER_KEY("netft.counts_per_force", "calibration: counts per N (the box's cfgcpf)", false,
-                 counts_per_force),
-      NUMBER_KEY("netft.counts_per_torque", "calibration: counts per N m (the box's cfgcpt)", false,
-                 counts_per_torque),
-      NUMBER_KEY("netft.start_timeout", "longest wait for the first record [s]", false,
-                 netft_start_timeout_s),
-
-      {"sensor_to_joint.axis", "the sensor axis parallel to the joint axis: x | y | z", false,
-       [](JointRigConfig& c, std::string_view k, std::string_view v) {
-         try {
-           c.mapping.axis = world::ParseSensorAxis(v);
-         } catch (const std::invalid_argument& e) {
-           throw std::invalid_argument(std::string(k) + ": " + e.what());
-         }
-       },
-       [](const JointRigConfig& c) { return std::string(world::SensorAxisName(c.mapping.axis)); }},
-      NUMBER_KEY("sensor_to_joint.sign",
-                 "+1 | -1: the sign that makes tau the torque the joint applies to the hand", true,
-                 mapping.sign),
-      NUMBER_KEY("sensor_to_joint.lever_arm", "distance joint axis -> sensor origin [m]", false,
-                 mapping.lever_arm_m),
-      {"sensor_to_joint.lever_direction",
-       "the sensor axis from the joint axis to the sensor origin (perpendicular to axis)", false,
-       [](JointRigConfig& c, std::string_view k, std::string_view v) {
-         try {
-           c.mapping.lever_direction = world::ParseSensorAxis(v);
-         } catch (const std::invalid_argument& e) {
-           throw std::invalid_argument(std::string(k) + ": " + e.what());
-         }
-       },
-       [](const JointRigConfig& c) {
-         return std::string(world::SensorAxisName(c.mapping.lever_direction));
-       }},
-
-      NUMBER_KEY("tare.duration", "the joint is held still this long for the tare [s]", false,
-                 tare_duration_s),
-      {"tare.when",
-       "enabled (the drive holds the joint) | disabled (before enabling, joint at rest)", false,
-       [](JointRigConfig& c, std::string_view k, std::string_view v) {
-         if (v == "enabled")
-           c.tare_when = JointRigConfig::TareWhen::kEnabled;
-         else if (v == "disabled")
-           c.tare_when = JointRigConfig::TareWhen::kDisabled;
-         else
-           throw std::invalid_argument(std::string(k) + ": \"" + std::string(v) +
-                                       "\" is not allowed: enabled | disabled");
-       },
-       [](const JointRigConfig& c) {
-         return std::string(c.tare_when == JointRigConfig::TareWhen::kEnabled ? "enabled"
-                                                                              : "disabled");
-       }},
-      NUMBER_KEY("tare.max_force", "largest force offset accepted at the tare [N]", false,
-                 tare.max_force_n),
-      NUMBER_KEY("tare.max_torque", "largest torque offset accepted at the tare [N m]", false,
-                 tare.max_torque_nm),
-      NUMBER_KEY("tare.max_spread", "largest spread of any axis during the tare [N or N m]", false,
-                 tare.max_spread),
-      {"tare.min_samples", "records the tare needs", false,
-       [](JointRigConfig& c, std::string_view k, std::string_view v) {
-         c.tare.min_samples = ParseWhole(k, v, 1, 10000000);
-       },
-       [](const JointRigConfig& c) { return std::to_string(c.tare.min_samples); }},
-      NUMBER_KEY("tare.max_velocity", "largest |joint velocity| during the tare [rad/s]", false,
-                 tare_max_velocity_rad_s),
-
-      NUMBER_KEY("limits.angle_min", "lowest joint angle [rad]", true, limits.angle_min_rad),
-      NUMBER_KEY("limits.angle_max", "highest joint angle [rad]", true, limits.angle_max_rad),
-      NUMBER_KEY("limits.velocity", "|joint velocity| limit [rad/s]", true, limits.velocity_rad_s),
-      NUMBER_KEY("limits.braking_deceleration",
-                 "deceleration of a quick stop, for the braking distance [rad/s^2]", true,
-                 limits.braking_deceleration_rad_s2),
-      NUMBER_KEY("limits.current", "|motor current| limit [A]", true, limits.current_a),
-      NUMBER_KEY("limits.contact_force",
-                 "|F| limit at the sensor [N] (ISO/TS 15066 hands and fingers, quasi-static)",
-                 false, limits.contact_force_n),
-      NUMBER_KEY("limits.contact_lever_arm",
-                 "smallest distance from the joint axis at which the hand touches the link [m]",
-                 true, limits.contact_lever_arm_m),
-      NUMBER_KEY("limits.external_torque",
-                 "|tau| limit [N m]; unset = contact_force x contact_lever_arm", false,
-                 limits.external_torque_nm),
-      NUMBER_KEY("limits.setpoint_rate",
-                 "|d setpoint/dt| limit [rad/s | rad/s^2 | A/s by drive.mode]", true,
-                 limits.setpoint_rate),
-      NUMBER_KEY("limits.sensor_age", "oldest force/torque record the controller may use [s]", true,
-                 limits.sensor_age_s),
-      NUMBER_KEY("limits.drive_feedback_age", "oldest drive position/velocity feedback [s]", false,
-                 limits.drive_feedback_age_s),
-      {"limits.deadline_misses", "consecutive missed deadlines that end the run", false,
-       [](JointRigConfig& c, std::string_view k, std::string_view v) {
-         c.limits.deadline_misses = static_cast<int>(ParseWhole(k, v, 1, 1000000));
-       },
-       [](const JointRigConfig& c) { return std::to_string(c.limits.deadline_misses); }},
-
-      {"realtime.pacing", "clock (absolute deadlines) | sync (wait for the drive's SYNC answer)",
-       false,
-       [](JointRigConfig& c, std::string_view k, std::string_view v) {
-         if (v == "clock")
-           c.pacing = RigPacing::kClock;
-         else if (v == "sync")
-           c.pacing = RigPacing::kSync;
-         else
-           throw std::invalid_argument(std::string(k) + ": \"" + std::string(v) +
-                                       "\" is not allowed: clock | sync");
-       },
-       [](const JointRigConfig& c) { return std::string(RigPacingName(c.pacing)); }},
-      {"realtime.priority", "SCHED_FIFO priority 1..99 (0: do not ask)", false,
-       [](JointRigConfig& c, std::string_view k, std::string_view v) {
-         c.realtime.fifo_priority = static_cast<int>(ParseWhole(k, v, 0, 99));
-       },
-       [](const JointRigConfig& c) { return std::to_string(c.realtime.fifo_priority); }},
-      {"realtime.cpu", "pin the loop to this CPU (-1: do not pin)", false,
-       [](JointRigConfig& c, std::string_view k, std::string_view v) {
-         c.realtime.cpu = static_cast<int>(ParseWhole(k, v, -1, 1023));
-       },
-       [](const JointRigConfig& c) { return std::to_string(c.realtime.cpu); }},
-      {"realtime.lock_memory", "mlockall: true | false", false,
-       [](JointRigConfig& c, std::string_view k, std::string_view v) {
-         c.realtime.lock_memory = ParseBool(k, v);
-       },
-       [](const JointRigConfig& c) {
-         return std::string(c.realtime.lock_memory ? "true" : "false");
-       }},
-      {"realtime.require", "a refused privilege stops the run before it starts: true | false",
-       false,
-       [](JointRigConfig& c, std::string_view k, std::string_view v) {
-         c.require_realtime = ParseBool(k, v);
-       },
-       [](const JointRigConfig& c) { return std::string(c.require_realtime ? "true" : "false"); }},
-      NUMBER_KEY("realtime.sync_timeout", "sync pacing: longest wait for the drive's answer [s]",
-                 false, sync_timeout_s),
-
-      NUMBER_KEY("start.tolerance",
-                 "velocity/current mode: allowed distance from the start angle [rad]", false,
-                 start_tolerance_rad),
-      NUMBER_KEY("start.approach_speed",
-                 "position mode: speed of the move to the start angle [rad/s]", false,
-                 approach_speed_rad_s),
-      NUMBER_KEY("stop.ramp", "controlled stop: ramp the setpoint to hold over this time [s]",
-                 false, stop_ramp_s),
-  };
-  return table;
+// A number of the rig file. Those the integrator must give start unset (NaN, shown as ""); the
+// rules between them are Problems()'; the table refuses only what is not finite, or outside
+// `allowed` where one key alone decides.
+template <class Ref>
+config::KeyEntry<C> RigNumber(std::string key, std::string help, Ref ref,
+                              config::Interval allowed = config::AnyFinite()) {
+  return config::NumberKey<C>(std::move(key), std::move(help), ref).Allowed(std::move(allowed));
 }
 
-#undef NUMBER_KEY
+config::KeyEntry<C> Axis(std::string key, std::string help, world::SensorAxis& (*ref)(C&)) {
+  return config::ChoiceKey<C>(
+      std::move(key), std::move(help), ref,
+      {{"x", world::SensorAxis::kX}, {"y", world::SensorAxis::kY}, {"z", world::SensorAxis::kZ}});
+}
 
-const Entry* Find(std::string_view key) {
-  for (const Entry& e : Table())
-    if (key == e.key) return &e;
-  return nullptr;
+config::KeyTable<C> BuildTable() {
+  using config::FlagKey;
+  using config::MillisecondsKey;
+  using config::NonNegative;
+  using config::Positive;
+  using config::WholeKey;
+  config::KeyTable<C> t;
+  t.Add(config::TextKey<C>(
+            "can.uri",
+            "the CAN bus: socketcan:IFACE | slcan:DEVICE[?bitrate=N] | "
+            "cannelloni:HOST:PORT[?local=L]",
+            [](C& c) -> std::string& { return c.can_uri; },
+            [](std::string_view k, std::string_view v) {
+              try {
+                can::ParseCanUri(v);
+              } catch (const std::invalid_argument& e) {
+                throw std::invalid_argument(std::string(k) + ": " + e.what());
+              }
+            })
+            .Allowed("a CAN URI")
+            .Required());
+  t.Add(WholeKey<C>(
+      "can.master_node_id", "the master's own node id (its heartbeat is 0x700 + it)",
+      [](C& c) -> std::uint8_t& { return c.master_node_id; }, 1, 127));
+  t.Add(MillisecondsKey<C>(
+      "can.master_heartbeat_period", "the master's heartbeat period [s]",
+      [](C& c) -> std::chrono::milliseconds& { return c.master_heartbeat_period; }, 1, 65535));
+  t.Add(MillisecondsKey<C>(
+      "can.sdo_timeout", "timeout of each SDO confirmation at start-up [s]",
+      [](C& c) -> std::chrono::milliseconds& { return c.sdo_timeout; }, 1, 60000));
+
+  t.Add(WholeKey<C>(
+      "epos2.node_id", "the EPOS2's node id (its DIP switches)",
+      [](C& c) -> std::uint8_t& { return c.drive.node_id; }, 1, 127));
+  {
+    auto lines = WholeKey<C>(
+        "epos2.encoder_lines", "encoder lines per MOTOR revolution (0x2210:01; 4 qc per line)",
+        [](C& c) -> std::int64_t& { return c.drive.units.encoder_lines_per_revolution; }, 16,
+        2500000);
+    lines.get = [](const C& c) {
+      return c.drive.units.encoder_lines_per_revolution > 0
+                 ? std::to_string(c.drive.units.encoder_lines_per_revolution)
+                 : std::string();
+    };
+    t.Add(std::move(lines).Required());
+  }
+  t.Add(RigNumber("epos2.gear_ratio", "motor revolutions per joint revolution (the transmission)",
+                  [](C& c) -> double& { return c.drive.units.gear_ratio; })
+            .Required());
+  t.Add(RigNumber(
+            "epos2.torque_constant", "motor torque constant k_t [N m/A]",
+            [](C& c) -> double& { return c.drive.units.torque_constant_nm_per_a; },
+            config::AnyFinite("N m/A"))
+            .Required());
+  t.Add(RigNumber("epos2.gear_efficiency", "transmission efficiency (0, 1]", [](C& c) -> double& {
+          return c.drive.units.gear_efficiency;
+        }).Required());
+  t.Add(FlagKey<C>("epos2.invert_direction",
+                   "true if a positive joint angle is a negative motor angle",
+                   [](C& c) -> bool& { return c.drive.units.invert_direction; }));
+  t.Add(RigNumber(
+            "epos2.continuous_current_limit", "the drive's continuous current limit 0x6410:01 [A]",
+            [](C& c) -> double& { return c.drive.continuous_current_limit_a; },
+            config::AnyFinite("A"))
+            .Required());
+  t.Add(RigNumber(
+            "epos2.output_current_limit",
+            "the drive's peak current limit 0x6410:02 [A] (<= 2 x continuous)",
+            [](C& c) -> double& { return c.drive.output_current_limit_a; }, config::AnyFinite("A"))
+            .Required());
+  t.Add(RigNumber(
+            "epos2.max_following_error", "position modes: the drive faults beyond it 0x6065 [rad]",
+            [](C& c) -> double& { return c.drive.max_following_error_rad; },
+            config::AnyFinite("rad"))
+            .Required());
+  t.Add(RigNumber(
+            "epos2.max_velocity", "the drive's velocity limit 0x607F [rad/s, joint]",
+            [](C& c) -> double& { return c.drive.max_velocity_rad_s; }, config::AnyFinite("rad/s"))
+            .Required());
+  t.Add(RigNumber(
+            "epos2.quick_stop_deceleration", "quick stop ramp 0x6085 [rad/s^2, joint]",
+            [](C& c) -> double& { return c.drive.quick_stop_deceleration_rad_s2; },
+            config::AnyFinite("rad/s^2"))
+            .Required());
+  t.Add(RigNumber(
+      "epos2.profile_velocity", "profile moves 0x6081 [rad/s]; unset = max_velocity / 2",
+      [](C& c) -> double& { return c.drive.profile_velocity_rad_s; }, config::AnyFinite("rad/s")));
+  t.Add(RigNumber(
+      "epos2.profile_acceleration", "profile moves 0x6083 [rad/s^2]",
+      [](C& c) -> double& { return c.drive.profile_acceleration_rad_s2; },
+      config::AnyFinite("rad/s^2")));
+  t.Add(RigNumber(
+      "epos2.profile_deceleration", "profile moves 0x6084 [rad/s^2]",
+      [](C& c) -> double& { return c.drive.profile_deceleration_rad_s2; },
+      config::AnyFinite("rad/s^2")));
+  t.Add(MillisecondsKey<C>(
+      "epos2.heartbeat_period", "the drive's heartbeat 0x1017 [s]",
+      [](C& c) -> std::chrono::milliseconds& { return c.drive.drive_heartbeat_period; }, 1, 65535));
+  t.Add(MillisecondsKey<C>(
+      "epos2.heartbeat_timeout", "the master reports the drive lost after this [s]",
+      [](C& c) -> std::chrono::milliseconds& { return c.drive.drive_heartbeat_timeout; }, 1,
+      65535));
+  t.Add(MillisecondsKey<C>(
+      "epos2.master_heartbeat_timeout",
+      "the drive faults when the master's heartbeat stops this long 0x1016 "
+      "[s]",
+      [](C& c) -> std::chrono::milliseconds& { return c.drive.master_heartbeat_timeout; }, 1,
+      65535));
+  t.Add(WholeKey<C>(
+      "epos2.status_every_n_syncs", "TPDO2 (statusword, current) every n-th SYNC",
+      [](C& c) -> std::uint8_t& { return c.drive.status_every_n_syncs; }, 1, 240));
+  t.Add(MillisecondsKey<C>(
+      "epos2.state_transition_timeout", "longest 402 state change [s]",
+      [](C& c) -> std::chrono::milliseconds& { return c.drive.state_transition_timeout; }, 1,
+      60000));
+  t.Add(MillisecondsKey<C>(
+      "epos2.boot_timeout", "longest wait for the boot-up after NMT reset [s]",
+      [](C& c) -> std::chrono::milliseconds& { return c.drive.boot_timeout; }, 1, 60000));
+
+  t.Add(config::TextKey<C>(
+            "netft.address", "the Net F/T box's numeric IPv4 address",
+            [](C& c) -> std::string& { return c.netft_address; },
+            [](std::string_view k, std::string_view v) {
+              in_addr a{};
+              const std::string text(v);
+              if (inet_pton(AF_INET, text.c_str(), &a) != 1)
+                throw std::invalid_argument(std::string(k) + ": \"" + text +
+                                            "\" is not a numeric IPv4 address (a.b.c.d)");
+            })
+            .Allowed("a numeric IPv4 address")
+            .Required());
+  t.Add(WholeKey<C>(
+      "netft.port", "the box's RDT port (49152)",
+      [](C& c) -> std::uint16_t& { return c.netft_port; }, 1, 65535));
+  t.Add(WholeKey<C>(
+      "netft.local_port", "our UDP port (0: any free one)",
+      [](C& c) -> std::uint16_t& { return c.netft_local_port; }, 0, 65535));
+  t.Add(RigNumber(
+      "netft.counts_per_force", "calibration: counts per N (the box's cfgcpf)",
+      [](C& c) -> double& { return c.counts_per_force; }, Positive()));
+  t.Add(RigNumber(
+      "netft.counts_per_torque", "calibration: counts per N m (the box's cfgcpt)",
+      [](C& c) -> double& { return c.counts_per_torque; }, Positive()));
+  t.Add(RigNumber(
+      "netft.start_timeout", "longest wait for the first record [s]",
+      [](C& c) -> double& { return c.netft_start_timeout_s; }, Positive("s")));
+
+  t.Add(Axis("sensor_to_joint.axis", "the sensor axis parallel to the joint axis",
+             [](C& c) -> world::SensorAxis& { return c.mapping.axis; }));
+  t.Add(RigNumber("sensor_to_joint.sign",
+                  "+1 | -1: the sign that makes tau the torque the joint applies to the hand",
+                  [](C& c) -> double& { return c.mapping.sign; })
+            .Required());
+  t.Add(RigNumber(
+      "sensor_to_joint.lever_arm", "distance joint axis -> sensor origin [m]",
+      [](C& c) -> double& { return c.mapping.lever_arm_m; }, config::AnyFinite("m")));
+  t.Add(Axis("sensor_to_joint.lever_direction",
+             "the sensor axis from the joint axis to the sensor origin (perpendicular to axis)",
+             [](C& c) -> world::SensorAxis& { return c.mapping.lever_direction; }));
+
+  t.Add(RigNumber(
+      "tare.duration", "the joint is held still this long for the tare [s]",
+      [](C& c) -> double& { return c.tare_duration_s; }, Positive("s")));
+  t.Add(config::ChoiceKey<C>(
+      "tare.when",
+      "enabled (the drive holds the joint) | disabled (before enabling, joint at rest)",
+      [](C& c) -> C::TareWhen& { return c.tare_when; },
+      {{"enabled", C::TareWhen::kEnabled}, {"disabled", C::TareWhen::kDisabled}}));
+  t.Add(RigNumber(
+      "tare.max_force", "largest force offset accepted at the tare [N]",
+      [](C& c) -> double& { return c.tare.max_force_n; }, Positive("N")));
+  t.Add(RigNumber(
+      "tare.max_torque", "largest torque offset accepted at the tare [N m]",
+      [](C& c) -> double& { return c.tare.max_torque_nm; }, Positive("N m")));
+  t.Add(RigNumber(
+      "tare.max_spread", "largest spread of any axis during the tare [N or N m]",
+      [](C& c) -> double& { return c.tare.max_spread; }, Positive()));
+  t.Add(WholeKey<C>(
+      "tare.min_samples", "records the tare needs",
+      [](C& c) -> long& { return c.tare.min_samples; }, 1, 10000000));
+  t.Add(RigNumber(
+      "tare.max_velocity", "largest |joint velocity| during the tare [rad/s]",
+      [](C& c) -> double& { return c.tare_max_velocity_rad_s; }, Positive("rad/s")));
+
+  t.Add(RigNumber(
+            "limits.angle_min", "lowest joint angle [rad]",
+            [](C& c) -> double& { return c.limits.angle_min_rad; }, config::AnyFinite("rad"))
+            .Required());
+  t.Add(RigNumber(
+            "limits.angle_max", "highest joint angle [rad]",
+            [](C& c) -> double& { return c.limits.angle_max_rad; }, config::AnyFinite("rad"))
+            .Required());
+  t.Add(RigNumber(
+            "limits.velocity", "|joint velocity| limit [rad/s]",
+            [](C& c) -> double& { return c.limits.velocity_rad_s; }, config::AnyFinite("rad/s"))
+            .Required());
+  t.Add(RigNumber(
+            "limits.braking_deceleration",
+            "deceleration of a quick stop, for the braking distance [rad/s^2]",
+            [](C& c) -> double& { return c.limits.braking_deceleration_rad_s2; },
+            config::AnyFinite("rad/s^2"))
+            .Required());
+  t.Add(RigNumber(
+            "limits.current", "|motor current| limit [A]",
+            [](C& c) -> double& { return c.limits.current_a; }, config::AnyFinite("A"))
+            .Required());
+  t.Add(RigNumber(
+      "limits.contact_force",
+      "|F| limit at the sensor [N] (ISO/TS 15066 hands and fingers, quasi-static)",
+      [](C& c) -> double& { return c.limits.contact_force_n; }, config::AnyFinite("N")));
+  t.Add(RigNumber(
+            "limits.contact_lever_arm",
+            "smallest distance from the joint axis at which the hand touches the link [m]",
+            [](C& c) -> double& { return c.limits.contact_lever_arm_m; }, config::AnyFinite("m"))
+            .Required());
+  t.Add(RigNumber(
+      "limits.external_torque", "|tau| limit [N m]; unset = contact_force x contact_lever_arm",
+      [](C& c) -> double& { return c.limits.external_torque_nm; }, config::AnyFinite("N m")));
+  t.Add(RigNumber("limits.setpoint_rate",
+                  "|d setpoint/dt| limit [rad/s | rad/s^2 | A/s by drive.mode]",
+                  [](C& c) -> double& { return c.limits.setpoint_rate; })
+            .Required());
+  t.Add(RigNumber(
+            "limits.sensor_age", "oldest force/torque record the controller may use [s]",
+            [](C& c) -> double& { return c.limits.sensor_age_s; }, config::AnyFinite("s"))
+            .Required());
+  t.Add(RigNumber(
+      "limits.drive_feedback_age", "oldest drive position/velocity feedback [s]",
+      [](C& c) -> double& { return c.limits.drive_feedback_age_s; }, config::AnyFinite("s")));
+  t.Add(WholeKey<C>(
+      "limits.deadline_misses", "consecutive missed deadlines that end the run",
+      [](C& c) -> int& { return c.limits.deadline_misses; }, 1, 1000000));
+
+  t.Add(config::ChoiceKey<C>("realtime.pacing",
+                             "clock (absolute deadlines) | sync (wait for the drive's SYNC answer)",
+                             [](C& c) -> RigPacing& { return c.pacing; },
+                             {{"clock", RigPacing::kClock}, {"sync", RigPacing::kSync}}));
+  t.Add(WholeKey<C>(
+      "realtime.priority", "SCHED_FIFO priority 1..99 (0: do not ask)",
+      [](C& c) -> int& { return c.realtime.fifo_priority; }, 0, 99));
+  t.Add(WholeKey<C>(
+      "realtime.cpu", "pin the loop to this CPU (-1: do not pin)",
+      [](C& c) -> int& { return c.realtime.cpu; }, -1, 1023));
+  t.Add(FlagKey<C>("realtime.lock_memory", "mlockall",
+                   [](C& c) -> bool& { return c.realtime.lock_memory; }));
+  t.Add(FlagKey<C>("realtime.require", "a refused privilege stops the run before it starts",
+                   [](C& c) -> bool& { return c.require_realtime; }));
+  t.Add(RigNumber(
+      "realtime.sync_timeout", "sync pacing: longest wait for the drive's answer [s]",
+      [](C& c) -> double& { return c.sync_timeout_s; }, Positive("s")));
+
+  t.Add(RigNumber(
+      "start.tolerance", "velocity/current mode: allowed distance from the start angle [rad]",
+      [](C& c) -> double& { return c.start_tolerance_rad; }, NonNegative("rad")));
+  t.Add(RigNumber(
+      "start.approach_speed", "position mode: speed of the move to the start angle [rad/s]",
+      [](C& c) -> double& { return c.approach_speed_rad_s; }, Positive("rad/s")));
+  t.Add(RigNumber(
+      "stop.ramp", "controlled stop: ramp the setpoint to hold over this time [s]",
+      [](C& c) -> double& { return c.stop_ramp_s; }, Positive("s")));
+  return t;
 }
 
 }  // namespace
@@ -429,36 +367,36 @@ safety::SetpointKind JointRigConfig::SetpointKind() const {
   return safety::SetpointKind::kPosition;
 }
 
-void JointRigConfig::SetValue(std::string_view key, std::string_view value) {
-  const Entry* e = Find(key);
-  if (e == nullptr) {
-    std::string known;
-    for (const Entry& x : Table()) known += (known.empty() ? "" : ", ") + std::string(x.key);
-    throw std::invalid_argument("unknown rig key \"" + std::string(key) + "\"; known: " + known);
-  }
-  JointRigConfig copy = *this;
-  e->set(copy, key, value);
-  *this = std::move(copy);
+const config::KeyTable<JointRigConfig>& JointRigConfig::Table() {
+  static const config::KeyTable<JointRigConfig> table = BuildTable();
+  return table;
 }
 
-bool JointRigConfig::IsKey(std::string_view key) { return Find(key) != nullptr; }
+config::KeyAssignment JointRigConfig::SetValue(std::string_view key, std::string_view value) {
+  return Table().Set(*this, key, value);
+}
+
+bool JointRigConfig::IsKey(std::string_view key) { return Table().Has(key); }
 
 std::vector<std::string> JointRigConfig::Sections() {
   return {"can",      "epos2", "netft", "sensor_to_joint", "tare", "limits",
           "realtime", "start", "stop"};
 }
 
-std::vector<JointRigConfig::KeyInfo> JointRigConfig::Keys() const {
-  std::vector<KeyInfo> out;
-  for (const Entry& e : Table()) out.push_back({e.key, e.get(*this), e.help, e.required});
-  return out;
-}
+std::vector<config::KeyInfo> JointRigConfig::Keys() const { return Table().Infos(*this); }
 
 std::vector<std::string> JointRigConfig::Problems() const {
   std::vector<std::string> out;
-  for (const Entry& e : Table())
-    if (e.required && e.get(*this).empty())
-      out.push_back(std::string(e.key) + " is missing: " + e.help);
+  for (const config::KeyEntry<C>& e : Table().entries()) {
+    const std::string value = e.get(*this);
+    if (value.empty()) {
+      if (e.required) out.push_back(e.key + " is missing: " + e.help);
+      continue;
+    }
+    // A value given but outside what the key alone allows (the rules between keys follow).
+    if (e.number && e.interval && !e.interval->Contains(e.number(*this)))
+      out.push_back(e.key + " = " + value + " is out of range; allowed: " + e.allowed);
+  }
   // Values given but wrong (missing ones were named above).
   epos2::Epos2Config d = drive;
   if (std::isnan(d.profile_velocity_rad_s)) d.profile_velocity_rad_s = d.max_velocity_rad_s / 2;
@@ -495,48 +433,34 @@ std::vector<std::string> JointRigConfig::Problems() const {
     for (const std::string& p : world::Problems(mapping, "sensor_to_joint.")) out.push_back(p);
   for (const std::string& p : safety::Problems(limits, "limits."))
     if (p.find("is missing") == std::string::npos) out.push_back(p);
-  if (!(counts_per_force > 0))
-    out.push_back("netft.counts_per_force = " + Number(counts_per_force) + " must be > 0");
-  if (!(counts_per_torque > 0))
-    out.push_back("netft.counts_per_torque = " + Number(counts_per_torque) + " must be > 0");
-  auto positive = [&](const char* key, double v) {
-    if (!(v > 0)) out.push_back(std::string(key) + " = " + Number(v) + " must be > 0");
-  };
-  positive("netft.start_timeout", netft_start_timeout_s);
-  positive("tare.duration", tare_duration_s);
-  positive("tare.max_force", tare.max_force_n);
-  positive("tare.max_torque", tare.max_torque_nm);
-  positive("tare.max_spread", tare.max_spread);
-  positive("tare.max_velocity", tare_max_velocity_rad_s);
-  positive("start.approach_speed", approach_speed_rad_s);
-  positive("stop.ramp", stop_ramp_s);
-  if (!(start_tolerance_rad >= 0))
-    out.push_back("start.tolerance = " + Number(start_tolerance_rad) + " must be >= 0");
-  if (!(sync_timeout_s > 0 && sync_timeout_s < period_s))
-    out.push_back("realtime.sync_timeout = " + Number(sync_timeout_s) +
-                  " s is not allowed: it must be > 0 and below the controller period (" +
-                  Number(period_s) + " s)");
+  if (sync_timeout_s > 0 && !(sync_timeout_s < period_s))
+    out.push_back("realtime.sync_timeout = " + FormatNumber(sync_timeout_s) +
+                  " s is not allowed: it must be below the controller period (" +
+                  FormatNumber(period_s) + " s)");
   if (tare_duration_s > 0 && tare_duration_s / period_s < static_cast<double>(tare.min_samples))
-    out.push_back("tare.duration = " + Number(tare_duration_s) + " s gives fewer ticks than " +
+    out.push_back("tare.duration = " + FormatNumber(tare_duration_s) +
+                  " s gives fewer ticks than " +
                   "tare.min_samples = " + std::to_string(tare.min_samples));
   // The braking distance is computed with limits.braking_deceleration: the drive must brake at
   // least that hard, or the supervisor's stopping point is too optimistic.
   if (std::isfinite(limits.braking_deceleration_rad_s2) &&
       std::isfinite(drive.quick_stop_deceleration_rad_s2) &&
       limits.braking_deceleration_rad_s2 > drive.quick_stop_deceleration_rad_s2)
-    out.push_back("limits.braking_deceleration = " + Number(limits.braking_deceleration_rad_s2) +
-                  " rad/s^2 is above epos2.quick_stop_deceleration = " +
-                  Number(drive.quick_stop_deceleration_rad_s2) +
-                  " rad/s^2: the drive brakes with the latter, so the braking distance would be "
-                  "underestimated; make it <= the drive's");
+    out.push_back(
+        "limits.braking_deceleration = " + FormatNumber(limits.braking_deceleration_rad_s2) +
+        " rad/s^2 is above epos2.quick_stop_deceleration = " +
+        FormatNumber(drive.quick_stop_deceleration_rad_s2) +
+        " rad/s^2: the drive brakes with the latter, so the braking distance would be "
+        "underestimated; make it <= the drive's");
   if (SetpointKind() == safety::SetpointKind::kPosition && std::isfinite(limits.setpoint_rate) &&
       approach_speed_rad_s > limits.setpoint_rate)
-    out.push_back("start.approach_speed = " + Number(approach_speed_rad_s) +
-                  " rad/s is above limits.setpoint_rate = " + Number(limits.setpoint_rate) +
+    out.push_back("start.approach_speed = " + FormatNumber(approach_speed_rad_s) +
+                  " rad/s is above limits.setpoint_rate = " + FormatNumber(limits.setpoint_rate) +
                   " rad/s: the approach would trip the supervisor");
   if (std::isfinite(limits.velocity_rad_s) && approach_speed_rad_s > limits.velocity_rad_s)
-    out.push_back("start.approach_speed = " + Number(approach_speed_rad_s) +
-                  " rad/s is above limits.velocity = " + Number(limits.velocity_rad_s) + " rad/s");
+    out.push_back("start.approach_speed = " + FormatNumber(approach_speed_rad_s) +
+                  " rad/s is above limits.velocity = " + FormatNumber(limits.velocity_rad_s) +
+                  " rad/s");
   return out;
 }
 

@@ -6,6 +6,7 @@
 #include <string_view>
 #include <vector>
 
+#include "config/key_table.h"
 #include "hardware/epos2/epos2_config.h"
 #include "hardware/netft/netft_client.h"
 #include "hardware/realtime/real_time_privileges.h"
@@ -90,24 +91,23 @@ struct JointRigConfig {
   void SetDriveMode(epos2::Epos2Mode mode) { drive.mode = mode; }
   safety::SetpointKind SetpointKind() const;
 
+  /// The keys of the rig file, declared once in the key system (config::KeyTable: the parser of
+  /// numbers, whole numbers, booleans, durations and choices every command shares).
+  static const config::KeyTable<JointRigConfig>& Table();
   /// Sets one value by its dotted key ("can.uri", "limits.velocity", …). std::invalid_argument
   /// naming the key and, for an unknown key, listing the known ones; for a bad value, what is
   /// allowed. Unchanged on error.
-  void SetValue(std::string_view key, std::string_view value);
+  config::KeyAssignment SetValue(std::string_view key, std::string_view value);
   /// True if `key` is one of this config's keys (the rest of a rig file is the controller's).
   static bool IsKey(std::string_view key);
   /// The first component of every key ("can", "epos2", "netft", "sensor_to_joint", "tare",
   /// "limits", "realtime", "start", "stop").
   static std::vector<std::string> Sections();
-  struct KeyInfo {
-    std::string key;
-    std::string value;  ///< "" when unset
-    std::string help;
-    bool required = false;
-  };
-  std::vector<KeyInfo> Keys() const;
+  /// Every key with its value ("" when unset), what it allows and whether it is required.
+  std::vector<config::KeyInfo> Keys() const;
 
-  /// Every violated rule and every required value still unset, one sentence each naming the key.
+  /// Every violated rule and every required value still unset, one sentence each naming the key:
+  /// a value outside what its key allows, then the rules between keys.
   /// Among the rules, what cannot be a device on the bus or the network, decided from the values
   /// alone (no socket is made): the drive's node id equal to the master's, a netft.address (or a
   /// cannelloni host) that is unspecified (0.0.0.0/8), broadcast (255.255.255.255), multicast

@@ -124,7 +124,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadFile{"grid:\n  human.k_h: []\n", "the list of values is empty", 2},
         BadFile{"grid:\n  human.k_h: {lin: [5, 5], count: 3}\n", "an empty range", 2},
         BadFile{"grid:\n  human.k_h: {lin: [1, 5], count: 0}\n", "count = 0 is out of range", 2},
-        BadFile{"grid:\n  human.k_h: {lin: [1, x5], count: 3}\n", "'x5' is not a finite number", 2},
+        BadFile{"grid:\n  human.k_h: {lin: [1, x5], count: 3}\n", "lin: 'x5' is not a number", 2},
         BadFile{"grid:\n  human.k_h: {log: [0, 5], count: 3}\n", "log range bounds must be > 0", 2},
         BadFile{"grid:\n  human.k_h: {lin: [1, 5]}\n", "needs count: n", 2},
         BadFile{"grid:\n  human.k_h: [1, 1]\n", "the value 1 is repeated", 2},
@@ -144,7 +144,7 @@ INSTANTIATE_TEST_SUITE_P(
                 "runs = 0 is out of range", 2},
         BadFile{
             "monte_carlo:\n  runs: 5\n  seed: -1\n  parameters: {human.k_h: {uniform: [1, 2]}}\n",
-            "seed: '-1' is not a whole number", 3},
+            "seed = -1 is out of range; allowed: a whole number from 0", 3},
         BadFile{"grid: {human.k_h: [1, 2]}\nmonte_carlo:\n  runs: 2\n  parameters:\n    human.k_h: "
                 "{uniform: [1, 2]}\n",
                 "also a grid axis", 5},

@@ -76,16 +76,28 @@ TEST(JointRigConfig, BadValuesAreRefusedNamingTheKeyAndWhatIsAllowed) {
     }
     return std::string("accepted");
   };
-  EXPECT_NE(message("limits.velocty", "1").find("unknown rig key \"limits.velocty\"; known: "),
+  EXPECT_NE(message("limits.velocty", "1").find("unknown key 'limits.velocty'; known keys: can.uri"),
             std::string::npos);
   EXPECT_NE(message("can.uri", "can0").find("can.uri: CAN URI \"can0\""), std::string::npos);
   EXPECT_NE(message("netft.address", "localhost").find("not a numeric IPv4 address"),
             std::string::npos);
-  EXPECT_NE(message("epos2.node_id", "200").find("a whole number in 1 .. 127"), std::string::npos);
+  EXPECT_NE(message("epos2.node_id", "200").find("allowed: a whole number from 1 to 127"),
+            std::string::npos);
   EXPECT_NE(message("epos2.heartbeat_period", "0.0105").find("a whole number of milliseconds"),
             std::string::npos);
-  EXPECT_NE(message("realtime.pacing", "fast").find("clock | sync"), std::string::npos);
-  EXPECT_NE(message("limits.velocity", "fast").find("is not a finite number"), std::string::npos);
+  EXPECT_NE(message("realtime.pacing", "fast").find("'fast' is unknown; allowed: clock, sync"),
+            std::string::npos);
+  EXPECT_NE(message("limits.velocity", "fast").find("limits.velocity: 'fast' is not a number"),
+            std::string::npos);
+  // The spellings of a boolean are the key system's, as everywhere.
+  EXPECT_EQ(message("realtime.lock_memory", "on"), "accepted");
+  EXPECT_EQ(message("realtime.lock_memory", "no"), "accepted");
+  EXPECT_NE(message("realtime.lock_memory", "maybe").find("true | false (also yes | no"),
+            std::string::npos);
+  // inf parses, as for every key, and the key's range refuses it where the value is checked.
+  EXPECT_EQ(message("limits.velocity", "inf"), "accepted");
+  EXPECT_TRUE(Mentions(c.Problems(), "limits.velocity = inf is out of range; allowed: finite "
+                                     "rad/s"));
   EXPECT_NE(message("sensor_to_joint.axis", "w").find("allowed: x, y, z"), std::string::npos);
 }
 
