@@ -49,10 +49,10 @@ config::KeyTable<RigConfig> BuildKeys() {
         &plants::GearedMotorParameters::rotor_inertia);
   t.Add(config::ChoiceKey<C>(
       "drive.mode", "EPOS2 operating mode",
-      [](C& c) -> plants::Epos2OperatingMode& { return AsWrist(c).drive_mode; },
-      {{"position", plants::Epos2OperatingMode::kPosition},
-       {"velocity", plants::Epos2OperatingMode::kVelocity},
-       {"current", plants::Epos2OperatingMode::kCurrent}}));
+      [](C& c) -> hardware::epos2::Epos2Mode& { return AsWrist(c).drive_mode; },
+      {{"position", hardware::epos2::Epos2Mode::kPosition},
+       {"velocity", hardware::epos2::Epos2Mode::kVelocity},
+       {"current", hardware::epos2::Epos2Mode::kCurrent}}));
   t.Add(NumberKey<C>("drive.current_period", "current regulator period [s] (10 kHz)",
                      [](C& c) -> double& { return AsWrist(c).current_regulator.period; })
             .Allowed("[1e-6 s, controller.period]"));
@@ -141,15 +141,15 @@ config::KeyTable<RigConfig> BuildKeys() {
   loop_keys::AddImpedanceKeys(&t, u);
   loop_keys::AddLawKeys(&t, u);
   loop_keys::AddShaperKey(&t);
-  auto mode = [](plants::Epos2OperatingMode m) {
+  auto mode = [](hardware::epos2::Epos2Mode m) {
     return [m](const C& c) { return AsWrist(c).drive_mode == m; };
   };
   t.Add(NumberKey<C>("velocity_mode.position_gain",
                      "velocity setpoint's position correction k_theta [1/s]",
                      [](C& c) -> double& { return AsWrist(c).velocity_position_gain; })
             .Allowed(NonNegative("1/s"))
-            .When("drive.mode = velocity", mode(plants::Epos2OperatingMode::kVelocity)));
-  const auto current = mode(plants::Epos2OperatingMode::kCurrent);
+            .When("drive.mode = velocity", mode(hardware::epos2::Epos2Mode::kVelocity)));
+  const auto current = mode(hardware::epos2::Epos2Mode::kCurrent);
   const struct {
     const char* key;
     const char* help;
@@ -326,6 +326,10 @@ IntentionSpec WristConfig::Intention() const {
 }
 
 void WristConfig::ValidateRig() const {
+  if (drive_mode == hardware::epos2::Epos2Mode::kProfilePosition)
+    throw std::invalid_argument(
+        "drive.mode = profile-position is out of range; allowed: position | velocity | current "
+        "(the controller commands a setpoint every tick)");
   auto finite = [](double v) { return std::isfinite(v); };
   const plants::Epos2CurrentRegulatorSettings& cr = current_regulator;
   // 1e-6 s bounds the current regulator's ticks per simulated second, like controller.period's.

@@ -6,6 +6,7 @@
 
 #include "control/joint_computed_torque_current.h"
 #include "diagrams/rig_config.h"
+#include "hardware/epos2/epos2_mode.h"
 #include "plants/epos2_current_regulator.h"
 #include "plants/epos2_motion_regulator.h"
 #include "plants/geared_motor.h"
@@ -37,7 +38,7 @@ class WristConfig final : public RigConfig {
   plants::GearedMotorParameters motor;            ///< winding and transmission
 
   // The simulated EPOS2.
-  plants::Epos2OperatingMode drive_mode = plants::Epos2OperatingMode::kPosition;
+  hardware::epos2::Epos2Mode drive_mode = hardware::epos2::Epos2Mode::kPosition;
   /// The 10 kHz current regulator; default Tuned(motor, 2π·1 kHz, 24 V).
   plants::Epos2CurrentRegulatorSettings current_regulator = DefaultCurrentRegulator();
   /// The 1 kHz position/velocity regulator (its `mode` is drive_mode's); default Tuned() on the

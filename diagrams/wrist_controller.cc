@@ -30,10 +30,10 @@ std::unique_ptr<systems::Diagram> BuildWristController(const WristConfig& config
   b.Connect(law.x_d, shaper->get_input());
   b.ExportOutput(shaper->get_position_output(), "theta_r");
   switch (config.drive_mode) {
-    case plants::Epos2OperatingMode::kPosition:
+    case hardware::epos2::Epos2Mode::kPosition:
       b.ExportOutput(shaper->get_position_output(), joint_ports::kDriveSetpoint);
       break;
-    case plants::Epos2OperatingMode::kVelocity: {
+    case hardware::epos2::Epos2Mode::kVelocity: {
       auto* setpoint =
           b.AddSystem<control::JointVelocitySetpoint>("setpoint", config.velocity_position_gain);
       b.Connect(shaper->get_position_output(), setpoint->get_position_reference_input());
@@ -42,7 +42,7 @@ std::unique_ptr<systems::Diagram> BuildWristController(const WristConfig& config
       b.ExportOutput(setpoint->get_setpoint_output(), joint_ports::kDriveSetpoint);
       break;
     }
-    case plants::Epos2OperatingMode::kCurrent: {
+    case hardware::epos2::Epos2Mode::kCurrent: {
       auto* setpoint =
           b.AddSystem<control::JointComputedTorqueCurrent>("setpoint", config.computed_torque);
       b.Connect(shaper->get_position_output(), setpoint->get_position_reference_input());
@@ -54,6 +54,10 @@ std::unique_ptr<systems::Diagram> BuildWristController(const WristConfig& config
       b.ExportOutput(setpoint->get_setpoint_output(), joint_ports::kDriveSetpoint);
       break;
     }
+    case hardware::epos2::Epos2Mode::kProfilePosition:  // refused by WristConfig::Validate
+      throw std::invalid_argument(
+          "drive.mode = profile-position: not a mode the controller "
+          "commands; allowed: position | velocity | current");
   }
   return b.Build();
 }

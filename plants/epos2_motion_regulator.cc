@@ -20,26 +20,6 @@ constexpr int kIntegral = 0, kPreviousError = 1, kPreviousSetpoint = 2, kSetpoin
 
 }  // namespace
 
-std::string_view ToString(Epos2OperatingMode mode) {
-  switch (mode) {
-    case Epos2OperatingMode::kPosition:
-      return "position";
-    case Epos2OperatingMode::kVelocity:
-      return "velocity";
-    case Epos2OperatingMode::kCurrent:
-      return "current";
-  }
-  return "?";
-}
-
-Epos2OperatingMode ParseEpos2OperatingMode(std::string_view name) {
-  for (Epos2OperatingMode m :
-       {Epos2OperatingMode::kPosition, Epos2OperatingMode::kVelocity, Epos2OperatingMode::kCurrent})
-    if (ToString(m) == name) return m;
-  throw std::invalid_argument("drive mode '" + std::string(name) +
-                              "' is unknown; allowed: position, velocity, current");
-}
-
 Epos2MotionRegulatorSettings Epos2MotionRegulatorSettings::Tuned(double J, double b, double K,
                                                                  double w_p, double w_v,
                                                                  double current_limit) {
@@ -65,6 +45,10 @@ Epos2MotionRegulatorSettings Epos2MotionRegulatorSettings::Tuned(double J, doubl
 Epos2MotionRegulator::Epos2MotionRegulator(std::string name, const Epos2MotionRegulatorSettings& s)
     : LeafSystem(std::move(name)), mode_(s.mode), period_(s.period) {
   const std::string who = "Epos2MotionRegulator '" + this->name() + "': ";
+  if (s.mode == hardware::epos2::Epos2Mode::kProfilePosition && !s.demand_kind_input)
+    throw systems::ParameterError(who +
+                                  "mode = " + std::string(hardware::epos2::Epos2ModeName(s.mode)) +
+                                  " is not modelled; allowed: position, velocity, current");
   systems::CheckPositive(who + "period [s]", s.period);
   systems::CheckNonNegative(who + "offset [s]", s.offset);
   if (!(s.offset < s.period))
@@ -108,7 +92,7 @@ Epos2MotionRegulator::Epos2MotionRegulator(std::string name, const Epos2MotionRe
 }
 
 void Epos2MotionRegulator::Update(const Context& c, std::span<double> s) const {
-  Epos2OperatingMode mode = mode_;
+  hardware::epos2::Epos2Mode mode = mode_;
   if (kind_.valid()) {
     const Epos2DemandKind kind = EvalInput(c, kind_);
     const double code = static_cast<double>(static_cast<int>(kind));
@@ -119,13 +103,13 @@ void Epos2MotionRegulator::Update(const Context& c, std::span<double> s) const {
     }
     switch (kind) {
       case Epos2DemandKind::kPosition:
-        mode = Epos2OperatingMode::kPosition;
+        mode = hardware::epos2::Epos2Mode::kPosition;
         break;
       case Epos2DemandKind::kVelocity:
-        mode = Epos2OperatingMode::kVelocity;
+        mode = hardware::epos2::Epos2Mode::kVelocity;
         break;
       case Epos2DemandKind::kCurrent:
-        mode = Epos2OperatingMode::kCurrent;
+        mode = hardware::epos2::Epos2Mode::kCurrent;
         break;
       default:  // power off (and any code that is not a kind): the regulator idles
         mutable_cache(c)[0] = 0.0;
@@ -142,7 +126,7 @@ void Epos2MotionRegulator::Update(const Context& c, std::span<double> s) const {
   double demand = 0.0, error = 0.0;
   bool integrates = false;
   switch (mode) {
-    case Epos2OperatingMode::kPosition: {
+    case hardware::epos2::Epos2Mode::kPosition: {
       error = sp - EvalInput(c, angle_);
       const double error_rate = history >= 1 ? (error - s[kPreviousError]) / T : 0.0;
       demand = parameter(c, kp_) * error + parameter(c, ki_) * s[kIntegral] +
@@ -151,14 +135,16 @@ void Epos2MotionRegulator::Update(const Context& c, std::span<double> s) const {
       integrates = true;
       break;
     }
-    case Epos2OperatingMode::kVelocity:
+    case hardware::epos2::Epos2Mode::kVelocity:
       error = sp - EvalInput(c, velocity_);
       demand = parameter(c, kpv_) * error + parameter(c, kiv_) * s[kIntegral] +
                parameter(c, kw_) * sp + parameter(c, ka_) * sp_rate;
       integrates = true;
       break;
-    case Epos2OperatingMode::kCurrent:
+    case hardware::epos2::Epos2Mode::kCurrent:
       demand = sp;
+      break;
+    case hardware::epos2::Epos2Mode::kProfilePosition:  // refused by the constructor
       break;
   }
   const double limit = parameter(c, limit_);

@@ -4,23 +4,10 @@
 #include <string>
 #include <string_view>
 
+#include "hardware/epos2/epos2_mode.h"
 #include "systems/framework/leaf_system.h"
 
 namespace forcesync::plants {
-
-/// The EPOS2 operating modes a controller can command the joint in (the firmware's Position Mode,
-/// Velocity Mode and Current Mode: modes of operation −1, −2, −3, setpoints written to the
-/// "Position/Velocity/Current Mode Setting Value" objects 0x2062, 0x206B, 0x2030).
-enum class Epos2OperatingMode {
-  kPosition,  ///< setpoint θ_d [rad]: position regulator (PID + feed-forward) → current
-  kVelocity,  ///< setpoint θ̇_d [rad/s]: velocity regulator (PI + feed-forward) → current
-  kCurrent,   ///< setpoint i_d [A]: straight to the current regulator (limited)
-};
-
-std::string_view ToString(Epos2OperatingMode mode);
-/// "position" | "velocity" | "current"; throws std::invalid_argument naming the value and the
-/// allowed ones.
-Epos2OperatingMode ParseEpos2OperatingMode(std::string_view name);
 
 /// What the drive's power stage is asked to do when that is chosen at run time — the value of
 /// Epos2MotionRegulator's optional `demand_kind` input (Epos2MotionRegulatorSettings::
@@ -39,7 +26,9 @@ enum class Epos2DemandKind {
 /// 50²·3.35e-6 kg m², b = 0.02 N m s/rad, 1.036 N m/A, 2π·10 Hz position and 2π·20 Hz velocity
 /// bandwidth, 6 A.
 struct Epos2MotionRegulatorSettings {
-  Epos2OperatingMode mode = Epos2OperatingMode::kPosition;
+  /// Position, velocity or current mode (the model has no profile position mode: its
+  /// trajectory generator is the drive's own).
+  hardware::epos2::Epos2Mode mode = hardware::epos2::Epos2Mode::kPosition;
   double period = 1e-3;  ///< T [s], > 0: the EPOS2's 1 kHz position and velocity regulators
   /// [s], in [0, period): the phase of the drive's cycle after the controller's tick (the setpoint
   /// is read at k·period + offset). Models the transport of the setpoint (CAN, PDO).
@@ -126,14 +115,14 @@ class Epos2MotionRegulator final : public systems::LeafSystem {
   /// Valid only with settings.demand_kind_input.
   const systems::InputPort<Epos2DemandKind>& get_demand_kind_input() const { return kind_; }
   const systems::OutputPort<double>& get_current_demand_output() const { return demand_; }
-  Epos2OperatingMode mode() const { return mode_; }
+  hardware::epos2::Epos2Mode mode() const { return mode_; }
   double period() const { return period_; }
 
  private:
   void Update(const systems::Context& context, std::span<double> state) const;
   void CalcCurrentDemand(const systems::Context& context, double* i_d) const;
 
-  Epos2OperatingMode mode_;
+  hardware::epos2::Epos2Mode mode_;
   double period_;
   int kp_, ki_, kd_, kpv_, kiv_, kw_, ka_, limit_;
   systems::InputPort<double> setpoint_, angle_, velocity_;

@@ -9,18 +9,6 @@ namespace {
 
 using hardware::rig::JointRigConfig;
 
-hardware::epos2::Epos2Mode DriveModeOf(plants::Epos2OperatingMode m) {
-  switch (m) {
-    case plants::Epos2OperatingMode::kVelocity:
-      return hardware::epos2::Epos2Mode::kVelocity;
-    case plants::Epos2OperatingMode::kCurrent:
-      return hardware::epos2::Epos2Mode::kCurrent;
-    case plants::Epos2OperatingMode::kPosition:
-      break;
-  }
-  return hardware::epos2::Epos2Mode::kPosition;
-}
-
 /// The EPOS2 joint and the Net F/T of one hardware run.
 class JointRigSetup final : public study::HardwareSetup {
  public:
@@ -31,7 +19,7 @@ class JointRigSetup final : public study::HardwareSetup {
   std::vector<config::KeyInfo> KeyInfos() const override { return config_.Keys(); }
   std::vector<std::string> Problems(const diagrams::RigConfig& controller) override {
     const diagrams::WristConfig& c = diagrams::AsWrist(controller);
-    config_.SetDriveMode(DriveModeOf(c.drive_mode));
+    config_.SetDriveMode(c.drive_mode);
     config_.period_s = c.loop.controller_period;
     return config_.Problems();
   }

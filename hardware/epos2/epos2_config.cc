@@ -5,20 +5,6 @@
 
 namespace forcesync::hardware::epos2 {
 
-std::string_view Epos2ModeName(Epos2Mode m) {
-  switch (m) {
-    case Epos2Mode::kProfilePosition:
-      return "profile position mode (1)";
-    case Epos2Mode::kPosition:
-      return "position mode (-1)";
-    case Epos2Mode::kVelocity:
-      return "velocity mode (-2)";
-    case Epos2Mode::kCurrent:
-      return "current mode (-3)";
-  }
-  return "unknown mode";
-}
-
 namespace {
 std::string Num(double v) {
   std::ostringstream s;

@@ -54,7 +54,7 @@ TEST(WristConfigTest, DefaultsAreThePapersExperimentValues) {
   EXPECT_EQ(n.scaling.x_center, 0.0);
   EXPECT_TRUE(n.constant_basis);
   EXPECT_TRUE(c.loop.sensor.ideal());
-  EXPECT_EQ(c.drive_mode, plants::Epos2OperatingMode::kPosition);
+  EXPECT_EQ(c.drive_mode, hardware::epos2::Epos2Mode::kPosition);
 }
 
 TEST(WristConfigTest, DriveDefaultsAreTunedOnTheDefaultJoint) {
@@ -140,7 +140,7 @@ TEST(WristConfigTest, EveryKeyRoundTripsThroughItsText) {
 TEST(WristConfigTest, SetValueParsesAndRefusesNamingTheKey) {
   WristConfig c;
   c.SetValue("drive.mode", "velocity");
-  EXPECT_EQ(c.drive_mode, plants::Epos2OperatingMode::kVelocity);
+  EXPECT_EQ(c.drive_mode, hardware::epos2::Epos2Mode::kVelocity);
   EXPECT_EQ(c.SetValue("run.scenario", "periodic").key, "run.scenario");
   const config::KeyAssignment old = c.SetValue("controller", "learning");  // the 0.1 spelling
   EXPECT_EQ(old.key, "run.controller");

@@ -54,18 +54,18 @@ TEST(WristControllerTest, TheBoundaryIsMeasurementsInAndTheDriveSetpointOut) {
 }
 
 TEST(WristControllerTest, AtRestAtTheStartTheSetpointIsRest) {
-  for (auto mode : {plants::Epos2OperatingMode::kPosition, plants::Epos2OperatingMode::kVelocity,
-                    plants::Epos2OperatingMode::kCurrent}) {
+  for (auto mode : {hardware::epos2::Epos2Mode::kPosition, hardware::epos2::Epos2Mode::kVelocity,
+                    hardware::epos2::Epos2Mode::kCurrent}) {
     WristConfig config;
     config.loop.scenario = Scenario::kPeriodic;  // start at angle1 ≠ 0
     config.loop.law = "learning";
     config.drive_mode = mode;
     Ticked c(config);
-    const double rest = mode == plants::Epos2OperatingMode::kPosition ? config.angle1 : 0.0;
+    const double rest = mode == hardware::epos2::Epos2Mode::kPosition ? config.angle1 : 0.0;
     for (int k = 0; k < 50; ++k)
       EXPECT_NEAR(c.Tick(k * 1e-3, 0.0, config.angle1, 0.0, joint_ports::kDriveSetpoint), rest,
                   1e-15)
-          << plants::ToString(mode) << " tick " << k;
+          << hardware::epos2::Epos2ModeKey(mode) << " tick " << k;
   }
 }
 
@@ -107,7 +107,7 @@ TEST(WristControllerTest, AdaptiveLawIntegratesTheTorqueWithItsGamma) {
 // current setpoint by Δτ / K̂_τ (the compensation of the human's torque).
 TEST(WristControllerTest, VelocityAndCurrentSetpointsFollowTheTicksSamples) {
   const double d_theta = 1e-3, d_tau = 0.05;
-  for (auto mode : {plants::Epos2OperatingMode::kVelocity, plants::Epos2OperatingMode::kCurrent}) {
+  for (auto mode : {hardware::epos2::Epos2Mode::kVelocity, hardware::epos2::Epos2Mode::kCurrent}) {
     WristConfig config;
     config.loop.law = "impedance";
     config.drive_mode = mode;
@@ -119,7 +119,7 @@ TEST(WristControllerTest, VelocityAndCurrentSetpointsFollowTheTicksSamples) {
       sb = b.Tick(k * 1e-3, -0.1, last ? d_theta : 0.0, 0.0, joint_ports::kDriveSetpoint);
       sc = c.Tick(k * 1e-3, last ? -0.1 + d_tau : -0.1, 0.0, 0.0, joint_ports::kDriveSetpoint);
     }
-    if (mode == plants::Epos2OperatingMode::kVelocity) {
+    if (mode == hardware::epos2::Epos2Mode::kVelocity) {
       EXPECT_NEAR(sb - sa, -config.velocity_position_gain * d_theta, 1e-12);
       EXPECT_NEAR(sc - sa, 0.0, 1e-15);  // the torque reaches θ̇_d only through the outer loop
     } else {

@@ -21,7 +21,7 @@ bool HasSubsystem(const systems::Diagram& d, const std::string& name) {
 }
 
 // The hand holding still at θ_h = 0 (a point-to-point intention whose target is its start).
-WristConfig StillHand(plants::Epos2OperatingMode mode) {
+WristConfig StillHand(hardware::epos2::Epos2Mode mode) {
   WristConfig c;
   c.drive_mode = mode;
   c.target_angle = 0.0;
@@ -86,7 +86,7 @@ TEST(WristWorldTest, TheSensorModelIsInsertedOnlyWhenNotIdeal) {
 // setpoint exactly, and the motor current carries the hand's torque, i = τ/(η N k_t) (the hand
 // applies −τ to the joint).
 TEST(WristWorldTest, PositionModeHoldsTheSetpointAgainstTheHand) {
-  const WristConfig config = StillHand(plants::Epos2OperatingMode::kPosition);
+  const WristConfig config = StillHand(hardware::epos2::Epos2Mode::kPosition);
   const WorldState r = RunWorld(config, 0.05, 3.0);
   EXPECT_NEAR(r.angle, 0.05, 1e-7);
   EXPECT_NEAR(r.rate, 0.0, 1e-6);
@@ -100,7 +100,7 @@ TEST(WristWorldTest, PositionModeHoldsTheSetpointAgainstTheHand) {
 // (k_h ω per second, less k1 ω of δ): the PI's steady-state error for a ramp disturbance is
 // (k_h − k1) ω / (η N k_t K_i,v) ≈ 9.4e-4 rad/s.
 TEST(WristWorldTest, VelocityModeHoldsTheCommandedRate) {
-  const WristConfig config = StillHand(plants::Epos2OperatingMode::kVelocity);
+  const WristConfig config = StillHand(hardware::epos2::Epos2Mode::kVelocity);
   const double w = 0.1;
   const WorldState r = RunWorld(config, w, 1.0);
   const double lag = (config.loop.human.k_h - config.loop.human.k1) * w /
@@ -112,7 +112,7 @@ TEST(WristWorldTest, VelocityModeHoldsTheCommandedRate) {
 // Current mode: a constant current is a constant joint torque η N k_t i; the joint settles where
 // the hand's torque balances it, τ(θ) = η N k_t i.
 TEST(WristWorldTest, CurrentModeSettlesWhereTheHandBalancesTheMotorTorque) {
-  const WristConfig config = StillHand(plants::Epos2OperatingMode::kCurrent);
+  const WristConfig config = StillHand(hardware::epos2::Epos2Mode::kCurrent);
   const double i = 0.3, motor_torque = config.motor.JointTorquePerAmpere() * i;
   const WorldState r = RunWorld(config, i, 10.0);  // (J + … )/(c_h + b) ≈ 0.1 s: long settled
   EXPECT_NEAR(r.current, i, 1e-6);

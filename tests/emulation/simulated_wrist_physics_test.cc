@@ -21,14 +21,16 @@ const rigs::WristRig kWrist;
 using devices::DriveDemand;
 using diagrams::WristConfig;
 
-DriveDemand::Kind KindOf(plants::Epos2OperatingMode mode) {
+DriveDemand::Kind KindOf(hardware::epos2::Epos2Mode mode) {
   switch (mode) {
-    case plants::Epos2OperatingMode::kPosition:
+    case hardware::epos2::Epos2Mode::kPosition:
       return DriveDemand::Kind::kPosition;
-    case plants::Epos2OperatingMode::kVelocity:
+    case hardware::epos2::Epos2Mode::kVelocity:
       return DriveDemand::Kind::kVelocity;
-    case plants::Epos2OperatingMode::kCurrent:
+    case hardware::epos2::Epos2Mode::kCurrent:
       return DriveDemand::Kind::kCurrent;
+    case hardware::epos2::Epos2Mode::kProfilePosition:  // not a mode of the wrist's controller
+      break;
   }
   return DriveDemand::Kind::kPowerOff;
 }
@@ -66,8 +68,8 @@ ReplayError Replay(const WristConfig& config) {
   std::printf(
       "[ figures  ] %s mode, %zu ticks: max |dtheta| %.3g rad, |dthetadot| %.3g rad/s, "
       "|di| %.3g A, |dtau| %.3g N m\n",
-      std::string(plants::ToString(config.drive_mode)).c_str(), t.size(), e.angle, e.velocity,
-      e.current, e.torque);
+      std::string(hardware::epos2::Epos2ModeKey(config.drive_mode)).c_str(), t.size(), e.angle,
+      e.velocity, e.current, e.torque);
   return e;
 }
 
@@ -100,7 +102,7 @@ TEST(SimulatedWristPhysicsTest, PositionDemandsWithADriveLatencyToo) {
 
 TEST(SimulatedWristPhysicsTest, VelocityDemandsMoveTheJointAsSimulateRigWrist) {
   WristConfig config;
-  config.drive_mode = plants::Epos2OperatingMode::kVelocity;
+  config.drive_mode = hardware::epos2::Epos2Mode::kVelocity;
   config.loop.duration = 4.0;
   ExpectSameMotion(Replay(config));
 }
@@ -109,7 +111,7 @@ TEST(SimulatedWristPhysicsTest, VelocityDemandsMoveTheJointAsSimulateRigWrist) {
 // the current regulator. A demand held over each tick is the same signal either way.
 TEST(SimulatedWristPhysicsTest, CurrentDemandsMoveTheJointAsSimulateRigWrist) {
   WristConfig config;
-  config.drive_mode = plants::Epos2OperatingMode::kCurrent;
+  config.drive_mode = hardware::epos2::Epos2Mode::kCurrent;
   config.loop.duration = 4.0;
   ExpectSameMotion(Replay(config));
 }

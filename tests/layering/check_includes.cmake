@@ -2,11 +2,11 @@
 # sources' #include lines (run by ctest as HardwareEmulationLayering):
 #   config/                             the key system, at the bottom: config/ only
 #   hardware/{can,canopen,epos2,netft}  the stand-alone drivers: only hardware/ (no emulator code)
-#                                       and the key system
 #   hardware/*                          nothing of emulation/, diagrams/, plants/, control/,
 #                                       systems/simulation, study/, apps/
 #   emulation/devices                   the device emulators: hardware/ and emulation/devices/ only
-#   diagrams/                           no hardware/, no emulation/
+#   diagrams/, plants/                  no hardware/ (but the drive-mode vocabulary, the header-only
+#                                       hardware/epos2/epos2_mode.h), no emulation/
 # and no file of an emulator (or of the physics behind one) under hardware/.
 # Usage: cmake -DROOT=<source dir> -P check_includes.cmake
 if(NOT ROOT)
@@ -31,11 +31,12 @@ endfunction()
 
 check(config "^config/" "config/")
 foreach(driver can canopen epos2 netft)
-  check(hardware/${driver} "^(hardware/(can|canopen|epos2|netft)|config)/" "the drivers (hardware/can, canopen, epos2, netft) and config/")
+  check(hardware/${driver} "^hardware/(can|canopen|epos2|netft)/" "the drivers (hardware/can, canopen, epos2, netft)")
 endforeach()
 check(hardware "^(hardware|systems/framework|config)/" "hardware/, systems/framework/ and config/")
 check(emulation/devices "^(hardware|emulation/devices|config)/" "hardware/, emulation/devices/ and config/")
-check(diagrams "^(diagrams|control|plants|analysis|systems|config)/" "diagrams/, control/, plants/, analysis/, systems/ and config/")
+check(diagrams "^((diagrams|control|plants|analysis|systems|config)/|hardware/epos2/epos2_mode\\.h$)" "diagrams/, control/, plants/, analysis/, systems/, config/ and hardware/epos2/epos2_mode.h")
+check(plants "^((plants|control|systems|config)/|hardware/epos2/epos2_mode\\.h$)" "plants/, control/, systems/, config/ and hardware/epos2/epos2_mode.h")
 
 # No emulator in the drivers' libraries: the emulators of the devices (and the physics behind
 # them) are emulation/devices'.

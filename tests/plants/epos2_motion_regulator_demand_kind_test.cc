@@ -18,7 +18,7 @@ constexpr double kT = 1e-3;
 
 Epos2MotionRegulatorSettings Gains(bool kind_input, double current_limit = 1e4) {
   Epos2MotionRegulatorSettings s;
-  s.mode = Epos2OperatingMode::kPosition;
+  s.mode = hardware::epos2::Epos2Mode::kPosition;
   s.period = kT;
   s.position_kp = 100.0;
   s.position_ki = 2000.0;

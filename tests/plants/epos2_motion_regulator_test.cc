@@ -23,7 +23,7 @@ namespace {
 
 constexpr double kT = 1e-3;
 
-Epos2MotionRegulatorSettings Gains(Epos2OperatingMode mode) {
+Epos2MotionRegulatorSettings Gains(hardware::epos2::Epos2Mode mode) {
   Epos2MotionRegulatorSettings s;
   s.mode = mode;
   s.period = kT;
@@ -55,7 +55,7 @@ std::vector<double> Demands(const Epos2MotionRegulator& reg, const std::vector<d
 }
 
 TEST(Epos2MotionRegulatorTest, PositionModeIsPidWithFeedForwardOfTheSetpointStream) {
-  const Epos2MotionRegulator reg("drive", Gains(Epos2OperatingMode::kPosition));
+  const Epos2MotionRegulator reg("drive", Gains(hardware::epos2::Epos2Mode::kPosition));
   const std::vector<double> s = {0.10, 0.12, 0.15, 0.15}, th = {0.05, 0.06, 0.08, 0.11};
   const std::vector<double> i_d = Demands(reg, s, th, {0, 0, 0, 0});
   // Written out from the firmware's law, tick by tick (e = s − θ; I sums T e of earlier ticks).
@@ -73,7 +73,7 @@ TEST(Epos2MotionRegulatorTest, PositionModeIsPidWithFeedForwardOfTheSetpointStre
 }
 
 TEST(Epos2MotionRegulatorTest, VelocityModeIsPiWithFeedForward) {
-  const Epos2MotionRegulator reg("drive", Gains(Epos2OperatingMode::kVelocity));
+  const Epos2MotionRegulator reg("drive", Gains(hardware::epos2::Epos2Mode::kVelocity));
   const std::vector<double> s = {1.0, 1.5, 1.5}, rate = {0.0, 0.5, 1.4};
   const std::vector<double> i_d = Demands(reg, s, {9, 9, 9}, rate);  // the angle is not read
   EXPECT_NEAR(i_d[0], 3.0 * 1.0 + 0.02 * 1.0, 1e-12);
@@ -82,7 +82,7 @@ TEST(Epos2MotionRegulatorTest, VelocityModeIsPiWithFeedForward) {
 }
 
 TEST(Epos2MotionRegulatorTest, CurrentModePassesTheSetpointWithinTheLimit) {
-  Epos2MotionRegulatorSettings g = Gains(Epos2OperatingMode::kCurrent);
+  Epos2MotionRegulatorSettings g = Gains(hardware::epos2::Epos2Mode::kCurrent);
   g.current_limit = 4.0;
   const Epos2MotionRegulator reg("drive", g);
   const std::vector<double> i_d = Demands(reg, {1.5, -3.9, 7.0, -9.0}, {1, 2, 3, 4}, {5, 6, 7, 8});
@@ -90,7 +90,7 @@ TEST(Epos2MotionRegulatorTest, CurrentModePassesTheSetpointWithinTheLimit) {
 }
 
 TEST(Epos2MotionRegulatorTest, TheLimitStopsTheIntegral) {
-  Epos2MotionRegulatorSettings g = Gains(Epos2OperatingMode::kPosition);
+  Epos2MotionRegulatorSettings g = Gains(hardware::epos2::Epos2Mode::kPosition);
   g.position_kd = 0.0;
   g.velocity_feedforward = g.acceleration_feedforward = 0.0;
   g.current_limit = 5.0;
@@ -104,7 +104,7 @@ TEST(Epos2MotionRegulatorTest, TheLimitStopsTheIntegral) {
 }
 
 TEST(Epos2MotionRegulatorTest, TicksAtItsOffset) {
-  Epos2MotionRegulatorSettings g = Gains(Epos2OperatingMode::kCurrent);
+  Epos2MotionRegulatorSettings g = Gains(hardware::epos2::Epos2Mode::kCurrent);
   g.offset = 4e-4;
   const Epos2MotionRegulator reg("drive", g);
   ASSERT_EQ(reg.periodic_updates().size(), 1u);
@@ -149,16 +149,20 @@ TEST(Epos2MotionRegulatorTest, TunedPlacesTheClosedLoopPoles) {
     EXPECT_NEAR(a, e, 1e-4 * e);
 }
 
-TEST(Epos2MotionRegulatorTest, ModeNames) {
-  EXPECT_EQ(ToString(Epos2OperatingMode::kVelocity), "velocity");
-  EXPECT_EQ(ParseEpos2OperatingMode("current"), Epos2OperatingMode::kCurrent);
+// The model runs the driver's modes (one vocabulary, hardware/epos2/epos2_mode.h), except the
+// drive's own trajectory generator.
+TEST(Epos2MotionRegulatorTest, ModesAreTheDriversAndProfilePositionIsNotModelled) {
+  EXPECT_EQ(hardware::epos2::Epos2ModeKey(hardware::epos2::Epos2Mode::kVelocity), "velocity");
+  EXPECT_EQ(static_cast<int>(hardware::epos2::Epos2Mode::kCurrent), -3);  // 0x6060's code
+  Epos2MotionRegulatorSettings s = Gains(hardware::epos2::Epos2Mode::kPosition);
+  s.mode = hardware::epos2::Epos2Mode::kProfilePosition;
   try {
-    ParseEpos2OperatingMode("torque");
+    Epos2MotionRegulator r("drive", s);
     FAIL();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(
-        std::string(e.what()).find("'torque' is unknown; allowed: position, velocity, current"),
-        std::string::npos)
+  } catch (const systems::ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("profile position mode (1) is not modelled; allowed: "
+                                         "position, velocity, current"),
+              std::string::npos)
         << e.what();
   }
 }
@@ -172,15 +176,15 @@ TEST(Epos2MotionRegulatorTest, RefusesBadGainsNamingThem) {
     }
     return std::string();
   };
-  Epos2MotionRegulatorSettings s = Gains(Epos2OperatingMode::kPosition);
+  Epos2MotionRegulatorSettings s = Gains(hardware::epos2::Epos2Mode::kPosition);
   s.position_kd = -1.0;
   EXPECT_NE(refuse(s).find("Epos2MotionRegulator 'drive': position_kd [A s/rad] = -1"),
             std::string::npos)
       << refuse(s);
-  s = Gains(Epos2OperatingMode::kPosition);
+  s = Gains(hardware::epos2::Epos2Mode::kPosition);
   s.current_limit = 0.0;
   EXPECT_NE(refuse(s).find("current_limit [A] = 0"), std::string::npos) << refuse(s);
-  s = Gains(Epos2OperatingMode::kPosition);
+  s = Gains(hardware::epos2::Epos2Mode::kPosition);
   s.period = -1e-3;
   EXPECT_NE(refuse(s).find("period [s]"), std::string::npos) << refuse(s);
 }

@@ -169,13 +169,13 @@ TEST(WristLoopTest, DriveModesGiveTheSameInteraction) {
   WristConfig config;
   config.loop.law = "impedance";
   const study::RunResult position = study::RunLoop(kWrist, config);
-  for (auto mode : {plants::Epos2OperatingMode::kVelocity, plants::Epos2OperatingMode::kCurrent}) {
+  for (auto mode : {hardware::epos2::Epos2Mode::kVelocity, hardware::epos2::Epos2Mode::kCurrent}) {
     config.drive_mode = mode;
     const study::RunResult r = study::RunLoop(kWrist, config);
     ASSERT_TRUE(r.status.ok()) << r.status.message;
     EXPECT_LT(MaxAbsDifference(*position.trajectory, *r.trajectory, "tau"), 2e-3)
-        << plants::ToString(mode);
-    EXPECT_LT(r.Metric("max_tracking_error"), 1e-3) << plants::ToString(mode);
+        << hardware::epos2::Epos2ModeKey(mode);
+    EXPECT_LT(r.Metric("max_tracking_error"), 1e-3) << hardware::epos2::Epos2ModeKey(mode);
   }
 }
 
@@ -231,8 +231,8 @@ TEST(WristLoopTest, SensorNoiseIsReproducibleFromItsSeed) {
 // Once running, a tick of the whole loop (controller, drive model at 10 kHz, joint, hand) and the
 // logging allocate nothing, in every drive mode and with the learning memory.
 TEST(WristLoopTest, SteppingAllocatesNothing) {
-  for (auto mode : {plants::Epos2OperatingMode::kPosition, plants::Epos2OperatingMode::kVelocity,
-                    plants::Epos2OperatingMode::kCurrent}) {
+  for (auto mode : {hardware::epos2::Epos2Mode::kPosition, hardware::epos2::Epos2Mode::kVelocity,
+                    hardware::epos2::Epos2Mode::kCurrent}) {
     WristConfig config;
     config.loop.scenario = Scenario::kPeriodic;
     config.loop.law = "learning";
@@ -266,8 +266,8 @@ TEST(WristLoopTest, SteppingAllocatesNothing) {
       long_run = counter.count();
     }
     ASSERT_TRUE(status.ok()) << status.message;
-    EXPECT_EQ(long_run, short_run) << plants::ToString(mode);
-    EXPECT_LE(long_run, 1) << plants::ToString(mode);
+    EXPECT_EQ(long_run, short_run) << hardware::epos2::Epos2ModeKey(mode);
+    EXPECT_LE(long_run, 1) << hardware::epos2::Epos2ModeKey(mode);
   }
 }
 
