@@ -148,10 +148,6 @@ GnuplotPlot& GnuplotPlot::SetSize(int width, int height) {
   height_ = height;
   return *this;
 }
-GnuplotPlot& GnuplotPlot::SetFont(std::string font) {
-  font_ = std::move(font);
-  return *this;
-}
 GnuplotPlot& GnuplotPlot::SetGnuplotExecutable(std::string executable) {
   executable_ = std::move(executable);
   return *this;

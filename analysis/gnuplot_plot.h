@@ -83,8 +83,6 @@ class GnuplotPlot {
   GnuplotPlot& SetTitle(std::string title);
   /// Pixels, 16..20000 each. Default: 1000 wide, 600 high for one panel, 400 per panel for more.
   GnuplotPlot& SetSize(int width, int height);
-  /// A pango font description such as "Sans,11" (default).
-  GnuplotPlot& SetFont(std::string font);
   /// The gnuplot program (default "gnuplot", searched on PATH).
   GnuplotPlot& SetGnuplotExecutable(std::string executable);
 
@@ -95,6 +93,7 @@ class GnuplotPlot {
   Panel& AddPanel();
   int num_panels() const { return static_cast<int>(panels_.size()); }
   const std::string& title() const { return title_; }
+  /// The figures' font, a pango description ("Sans,11": every figure of the reports has it).
   const std::string& font() const { return font_; }
   /// The PNG's size in pixels.
   int width() const { return width_; }

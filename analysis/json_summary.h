@@ -13,6 +13,10 @@ namespace forcesync::analysis {
 /// Keys are the C++ member names; units are those documented on the source types (N, s, N·s^½).
 /// JSON has no infinity or NaN: a non-finite number is written as null (e.g. time_below of a force
 /// that never settles, with "settles": false beside it).
+/// `v`, or null when it is not finite (JSON has neither NaN nor infinity): the one conversion of
+/// every summary.
+nlohmann::json FiniteJson(double v);
+
 class JsonSummary {
  public:
   static nlohmann::json ToJson(const ForceMetrics& metrics);

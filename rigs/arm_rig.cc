@@ -89,11 +89,7 @@ std::vector<double> ArmRig::InteractionVelocity(const study::RunResult& r) const
 
 std::vector<study::MetricDefinition> ArmRig::Metrics() const {
   return {{"max_joint_error", "rad", "max joint error", [](const study::RunResult& r) {
-             double worst = 0.0;
-             for (const char* name : {"e1", "e2"})
-               for (double v : r.Column(name))
-                 if (!(std::abs(v) <= worst)) worst = std::abs(v);  // a NaN wins
-             return worst;
+             return r.MaxAbsOfColumns({"e1", "e2"});
            }}};
 }
 

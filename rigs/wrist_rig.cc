@@ -22,14 +22,6 @@ using diagrams::joint_ports::kExternalTorque;
 
 constexpr double kDegree = diagrams::WristConfig::kDegree;
 
-// max |v| of a column, a NaN winning so that it shows in the summary (0 without the column).
-double MaxAbs(const std::vector<double>& v) {
-  double worst = 0.0;
-  for (double x : v)
-    if (!(std::abs(x) <= worst)) worst = std::abs(x);
-  return worst;
-}
-
 }  // namespace
 
 std::unique_ptr<diagrams::RigConfig> WristRig::NewConfig() const {
@@ -90,17 +82,9 @@ void WristRig::AddTrajectoryColumns(const diagrams::ClosedLoop& loop,
 
 std::vector<study::MetricDefinition> WristRig::Metrics() const {
   return {{"max_tracking_error", "rad", "max |theta_r - theta|",
-           [](const study::RunResult& r) {
-             const std::vector<double> theta = r.Column("theta"), theta_r = r.Column("theta_r");
-             double worst = 0.0;
-             for (size_t i = 0; i < theta.size() && i < theta_r.size(); ++i) {
-               const double e = std::abs(theta_r[i] - theta[i]);
-               if (!(e <= worst)) worst = e;
-             }
-             return worst;
-           }},
+           [](const study::RunResult& r) { return r.MaxAbsDifference("theta_r", "theta"); }},
           {"max_abs_current", "A", "max |current|",
-           [](const study::RunResult& r) { return MaxAbs(r.Column("current")); }}};
+           [](const study::RunResult& r) { return r.MaxAbsOfColumns({"current"}); }}};
 }
 
 std::vector<study::KnownInstability> WristRig::KnownInstabilities(

@@ -12,21 +12,6 @@
 namespace forcesync::study {
 namespace {
 
-// max |v| of the columns, a NaN winning so that it shows in the summary.
-double MaxAbsOfColumns(const systems::Logger& log, const std::vector<std::string>& names) {
-  double worst = 0.0;
-  for (const std::string& name : names) {
-    const auto& all = log.column_names();
-    if (std::find(all.begin(), all.end(), name) == all.end()) continue;
-    const int c = log.ColumnIndex(name);
-    for (int r = 0; r < log.num_rows(); ++r) {
-      const double v = std::abs(log.at(r, c));
-      if (!(v <= worst)) worst = v;
-    }
-  }
-  return worst;
-}
-
 // max |f| over the complete windows [kT, (k+1)T) of the run (ComputeForceMetrics' windows).
 std::vector<double> PeakPerPeriod(const std::vector<double>& t, const std::vector<double>& f,
                                   double T) {
@@ -80,7 +65,7 @@ void ComputeRunMetrics(const RigDefinition& rig, RunResult* r) {
       r->force.threshold = options.threshold;
     }
     if (periodic) r->peak_per_period = PeakPerPeriod(t, f, period);
-    r->max_abs_estimate = MaxAbsOfColumns(log, rig.EstimateColumns());
+    r->max_abs_estimate = r->MaxAbsOfColumns(rig.EstimateColumns());
     if (r->HasColumn(roles.position))
       r->final_position = log.at(log.num_rows() - 1, log.ColumnIndex(roles.position));
   }

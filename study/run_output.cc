@@ -23,10 +23,6 @@ namespace fs = std::filesystem;
 
 }  // namespace
 
-nlohmann::json FiniteJson(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
-}
-
 std::string Printf(const char* format, ...) {
   va_list args;
   va_start(args, format);

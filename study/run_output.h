@@ -6,6 +6,7 @@
 #include <string_view>
 #include <vector>
 
+#include "analysis/json_summary.h"
 #include "diagrams/rig_config.h"
 #include "study/run_result.h"
 #include "systems/simulation/logger.h"
@@ -24,8 +25,7 @@ void PrepareOutputDirectory(const std::filesystem::path& dir);
 /// "interrupted", "out_of_memory".
 std::string_view OutcomeName(systems::SimulationStatus::Outcome outcome);
 
-/// The JSON of a number: null when it is not finite.
-nlohmann::json FiniteJson(double v);
+using analysis::FiniteJson;
 
 /// The first logged time with |f| < threshold (+inf if none).
 double FirstBelowTime(const RigDefinition& rig, const RunResult& result, double threshold);

@@ -1,6 +1,7 @@
 #include "study/run_result.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace forcesync::study {
@@ -27,6 +28,22 @@ double RunResult::Metric(std::string_view key) const {
   for (const RunMetric& m : metrics)
     if (m.key == key) return m.value;
   return std::numeric_limits<double>::quiet_NaN();
+}
+
+double RunResult::MaxAbsOfColumns(const std::vector<std::string>& names) const {
+  double worst = 0.0;
+  for (const std::string& name : names)
+    for (double v : Column(name))
+      if (!(std::abs(v) <= worst)) worst = std::abs(v);
+  return worst;
+}
+
+double RunResult::MaxAbsDifference(const std::string& a, const std::string& b) const {
+  const std::vector<double> x = Column(a), y = Column(b);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < x.size() && i < y.size(); ++i)
+    if (!(std::abs(x[i] - y[i]) <= worst)) worst = std::abs(x[i] - y[i]);
+  return worst;
 }
 
 bool RunResult::HasColumn(const std::string& name) const {

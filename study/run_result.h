@@ -79,6 +79,11 @@ struct RunResult {
   double Metric(std::string_view key) const;
   /// The column `name` of the trajectory, or empty when it has no such column.
   std::vector<double> Column(const std::string& name) const;
+  /// max |v| over the columns `names` (those the trajectory has), a NaN winning so that it shows
+  /// in a summary; 0 without any.
+  double MaxAbsOfColumns(const std::vector<std::string>& names) const;
+  /// max |a − b| row by row over the columns `a` and `b` (NaN wins; 0 without them).
+  double MaxAbsDifference(const std::string& a, const std::string& b) const;
   bool HasColumn(const std::string& name) const;
   /// At least two logged rows (can be plotted).
   bool plottable() const { return trajectory && trajectory->num_rows() >= 2; }

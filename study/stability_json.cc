@@ -2,10 +2,12 @@
 
 #include <cmath>
 
+#include "analysis/json_summary.h"
+
 namespace forcesync::study {
 namespace {
 
-nlohmann::json Finite(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+using analysis::FiniteJson;
 
 nlohmann::json InequalityJson(const diagrams::StabilityReport::Inequality& in) {
   nlohmann::json j;
@@ -14,25 +16,25 @@ nlohmann::json InequalityJson(const diagrams::StabilityReport::Inequality& in) {
   j["reading"] = in.reading;
   j["form"] = in.form;
   j["statement"] = in.statement;
-  j["c"] = Finite(in.c);
-  j["start_time"] = Finite(in.start_time);
-  j["V_initial"] = Finite(in.v_initial);
-  j["V_final"] = Finite(in.v_final);
+  j["c"] = FiniteJson(in.c);
+  j["start_time"] = FiniteJson(in.start_time);
+  j["V_initial"] = FiniteJson(in.v_initial);
+  j["V_final"] = FiniteJson(in.v_final);
   j["intervals"] = in.intervals;
   j["violations"] = in.violations;
   j["holds"] = in.holds();
-  j["worst_margin"] = Finite(in.worst_margin);
-  j["worst_interval"] = {Finite(in.worst_t_begin), Finite(in.worst_t_end)};
-  j["worst_V"] = {Finite(in.worst_v_begin), Finite(in.worst_v_end)};
-  j["worst_supply"] = Finite(in.worst_supply);
-  j["first_violation_time"] = Finite(in.first_violation_time);
-  j["summed_excess"] = Finite(in.summed_excess);
-  j["required_decrease"] = Finite(in.required_decrease);
+  j["worst_margin"] = FiniteJson(in.worst_margin);
+  j["worst_interval"] = {FiniteJson(in.worst_t_begin), FiniteJson(in.worst_t_end)};
+  j["worst_V"] = {FiniteJson(in.worst_v_begin), FiniteJson(in.worst_v_end)};
+  j["worst_supply"] = FiniteJson(in.worst_supply);
+  j["first_violation_time"] = FiniteJson(in.first_violation_time);
+  j["summed_excess"] = FiniteJson(in.summed_excess);
+  j["required_decrease"] = FiniteJson(in.required_decrease);
   j["relative_excess"] =
-      in.required_decrease > 0 ? Finite(in.summed_excess / in.required_decrease) : nullptr;
-  j["cumulative_margin"] = Finite(in.cumulative_margin);
-  j["worst_cumulative_margin"] = Finite(in.worst_cumulative_margin);
-  j["worst_cumulative_time"] = Finite(in.worst_cumulative_time);
+      in.required_decrease > 0 ? FiniteJson(in.summed_excess / in.required_decrease) : nullptr;
+  j["cumulative_margin"] = FiniteJson(in.cumulative_margin);
+  j["worst_cumulative_margin"] = FiniteJson(in.worst_cumulative_margin);
+  j["worst_cumulative_time"] = FiniteJson(in.worst_cumulative_time);
   j["cumulative_holds"] = in.cumulative_holds();
   return j;
 }
@@ -47,7 +49,7 @@ nlohmann::json StabilityJson(const diagrams::StabilityReport& r) {
   j["robust_variants"] = r.robust_variants;
   j["signals"] = r.signals;
   if (!r.not_checked.empty()) j["not_checked"] = r.not_checked;
-  j["tick"] = Finite(r.tick);
+  j["tick"] = FiniteJson(r.tick);
   j["ticks"] = r.ticks;
   nlohmann::json inequalities = nlohmann::json::array();
   for (const auto& in : r.inequalities) inequalities.push_back(InequalityJson(in));
@@ -56,32 +58,32 @@ nlohmann::json StabilityJson(const diagrams::StabilityReport& r) {
   for (const auto& b : r.l2_budgets)
     budgets.push_back({{"reading", b.reading},
                        {"statement", "int f^2 dt <= V(t_0)/c"},
-                       {"int_f_squared", Finite(b.integral)},
-                       {"bound", Finite(b.bound)},
+                       {"int_f_squared", FiniteJson(b.integral)},
+                       {"bound", FiniteJson(b.bound)},
                        {"holds", b.holds()}});
   j["l2_budget"] = budgets;
   j["lemma2_error"] = {{"definition", "e = x - x_d (tip along the human's axis minus the command)"},
-                       {"int_e_squared", Finite(r.e_l2_squared)},
-                       {"rms", Finite(r.e_rms)},
-                       {"tail_rms", Finite(r.e_tail_rms)},
-                       {"max", Finite(r.e_max)},
+                       {"int_e_squared", FiniteJson(r.e_l2_squared)},
+                       {"rms", FiniteJson(r.e_rms)},
+                       {"tail_rms", FiniteJson(r.e_tail_rms)},
+                       {"max", FiniteJson(r.e_max)},
                        {"decays", r.e_decays}};
-  j["states"] = {{"max_abs", Finite(r.max_abs_state)},
+  j["states"] = {{"max_abs", FiniteJson(r.max_abs_state)},
                  {"name", r.max_state_name},
-                 {"bound", Finite(r.state_bound)},
+                 {"bound", FiniteJson(r.state_bound)},
                  {"bounded", r.states_bounded}};
-  j["force_convergence"] = {{"tail_rms", Finite(r.f_tail_rms)},
-                            {"tail_start", Finite(r.f_tail_start)},
-                            {"threshold", Finite(r.converged_rms)},
+  j["force_convergence"] = {{"tail_rms", FiniteJson(r.f_tail_rms)},
+                            {"tail_start", FiniteJson(r.f_tail_start)},
+                            {"threshold", FiniteJson(r.converged_rms)},
                             {"converges", r.f_converges}};
   if (r.theorem == "Theorem 3" || r.fit.fitted) {
     j["network_fit"] = {{"fitted", r.fit.fitted},
                         {"weights", r.fit.weights},
                         {"samples", r.fit.samples},
-                        {"residual_rms", Finite(r.fit.residual_rms)},
-                        {"residual_max", Finite(r.fit.residual_max)},
-                        {"target_rms", Finite(r.fit.target_rms)},
-                        {"epsilon", Finite(r.fit.epsilon)},
+                        {"residual_rms", FiniteJson(r.fit.residual_rms)},
+                        {"residual_max", FiniteJson(r.fit.residual_max)},
+                        {"target_rms", FiniteJson(r.fit.target_rms)},
+                        {"epsilon", FiniteJson(r.fit.epsilon)},
                         {"epsilon_dominates", r.fit.epsilon_dominates()},
                         {"ideal_weights", r.fit.ideal_weights}};
   }
