@@ -87,20 +87,22 @@ AxisBoundary MeasureAxisBoundary(const SweepTable& table, const std::string& key
         std::find(stable_verdicts.begin(), stable_verdicts.end(), v) != stable_verdicts.end();
     state[i] = std::max(state[i], ok ? 1 : 2);
   }
+  // The first change of stability between neighbouring values that ran, whichever side is the
+  // stable one (a gain stable below its boundary, a damping stable above it).
   AxisBoundary b;
+  long previous = -1;
   for (size_t i = 0; i < state.size(); ++i) {
-    if (state[i] == 1) {
-      b.last_stable = axis.numbers[i];
-      continue;
+    if (state[i] == 0) continue;
+    if (previous >= 0 && state[i] != state[static_cast<size_t>(previous)]) {
+      const double here = axis.numbers[i], before = axis.numbers[static_cast<size_t>(previous)];
+      b.last_stable = state[i] == 1 ? here : before;
+      b.first_unstable = state[i] == 1 ? before : here;
+      b.stable_below = state[i] == 2;
+      b.estimate = axis.log_spaced ? std::sqrt(here * before) : 0.5 * (here + before);
+      break;
     }
-    if (state[i] == 2 && b.last_stable) {
-      b.first_unstable = axis.numbers[i];
-      b.estimate = axis.log_spaced ? std::sqrt(*b.last_stable * *b.first_unstable)
-                                   : 0.5 * (*b.last_stable + *b.first_unstable);
-    }
-    break;
+    previous = static_cast<long>(i);
   }
-  if (!b.first_unstable) b.last_stable.reset();
   return b;
 }
 

@@ -20,13 +20,17 @@ analysis::GnuplotHeatMap MakeStabilityMap(const SweepTable& table);
 /// MakeStabilityMap(table).WritePng(png).
 void WriteStabilityMap(const SweepTable& table, const std::filesystem::path& png);
 
-/// Where the stable region of a numeric grid axis ends, scanning its values upwards with the
-/// other axes at any value (a point is stable when every run there has a stable verdict):
-/// `last_stable` the largest value below which every value is stable, `first_unstable` the next
-/// value; both unset when the first value is already unstable or no value is.
+/// Where the stability of a numeric grid axis first changes, scanning its values upwards with the
+/// other axes at any value (a point is stable when every run there has a stable verdict; the
+/// map's `stable` set, converged and bounded by default): the stable and the unstable value on
+/// either side, whichever side is stable (a gain is stable below its boundary, a damping above);
+/// all unset when the axis does not change.
 struct AxisBoundary {
+  /// The two neighbouring values (of those that ran) across the first change of stability along
+  /// the axis: the stable one and the unstable one, whichever is higher.
   std::optional<double> last_stable;
   std::optional<double> first_unstable;
+  bool stable_below = true;  ///< the stable side is below the boundary (a gain); false: above
   /// The boundary estimate: the midpoint (geometric on a log axis) of the two.
   std::optional<double> estimate;
 };

@@ -90,6 +90,8 @@ SweepPlan SweepPlan::Make(SweepSpec spec, const std::vector<std::string>& sets) 
     if (!done.warning.empty()) spec.warnings.push_back("--set " + set + ": " + done.warning);
     plan.base_assignments_.emplace_back(done.key, value);
   }
+  if (!spec.converged_rms_given)
+    spec.criteria.converged_rms = plan.base_->loop.monitors.converged_rms;
   // Each grid value alone, so that a bad value is named with its own line.
   for (const SweepAxis& axis : spec.grid) {
     plan.varied_keys_.push_back(axis.key);

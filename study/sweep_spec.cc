@@ -332,6 +332,7 @@ class Parser {
                          "'; allowed: converged_rms, tail, force_bound, state_bound, "
                          "sync_tolerance");
           *target = Number(c->second, "criteria: " + k);
+          if (k == "converged_rms") spec.converged_rms_given = true;
           try {
             spec.criteria.Validate();
           } catch (const std::invalid_argument& e) {

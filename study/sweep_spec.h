@@ -81,7 +81,11 @@ struct SweepSpec {
   std::vector<config::YamlItem> base;
   std::vector<SweepAxis> grid;
   MonteCarloSpec monte_carlo;
+  /// The verdicts' criteria. converged_rms not given in the file: the rig's own f → 0 threshold,
+  /// its monitor.converged_rms after the base keys (arm 0.1 N, wrist 0.01 N m), so that one file
+  /// judges either rig in its units (SweepPlan::Make).
   VerdictCriteria criteria;
+  bool converged_rms_given = false;
   std::optional<StabilityMapSpec> map;  ///< set explicitly or defaulted to the first grid axes
   /// "FILE:LINE: key 'controller_period' is deprecated: use 'controller.period' (…)", one per
   /// deprecated spelling used; the keys above are stored under their canonical names.

@@ -1,1 +1,2 @@
-forcesync_test(rigs_tests DEPS forcesync_rigs forcesync_test_directory forcesync_test_support)
+forcesync_test(rigs_tests DEPS forcesync_rigs forcesync_test_directory forcesync_test_support
+  forcesync_test_builtin_rigs)

@@ -64,16 +64,16 @@ TEST(StabilityMapTest, EachCellShowsItsMostSevereRunAndAMissingRunLeavesItEmpty)
   EXPECT_EQ(ColourAt(one, "50", "20"), -1) << one;  // no run: no cell (white)
 }
 
-TEST(StabilityMapTest, TheBoundaryOfAnAxisIsWhereItsStableValuesEnd) {
+TEST(StabilityMapTest, TheBoundaryOfAnAxisIsItsFirstChangeOfStabilityEitherWay) {
   const SweepPlan log_plan = SweepPlan::Make(
-      ParseSweepSpec("grid:\n  estimator.gamma: {log: [0.01, 10], count: 4}\n"
-                     "map: {x: estimator.gamma, stable: [converged, bounded, lyapunov_broken]}\n",
+      ParseSweepSpec("grid:\n  adaptive.gamma: {log: [0.01, 10], count: 4}\n"
+                     "map: {x: adaptive.gamma, stable: [converged, bounded, lyapunov_broken]}\n",
                      "b.yaml"));
   auto measure = [&](std::vector<Verdict> v) {
     std::vector<SweepRow> rows;
     for (size_t i = 0; i < v.size(); ++i)
       rows.push_back(RowWith(log_plan, static_cast<long>(i), v[i]));
-    return MeasureAxisBoundary(SweepTable(log_plan, rows), "estimator.gamma");
+    return MeasureAxisBoundary(SweepTable(log_plan, rows), "adaptive.gamma");
   };
   using V = Verdict;
   // Stable (with the map's own stable set, lyapunov_broken included) up to 0.1, unstable at 1:
@@ -87,8 +87,15 @@ TEST(StabilityMapTest, TheBoundaryOfAnAxisIsWhereItsStableValuesEnd) {
   const AxisBoundary gap = measure({V::kConverged, V::kFailed, V::kConverged, V::kConverged});
   EXPECT_EQ(*gap.last_stable, 0.01);
   EXPECT_EQ(*gap.first_unstable, 0.1);
-  // No boundary: unstable from the start, or stable throughout.
-  EXPECT_FALSE(measure({V::kDiverged, V::kConverged, V::kConverged, V::kConverged}).estimate);
+  EXPECT_TRUE(b.stable_below);
+  // Unstable below and stable above (a damping): the same pair, the other way round.
+  const AxisBoundary above = measure({V::kDiverged, V::kConverged, V::kConverged, V::kConverged});
+  ASSERT_TRUE(above.estimate);
+  EXPECT_EQ(*above.first_unstable, 0.01);
+  EXPECT_EQ(*above.last_stable, 0.1);
+  EXPECT_FALSE(above.stable_below);
+  // No boundary: stable throughout (or unstable throughout).
+  EXPECT_FALSE(measure({V::kDiverged, V::kDiverged, V::kFailed, V::kDiverged}).estimate);
   const AxisBoundary all = measure({V::kConverged, V::kBounded, V::kConverged, V::kConverged});
   EXPECT_FALSE(all.estimate);
   EXPECT_FALSE(all.last_stable);

@@ -34,7 +34,7 @@ class SweepStudyTest : public ::testing::Test {
           std::string("name: test\nbase:\n  ") + k::kDuration +
               ": 2\n  arm.backend: closed-form\n  " + k::kIntegrator +
               ": rk4\n  integrator.fixed_step: 0.001\n  " + k::kLogPeriod +
-              ": 0.01\ngrid:\n  estimator.gamma: [0.01, 0.1, 5]\n"
+              ": 0.01\ngrid:\n  adaptive.gamma: [0.01, 0.1, 5]\n"
               "monte_carlo:\n  runs: 3\n  seed: 5\n  parameters:\n"
               "    human.k_h: {uniform: [20, 200]}\n    human.k1: {uniform: [0, 0.5]}\n");
   }
@@ -165,8 +165,8 @@ TEST_F(SweepStudyTest, TheStabilityMapAndTheMeasuredBoundaryOfAnAxis) {
         std::string("base:\n  ") + k::kDuration + ": 4\n  arm.backend: closed-form\n  " +
             k::kIntegrator +
             ": rk4\n  integrator.fixed_step: 0.001\ngrid:\n"
-            "  estimator.gamma: {log: [0.01, 10], count: 4}\n"
-            "map: {x: estimator.gamma, stable: [converged, bounded, lyapunov_broken]}\n");
+            "  adaptive.gamma: {log: [0.01, 10], count: 4}\n"
+            "map: {x: adaptive.gamma, stable: [converged, bounded, lyapunov_broken]}\n");
   SweepRequest r = Request("map", 2);
   r.plots = std::system("gnuplot --version > /dev/null 2>&1") == 0;
   const SweepOutcome o = ExecuteSweep(r, mpi_);
@@ -177,7 +177,7 @@ TEST_F(SweepStudyTest, TheStabilityMapAndTheMeasuredBoundaryOfAnAxis) {
   // γ = 0.1 runs to the end but breaks Theorem 1's L2 budget (∫ f² = 0.86 > k_h V1(0) = 0.74:
   // V1(0) = θ̃ᵀθ̃/2γ shrinks with γ); γ = 1 and 10 diverge.
   EXPECT_EQ(table.VerdictOf(*table.Find(1)), Verdict::kLyapunovBroken) << table.CsvText();
-  const AxisBoundary b = MeasureAxisBoundary(table, "estimator.gamma");
+  const AxisBoundary b = MeasureAxisBoundary(table, "adaptive.gamma");
   ASSERT_TRUE(b.estimate) << table.CsvText();
   EXPECT_EQ(*b.last_stable, 0.1);
   EXPECT_EQ(*b.first_unstable, 1.0);

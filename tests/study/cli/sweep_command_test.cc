@@ -77,13 +77,19 @@ class SweepCommandTest : public ::testing::Test {
     return path;
   }
   // Six short runs of the default path (Simbody arm, CVODE): 2 gains × 3 Monte Carlo humans.
-  std::string SmallSweep() const {
-    return WriteSweep("small.yaml", std::string("base:\n  ") + k::kDuration + ": 1\n  " +
-                                        k::kLogPeriod +
-                                        ": 0.01\ngrid:\n  estimator.gamma: [0.01, 0.05]\n"
-                                        "monte_carlo:\n  runs: 3\n  seed: 3\n  parameters:\n"
-                                        "    human.k_h: {uniform: [20, 200]}\n"
-                                        "    human.c_h: {uniform: [0.5, 5]}\n");
+  /// Two gains × three Monte Carlo humans of `rig`, 1 s each (the human's ranges in the rig's
+  /// units: the arm's N/m and N s/m, the wrist's N m/rad and N m s/rad).
+  std::string SmallSweep(const std::string& rig = "arm") const {
+    const bool arm = rig == "arm";
+    return WriteSweep(rig + "_small.yaml", "rig: " + rig + "\nbase:\n  " + k::kDuration +
+                                               ": 1\n  " + k::kLogPeriod +
+                                               ": 0.01\ngrid:\n  adaptive.gamma: [0.01, 0.05]\n"
+                                               "monte_carlo:\n  runs: 3\n  seed: 3\n  parameters:\n"
+                                               "    human.k_h: {uniform: " +
+                                               (arm ? "[20, 200]" : "[1, 4]") +
+                                               "}\n"
+                                               "    human.c_h: {uniform: " +
+                                               (arm ? "[0.5, 5]" : "[0.05, 0.2]") + "}\n");
   }
   forcesync::test::TestDirectory scratch_{"sweep_cli_test"};
   fs::path dir_;
@@ -208,24 +214,30 @@ TEST_F(SweepCommandTest, AnOldKeySpellingRunsUnderItsNewNameWithAWarningEvenWhen
 
 // Issue 9: `mpirun -np 2 forcesync sweep …` splits the runs and rank 0 merges the table, equal
 // byte for byte to the single-process one.
+// On either rig (the sweep file names it).
 TEST_F(SweepCommandTest, MpiTwoRanksGiveTheSingleProcessTable) {
 #ifndef FORCESYNC_MPIEXEC
   GTEST_SKIP() << "built without MPI";
 #else
-  const std::string file = SmallSweep();
-  ASSERT_EQ(Forcesync({"sweep", "--config", file, "--out", (dir_ / "one").string(), "--threads",
-                       "1", "--no-plots", "-q"})
-                .status,
-            0);
-  const Outcome mpi = Run(FORCESYNC_MPIEXEC, {"--allow-run-as-root", "--oversubscribe", "-np", "2",
-                                              FORCESYNC_BINARY, "sweep", "--config", file, "--out",
-                                              (dir_ / "mpi").string(), "--no-plots"});
-  ASSERT_EQ(mpi.status, 0) << mpi.err;
-  EXPECT_THAT(mpi.err, HasSubstr("rank 0 of 2"));
-  EXPECT_TRUE(fs::exists(dir_ / "mpi" / "journal" / "shard-0-of-2.csv"));
-  EXPECT_TRUE(fs::exists(dir_ / "mpi" / "journal" / "shard-1-of-2.csv"));
-  EXPECT_EQ(Read(dir_ / "mpi" / "results.csv"), Read(dir_ / "one" / "results.csv"));
-  EXPECT_EQ(Read(dir_ / "mpi" / "results.json"), Read(dir_ / "one" / "results.json"));
+  for (const std::string rig : {"arm", "wrist"}) {
+    SCOPED_TRACE(rig);
+    const std::string file = SmallSweep(rig);
+    const fs::path one = dir_ / (rig + "_one"), split = dir_ / (rig + "_mpi");
+    ASSERT_EQ(Forcesync({"sweep", "--config", file, "--out", one.string(), "--threads", "1",
+                         "--no-plots", "-q"})
+                  .status,
+              0);
+    const Outcome mpi = Run(FORCESYNC_MPIEXEC,
+                            {"--allow-run-as-root", "--oversubscribe", "-np", "2", FORCESYNC_BINARY,
+                             "sweep", "--config", file, "--out", split.string(), "--no-plots"});
+    ASSERT_EQ(mpi.status, 0) << mpi.err;
+    EXPECT_THAT(mpi.err, HasSubstr("rank 0 of 2"));
+    EXPECT_TRUE(fs::exists(split / "journal" / "shard-0-of-2.csv"));
+    EXPECT_TRUE(fs::exists(split / "journal" / "shard-1-of-2.csv"));
+    EXPECT_EQ(Read(split / "results.csv"), Read(one / "results.csv"));
+    EXPECT_EQ(Read(split / "results.json"), Read(one / "results.json"));
+    EXPECT_THAT(Read(one / "run_info.json"), HasSubstr("\"" + rig + "\""));
+  }
 #endif
 }
 

@@ -1,0 +1,82 @@
+// The wrist's loop linearised (LinearizeLoop on WristRig, joint space): at rest after its
+// point-to-point run the damping controller's tick map is stable, and the boundary the
+// linearisation predicts along the impedance damping C_d — below it the filter's gain 1/C_d is too
+// large for the shaper and the drive, and the loop oscillates — agrees with the one a sweep of
+// 60 s runs measures within 10 % (issue 9's acceptance, as the arm's along inner.K2).
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "diagrams/wrist_config.h"
+#include "rigs/wrist_rig.h"
+#include "study/loop_linearization.h"
+#include "study/mpi_session.h"
+#include "study/stability_boundary_search.h"
+#include "study/stability_map.h"
+#include "study/sweep_directory.h"
+#include "study/sweep_study.h"
+#include "tests/support/test_directory.h"
+
+namespace forcesync::rigs {
+namespace {
+
+const WristRig kWrist;
+
+diagrams::WristConfig Impedance() {
+  diagrams::WristConfig c;
+  c.loop.law = "impedance";
+  return c;
+}
+
+TEST(WristLinearizationTest, TheDampingControlEquilibriumIsStable) {
+  const study::LoopLinearization l = study::LinearizeLoop(kWrist, Impedance());
+  EXPECT_EQ(l.kind, study::OperatingPointKind::kEquilibrium);
+  EXPECT_TRUE(l.stable()) << l.modes.transversal_radius;
+  EXPECT_TRUE(l.at_fixed_point) << l.fixed_point_distance;
+  EXPECT_LT(l.modes.transversal_radius, 1.0);
+}
+
+TEST(WristLinearizationTest, ThePredictedCdBoundaryAgreesWithTheSweepWithinTenPercent) {
+  study::BoundarySearchOptions search;
+  search.key = "impedance.c_d";
+  search.low = 0.001;
+  search.high = 0.8;
+  const study::BoundarySearchResult predicted =
+      study::FindStabilityBoundary(kWrist, Impedance(), {}, search);
+  ASSERT_TRUE(predicted.found) << predicted.note;
+  EXPECT_FALSE(predicted.stable_below);  // stable above: more damping, a smaller gain 1/C_d
+
+  const forcesync::test::TestDirectory scratch("wrist_linearization_sweep");
+  const std::filesystem::path& dir = scratch.path();
+  const std::string file = (dir / "cd.yaml").string();
+  // 60 s runs: near the boundary the oscillation grows by 1e-4 per tick, which 12 s hide.
+  std::ofstream(file) << "rig: wrist\nbase:\n  run.controller: impedance\n  run.duration: 60\n"
+                         "  log.period: 0.01\ngrid:\n  impedance.c_d: {lin: [0.04, 0.07], count: "
+                         "13}\nmap: {x: impedance.c_d, stable: [converged]}\n";
+  study::SweepRequest request;
+  request.sweep_file = file;
+  request.out = dir / "out";
+  request.plots = false;
+  const study::MpiSession mpi;
+  ASSERT_TRUE(study::ExecuteSweep(request, mpi).complete);
+  const study::SweepPlan plan = study::SweepPlan::Make(study::ReadSweepSpec(file));
+  const study::SweepTable table(
+      plan, study::SweepDirectory::Open(request.out, plan, {}, true, true).ReadRows());
+  const study::AxisBoundary measured = study::MeasureAxisBoundary(table, "impedance.c_d");
+  ASSERT_TRUE(measured.estimate) << table.CsvText();
+  EXPECT_FALSE(measured.stable_below);
+  EXPECT_LT(std::abs(predicted.boundary - *measured.estimate) / *measured.estimate, 0.10)
+      << "predicted " << predicted.boundary << ", measured between " << *measured.first_unstable
+      << " and " << *measured.last_stable;
+  // And it falls inside the measured bracket (0.0025 wide).
+  EXPECT_GE(predicted.boundary, *measured.first_unstable);
+  EXPECT_LE(predicted.boundary, *measured.last_stable);
+  std::printf("impedance.c_d boundary: predicted %.5f, measured between %.4f and %.4f\n",
+              predicted.boundary, *measured.first_unstable, *measured.last_stable);
+}
+
+}  // namespace
+}  // namespace forcesync::rigs
