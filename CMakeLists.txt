@@ -19,6 +19,7 @@ find_package(Boost 1.74 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
+find_package(Threads REQUIRED)
 
 # Our own code compiles warning-free; third-party headers come in as SYSTEM so theirs do not count.
 set(FORCESYNC_WARNINGS -Wall -Wextra -Werror)
@@ -27,6 +28,7 @@ include(cmake/forcesync.cmake)
 
 add_subdirectory(systems/framework)
 add_subdirectory(systems/simulation)
+add_subdirectory(live)
 add_subdirectory(systems/primitives)
 add_subdirectory(control)
 add_subdirectory(plants)

@@ -19,7 +19,7 @@ AdaptiveEstimator::AdaptiveEstimator(std::string name, double gamma,
   internal::CheckInitialEstimate(who, initial);
   law.Validate(who);
   gamma_ = DeclareNumericParameter("gamma", gamma, std::numeric_limits<double>::min(),
-                                   internal::kMaxGain);
+                                   internal::kMaxGain, "m/(N s)");
   f_ = DeclareInputPort<double>("f");
   x_ = DeclareInputPort<double>("x");
   xd_ = DeclareInputPort<double>("xdot");

@@ -53,12 +53,17 @@ AdaptiveInnerLoop::AdaptiveInnerLoop(std::string name, std::shared_ptr<const Reg
                                  options.initial_upsilon[i], -1e300, 1e300);
   }
   upsilon0_ = options.initial_upsilon;
-  alpha_ = DeclareNumericParameter("alpha", options.alpha, kTiny, kMax);
-  K_[0] = DeclareNumericParameter("K1", options.K[0], kTiny, kMax);
-  K_[1] = DeclareNumericParameter("K2", options.K[1], kTiny, kMax);
+  alpha_ = DeclareNumericParameter("alpha", options.alpha, kTiny, kMax, "1/s");
+  K_[0] = DeclareNumericParameter("K1", options.K[0], kTiny, kMax, "N m s/rad");
+  K_[1] = DeclareNumericParameter("K2", options.K[1], kTiny, kMax, "N m s/rad");
+  // u = Y ῡ + K r with r = ė + α e: α and K act on the error at once, so a change is ramped; the
+  // adaptation gains Γ only change how fast ῡ moves (ῡ is state): at once.
+  DeclareParameterRamp(alpha_, systems::kBumplessRampTime);
+  DeclareParameterRamp(K_[0], systems::kBumplessRampTime);
+  DeclareParameterRamp(K_[1], systems::kBumplessRampTime);
   for (int i = 0; i < P_; ++i)
-    gamma_[i] =
-        DeclareNumericParameter("Gamma" + std::to_string(i + 1), options.Gamma[i], 0.0, kMax);
+    gamma_[i] = DeclareNumericParameter("Gamma" + std::to_string(i + 1), options.Gamma[i], 0.0,
+                                        kMax, "(unit of ῡ)²/(N m s)");
 
   qd_ = DeclareInputPort<Eigen::Vector2d>("q_d");
   wd_ = DeclareInputPort<Eigen::Vector2d>("qdot_d");

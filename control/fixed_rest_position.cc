@@ -12,7 +12,9 @@ FixedRestPosition::FixedRestPosition(std::string name, double x_rest, int axis,
   systems::CheckParameterRange(who + "x_rest [m]", x_rest, -1e300, 1e300);
   systems::CheckParameterRange(who + "axis", axis, 0, 1);
   systems::CheckParameterRange(who + "other_axis_value [m]", other_axis_value, -1e300, 1e300);
-  x_rest_ = DeclareNumericParameter("x_rest", x_rest, -1e300, 1e300);
+  x_rest_ = DeclareNumericParameter("x_rest", x_rest, -1e300, 1e300, "m");
+  // x0 = x_rest is the output itself: ramped.
+  DeclareParameterRamp(x_rest_, systems::kBumplessRampTime);
   f_filtered_ = DeclareInputPort<double>("f_filtered");
   x0_ = DeclareOutputPort<double>("x0", &FixedRestPosition::CalcRestPosition,
                                   Feedthrough::None().TimeInvariant());

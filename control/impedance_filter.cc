@@ -36,9 +36,9 @@ ImpedanceFilter<N>::ImpedanceFilter(std::string name, const Signal& m_d, const S
     systems::CheckPositive(who + "inertia " + mn + " [kg]", m);
     systems::CheckPositive(who + "damping " + cn + " [N s/m]", c);
     systems::CheckNonNegative(who + "stiffness " + gn + " [N/m]", g);
-    m_[i] = DeclareNumericParameter(mn, m, kTiny, kMax);
-    c_[i] = DeclareNumericParameter(cn, c, kTiny, kMax);
-    g_[i] = DeclareNumericParameter(gn, g, 0.0, kMax);
+    m_[i] = DeclareNumericParameter(mn, m, kTiny, kMax, "kg");
+    c_[i] = DeclareNumericParameter(cn, c, kTiny, kMax, "N s/m");
+    g_[i] = DeclareNumericParameter(gn, g, 0.0, kMax, "N/m");
     CachedSecondOrderStep::Store(m, c, g, DiscretiseSecondOrder(-g / m, -c / m, 1.0 / m, period),
                                  cache.data() + kCachePerAxis * i + 2);
     names.push_back(AxisName("f_filtered", i, N));
@@ -71,6 +71,17 @@ void ImpedanceFilter<N>::Update(const Context& ctx, std::span<double> s) const {
     a[1] = v;
     s[2 * i] = p.p11 * w + p.p12 * v + p.g1 * fi;
     s[2 * i + 1] = p.p21 * w + p.p22 * v + p.g2 * fi;
+  }
+}
+
+template <int N>
+void ImpedanceFilter<N>::OnParameterChanged(Context& ctx, int index, double) const {
+  std::span<double> cache = mutable_cache(ctx);
+  for (int i = 0; i < N; ++i) {
+    if (index != m_[i] && index != c_[i] && index != g_[i]) continue;
+    const double m = parameter(ctx, m_[i]), c = parameter(ctx, c_[i]), g = parameter(ctx, g_[i]);
+    CachedSecondOrderStep::Store(m, c, g, DiscretiseSecondOrder(-g / m, -c / m, 1.0 / m, period_),
+                                 cache.data() + kCachePerAxis * i + 2);
   }
 }
 

@@ -38,6 +38,9 @@ namespace forcesync::control {
 /// Cache, 11 per axis: the held outputs f'_k, ḟ'_k, and Φ, Γ with the (m_d, c_d, g_d) they were
 /// computed for (CachedSecondOrderStep): a parameter changed in the Context is picked up at the
 /// next tick.
+///
+/// Live changes (ParameterTuner): at once, bumpless by construction (the outputs are the state);
+/// OnParameterChanged recomputes Φ, Γ.
 template <int N>
 class ImpedanceFilter final : public systems::LeafSystem {
  public:
@@ -53,6 +56,11 @@ class ImpedanceFilter final : public systems::LeafSystem {
   const systems::OutputPort<Signal>& get_output() const { return y_; }
   const systems::OutputPort<Signal>& get_derivative_output() const { return ydot_; }
   double period() const { return period_; }
+
+  /// A change of m_d, c_d or g_d during a run (ParameterTuner) recomputes that axis' Φ, Γ at
+  /// once; the state (f', ḟ') is kept, so the outputs — the state — are continuous and the new
+  /// dynamics act from the tick of the change on.
+  void OnParameterChanged(systems::Context& context, int index, double old_value) const override;
 
  private:
   void Update(const systems::Context& context, std::span<double> state) const;

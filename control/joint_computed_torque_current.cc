@@ -21,11 +21,13 @@ JointComputedTorqueCurrent::JointComputedTorqueCurrent(std::string name,
   systems::CheckPositive(who + "torque_per_ampere [N m/A]", s.torque_per_ampere);
   systems::CheckNonNegative(who + "kp [1/s^2]", s.kp);
   systems::CheckNonNegative(who + "kd [1/s]", s.kd);
-  J_ = DeclareNumericParameter("inertia", s.inertia, kTiny, kMax);
-  b_ = DeclareNumericParameter("viscous_friction", s.viscous_friction, 0.0, kMax);
-  K_ = DeclareNumericParameter("torque_per_ampere", s.torque_per_ampere, kTiny, kMax);
-  kp_ = DeclareNumericParameter("kp", s.kp, 0.0, kMax);
-  kd_ = DeclareNumericParameter("kd", s.kd, 0.0, kMax);
+  J_ = DeclareNumericParameter("inertia", s.inertia, kTiny, kMax, "kg m^2");
+  b_ = DeclareNumericParameter("viscous_friction", s.viscous_friction, 0.0, kMax, "N m s/rad");
+  K_ = DeclareNumericParameter("torque_per_ampere", s.torque_per_ampere, kTiny, kMax, "N m/A");
+  kp_ = DeclareNumericParameter("kp", s.kp, 0.0, kMax, "1/s^2");
+  kd_ = DeclareNumericParameter("kd", s.kd, 0.0, kMax, "1/s");
+  // The current is an algebraic function of all five: every change is ramped.
+  for (int p : {J_, b_, K_, kp_, kd_}) DeclareParameterRamp(p, systems::kBumplessRampTime);
   theta_r_ = DeclareInputPort<double>("theta_r");
   thetadot_r_ = DeclareInputPort<double>("thetadot_r");
   thetaddot_r_ = DeclareInputPort<double>("thetaddot_r");

@@ -9,7 +9,9 @@ JointVelocitySetpoint::JointVelocitySetpoint(std::string name, double position_g
     : LeafSystem(std::move(name)) {
   systems::CheckParameterRange("JointVelocitySetpoint '" + this->name() + "': position_gain [1/s]",
                                position_gain, 0.0, 1e6);
-  gain_ = DeclareNumericParameter("position_gain", position_gain, 0.0, 1e6);
+  gain_ = DeclareNumericParameter("position_gain", position_gain, 0.0, 1e6, "1/s");
+  // Multiplies the angle error in the setpoint: ramped.
+  DeclareParameterRamp(gain_, systems::kBumplessRampTime);
   theta_r_ = DeclareInputPort<double>("theta_r");
   thetadot_r_ = DeclareInputPort<double>("thetadot_r");
   theta_ = DeclareInputPort<double>("theta");

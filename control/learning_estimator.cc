@@ -52,7 +52,9 @@ LearningEstimator::LearningEstimator(std::string name, double gamma, double lear
     throw systems::ParameterError(s.str());
   }
   gamma_ = DeclareNumericParameter("gamma", gamma, std::numeric_limits<double>::min(),
-                                   internal::kMaxGain);
+                                   internal::kMaxGain, "m/N");
+  // x̂_h(t) = x̂_h(t − T) − γ f reads γ algebraically: ramped, so the estimate does not jump.
+  DeclareParameterRamp(gamma_, systems::kBumplessRampTime);
   f_ = DeclareInputPort<double>("f");
   x_ = DeclareInputPort<double>("x");
   xd_ = DeclareInputPort<double>("xdot");

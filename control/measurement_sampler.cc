@@ -11,7 +11,9 @@ MeasurementSampler::MeasurementSampler(std::string name, int axis, double period
   systems::CheckParameterRange(who + "axis", axis, 0, 1);
   systems::CheckPositive(who + "period [s]", period);
   systems::CheckParameterRange(who + "f_bias [N]", f_bias, -1e300, 1e300);
-  bias_ = DeclareNumericParameter("f_bias", f_bias, -1e300, 1e300);
+  bias_ = DeclareNumericParameter("f_bias", f_bias, -1e300, 1e300, "N");
+  // Added to the sample: a step of the bias would be a step of the force. Ramped.
+  DeclareParameterRamp(bias_, systems::kBumplessRampTime);
 
   f_in_ = DeclareInputPort<double>("f_measured");
   x_in_ = DeclareInputPort<Eigen::Vector2d>("tip_position");

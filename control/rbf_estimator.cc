@@ -101,8 +101,10 @@ RbfEstimator::RbfEstimator(std::string name, double gamma, RbfNetwork network,
                                  network_.initial_weights[i], -1e300, 1e300);
 
   gamma_ = DeclareNumericParameter("gamma", gamma, std::numeric_limits<double>::min(),
-                                   internal::kMaxGain);
-  epsilon_ = DeclareNumericParameter("epsilon", network_.epsilon, 0.0, internal::kMaxGain);
+                                   internal::kMaxGain, "m/(N s)");
+  epsilon_ = DeclareNumericParameter("epsilon", network_.epsilon, 0.0, internal::kMaxGain, "m");
+  // The robust term −sgn(f) ε is in the estimate itself: ramped, so the estimate does not jump.
+  DeclareParameterRamp(epsilon_, systems::kBumplessRampTime);
   f_ = DeclareInputPort<double>("f");
   x_ = DeclareInputPort<double>("x");
   xd_ = DeclareInputPort<double>("xdot");

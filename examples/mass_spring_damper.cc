@@ -52,9 +52,9 @@ class MassSpringDamper final : public systems::LeafSystem {
     systems::CheckNonNegative(label + ": c [N s/m]", c);
     systems::CheckNonNegative(label + ": k [N/m]", k);
     u_ = DeclareInputPort<double>("u");
-    m_ = DeclareNumericParameter("m", m, 1e-9, 1e9);
-    c_ = DeclareNumericParameter("c", c, 0.0, 1e9);
-    k_ = DeclareNumericParameter("k", k, 0.0, 1e12);
+    m_ = DeclareNumericParameter("m", m, 1e-9, 1e9, "kg");
+    c_ = DeclareNumericParameter("c", c, 0.0, 1e9, "N s/m");
+    k_ = DeclareNumericParameter("k", k, 0.0, 1e12, "N/m");
     DeclareContinuousState(Eigen::Vector2d::Zero(), {"x", "v"});
     state_ = DeclareOutputPort<Eigen::Vector2d>(
         "state", [this](const Context& ctx, Eigen::Vector2d* y) { *y = continuous_state<2>(ctx); },
@@ -91,8 +91,8 @@ class DiscretePd final : public systems::LeafSystem {
     systems::CheckNonNegative(label + ": kp [N/m]", kp);
     systems::CheckNonNegative(label + ": kd [N s/m]", kd);
     err_ = DeclareInputPort<Eigen::Vector2d>("err");
-    kp_ = DeclareNumericParameter("kp", kp, 0.0, 1e12);
-    kd_ = DeclareNumericParameter("kd", kd, 0.0, 1e12);
+    kp_ = DeclareNumericParameter("kp", kp, 0.0, 1e12, "N/m");
+    kd_ = DeclareNumericParameter("kd", kd, 0.0, 1e12, "N s/m");
     DeclareDiscreteState(Eigen::VectorXd::Zero(1));
     DeclarePeriodicDiscreteUpdate(period, 0.0, [this](const Context& ctx, std::span<double> x) {
       const Eigen::Vector2d& e = EvalInput(ctx, err_);

@@ -10,7 +10,7 @@ AdaptingIntention::AdaptingIntention(std::string name, double rate, int axis)
   const std::string who = "AdaptingIntention '" + this->name() + "': ";
   systems::CheckParameterRange(who + "rate [1/s]", rate, 0.0, 1e12);
   systems::CheckParameterRange(who + "axis", axis, 0, 1);
-  rate_ = DeclareNumericParameter("rate", rate, 0.0, 1e12);
+  rate_ = DeclareNumericParameter("rate", rate, 0.0, 1e12, "1/s");
   nominal_ = DeclareInputPort<double>("nominal");
   tip_ = DeclareInputPort<Eigen::Vector2d>("tip_position");
   DeclareContinuousState(Eigen::VectorXd::Zero(1), {"a"});

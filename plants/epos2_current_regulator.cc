@@ -35,10 +35,10 @@ Epos2CurrentRegulator::Epos2CurrentRegulator(std::string name,
   systems::CheckNonNegative(who + "kp [V/A]", s.kp);
   systems::CheckNonNegative(who + "ki [V/(A s)]", s.ki);
   systems::CheckPositive(who + "max_voltage [V]", s.max_voltage);
-  kp_ = DeclareNumericParameter("kp", s.kp, 0.0, kMax);
-  ki_ = DeclareNumericParameter("ki", s.ki, 0.0, kMax);
+  kp_ = DeclareNumericParameter("kp", s.kp, 0.0, kMax, "V/A");
+  ki_ = DeclareNumericParameter("ki", s.ki, 0.0, kMax, "V/(A s)");
   max_voltage_ = DeclareNumericParameter("max_voltage", s.max_voltage,
-                                         std::numeric_limits<double>::min(), kMax);
+                                         std::numeric_limits<double>::min(), kMax, "V");
   demand_ = DeclareInputPort<double>("current_demand");
   current_ = DeclareInputPort<double>("current");
   DeclareDiscreteState(Eigen::VectorXd::Zero(1), {"integral"});

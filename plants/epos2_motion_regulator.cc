@@ -73,7 +73,7 @@ Epos2MotionRegulator::Epos2MotionRegulator(std::string name, const Epos2MotionRe
         " is out of range; allowed: [0, period = " + std::to_string(s.period) + ")");
   auto gain = [&](const char* key, const char* unit, double v) {
     systems::CheckNonNegative(who + key + " [" + unit + "]", v);
-    return DeclareNumericParameter(key, v, 0.0, kMax);
+    return DeclareNumericParameter(key, v, 0.0, kMax, unit);
   };
   kp_ = gain("position_kp", "A/rad", s.position_kp);
   ki_ = gain("position_ki", "A/(rad s)", s.position_ki);
@@ -84,7 +84,7 @@ Epos2MotionRegulator::Epos2MotionRegulator(std::string name, const Epos2MotionRe
   ka_ = gain("acceleration_feedforward", "A s^2/rad", s.acceleration_feedforward);
   systems::CheckPositive(who + "current_limit [A]", s.current_limit);
   limit_ = DeclareNumericParameter("current_limit", s.current_limit,
-                                   std::numeric_limits<double>::min(), kMax);
+                                   std::numeric_limits<double>::min(), kMax, "A");
   setpoint_ = DeclareInputPort<double>("setpoint");
   angle_ = DeclareInputPort<double>("angle");
   velocity_ = DeclareInputPort<double>("angular_velocity");

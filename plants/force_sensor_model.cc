@@ -37,8 +37,8 @@ ForceSensorModel::ForceSensorModel(std::string name, const ForceSensorSettings& 
   systems::CheckPositive(who + "period [s]", s.period);
   systems::CheckParameterRange(who + "bias", s.bias, -1e300, 1e300);
   systems::CheckNonNegative(who + "noise_stddev", s.noise_stddev);
-  bias_ = DeclareNumericParameter("bias", s.bias, -1e300, 1e300);
-  noise_ = DeclareNumericParameter("noise_stddev", s.noise_stddev, 0.0, 1e300);
+  bias_ = DeclareNumericParameter("bias", s.bias, -1e300, 1e300, "N");
+  noise_ = DeclareNumericParameter("noise_stddev", s.noise_stddev, 0.0, 1e300, "N");
   f_ = DeclareInputPort<double>("f");
   DeclareCache(Eigen::VectorXd::Zero(1));
   DeclarePeriodicDiscreteUpdate(s.period, 0.0, &ForceSensorModel::Sample);

@@ -28,11 +28,11 @@ GearedMotor::GearedMotor(std::string name, const GearedMotorParameters& p, doubl
   const std::string who = "GearedMotor '" + this->name() + "': ";
   p.Validate(who);
   systems::CheckParameterRange(who + "initial_current [A]", initial_current, -1e300, 1e300);
-  k_t_ = DeclareNumericParameter("k_t", p.torque_constant, kTiny, kMax);
-  R_ = DeclareNumericParameter("R", p.resistance, kTiny, kMax);
-  L_ = DeclareNumericParameter("L", p.inductance, kTiny, kMax);
-  N_ = DeclareNumericParameter("N", p.gear_ratio, kTiny, kMax);
-  efficiency_ = DeclareNumericParameter("efficiency", p.efficiency, kTiny, 1.0);
+  k_t_ = DeclareNumericParameter("k_t", p.torque_constant, kTiny, kMax, "N m/A");
+  R_ = DeclareNumericParameter("R", p.resistance, kTiny, kMax, "Ohm");
+  L_ = DeclareNumericParameter("L", p.inductance, kTiny, kMax, "H");
+  N_ = DeclareNumericParameter("N", p.gear_ratio, kTiny, kMax, "1");
+  efficiency_ = DeclareNumericParameter("efficiency", p.efficiency, kTiny, 1.0, "1");
   voltage_ = DeclareInputPort<double>("voltage");
   velocity_ = DeclareInputPort<double>("angular_velocity");
   DeclareContinuousState(Eigen::VectorXd::Constant(1, initial_current), {"current"});

@@ -19,10 +19,10 @@ HumanLimb::HumanLimb(std::string name, HumanLimbParameters p)
   systems::CheckNonNegative(who + "k1 [N/m]", p.k1);
   systems::CheckNonNegative(who + "k2 [N s/m]", p.k2);
   systems::CheckParameterRange(who + "axis", p.axis, 0, 1);
-  c_h_ = DeclareNumericParameter("c_h", p.c_h, 0.0, kMax);
-  k_h_ = DeclareNumericParameter("k_h", p.k_h, std::numeric_limits<double>::min(), kMax);
-  k1_ = DeclareNumericParameter("k1", p.k1, 0.0, kMax);
-  k2_ = DeclareNumericParameter("k2", p.k2, 0.0, kMax);
+  c_h_ = DeclareNumericParameter("c_h", p.c_h, 0.0, kMax, "N s/m");
+  k_h_ = DeclareNumericParameter("k_h", p.k_h, std::numeric_limits<double>::min(), kMax, "N/m");
+  k1_ = DeclareNumericParameter("k1", p.k1, 0.0, kMax, "N/m");
+  k2_ = DeclareNumericParameter("k2", p.k2, 0.0, kMax, "N s/m");
   xh_ = DeclareInputPort<double>("x_h");
   X_ = DeclareInputPort<Eigen::Vector2d>("tip_position");
   V_ = DeclareInputPort<Eigen::Vector2d>("tip_velocity");

@@ -18,10 +18,10 @@ JointHumanLimb::JointHumanLimb(std::string name, JointHumanLimbParameters p)
   systems::CheckPositive(who + "stiffness k_h [N m/rad]", p.k_h);
   systems::CheckNonNegative(who + "k1 [N m/rad]", p.k1);
   systems::CheckNonNegative(who + "k2 [N m s/rad]", p.k2);
-  c_h_ = DeclareNumericParameter("c_h", p.c_h, 0.0, kMax);
-  k_h_ = DeclareNumericParameter("k_h", p.k_h, std::numeric_limits<double>::min(), kMax);
-  k1_ = DeclareNumericParameter("k1", p.k1, 0.0, kMax);
-  k2_ = DeclareNumericParameter("k2", p.k2, 0.0, kMax);
+  c_h_ = DeclareNumericParameter("c_h", p.c_h, 0.0, kMax, "N m s/rad");
+  k_h_ = DeclareNumericParameter("k_h", p.k_h, std::numeric_limits<double>::min(), kMax, "N m/rad");
+  k1_ = DeclareNumericParameter("k1", p.k1, 0.0, kMax, "N m/rad");
+  k2_ = DeclareNumericParameter("k2", p.k2, 0.0, kMax, "N m s/rad");
   theta_h_ = DeclareInputPort<double>("theta_h");
   angle_ = DeclareInputPort<double>("angle");
   velocity_ = DeclareInputPort<double>("angular_velocity");

@@ -27,8 +27,8 @@ MinimumJerkSource::MinimumJerkSource(std::string name, double x0, double x1, dou
   systems::CheckParameterRange(who + "t0 [s]", t0, -1e300, 1e300);
   systems::CheckParameterRange(who + "t1 [s] (must be > t0 = " + std::to_string(t0) + ")", t1,
                                std::nextafter(t0, 1e300), 1e300);
-  x0_ = DeclareNumericParameter("x0", x0, -1e300, 1e300);
-  x1_ = DeclareNumericParameter("x1", x1, -1e300, 1e300);
+  x0_ = DeclareNumericParameter("x0", x0, -1e300, 1e300, "m");
+  x1_ = DeclareNumericParameter("x1", x1, -1e300, 1e300, "m");
   y_ = DeclareOutputPort<double>(
       "x_h",
       [this](const Context& c, double* y) {

@@ -20,8 +20,8 @@ ReciprocatingMinimumJerkSource::ReciprocatingMinimumJerkSource(std::string name,
   systems::CheckPositive(who + "stroke duration [s]", stroke_duration);
   systems::CheckParameterRange(who + "stroke duration [s] (at most half the period)",
                                stroke_duration, 0.0, period / 2.0);
-  x0_ = DeclareNumericParameter("x0", x0, -1e300, 1e300);
-  x1_ = DeclareNumericParameter("x1", x1, -1e300, 1e300);
+  x0_ = DeclareNumericParameter("x0", x0, -1e300, 1e300, "m or rad");
+  x1_ = DeclareNumericParameter("x1", x1, -1e300, 1e300, "m or rad");
   y_ = DeclareOutputPort<double>("x_h", &ReciprocatingMinimumJerkSource::CalcPosition,
                                  Feedthrough::None());
   ydot_ = DeclareOutputPort<double>("x_h_dot", &ReciprocatingMinimumJerkSource::CalcVelocity,

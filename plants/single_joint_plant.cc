@@ -35,8 +35,8 @@ SingleJointPlant::SingleJointPlant(std::string name, double J, double b, double 
 
   motor_torque_ = DeclareInputPort<double>("motor_torque");
   external_torque_ = DeclareInputPort<double>("external_torque");
-  J_ = DeclareNumericParameter("J", J, kSmallestPositive, kUnbounded);
-  b_ = DeclareNumericParameter("b", b, 0.0, kUnbounded);
+  J_ = DeclareNumericParameter("J", J, kSmallestPositive, kUnbounded, "kg m^2");
+  b_ = DeclareNumericParameter("b", b, 0.0, kUnbounded, "N m s/rad");
   DeclareContinuousState(Eigen::Vector2d(initial_angle, initial_velocity),
                          {"angle", "angular_velocity"});
   angle_ = DeclareOutputPort<double>(

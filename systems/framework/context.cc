@@ -1,6 +1,7 @@
 #include "systems/framework/context.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "systems/framework/flat_system.h"
 #include "systems/framework/framework_error.h"
@@ -118,8 +119,12 @@ std::vector<ParameterInfo> Context::ParameterInfos() const {
   for (const FlatSystem::Leaf& leaf : flat_->leaves()) {
     const auto& params = leaf.system->numeric_parameters();
     for (int i = 0; i < leaf.p_size; ++i)
-      out[leaf.p_begin + i] = {leaf.system->path() + "." + params[i].name, params[i].default_value,
-                               params[i].lower, params[i].upper};
+      out[leaf.p_begin + i] = {leaf.system->path() + "." + params[i].name,
+                               params[i].default_value,
+                               params[i].lower,
+                               params[i].upper,
+                               params[i].unit,
+                               params[i].ramp_time};
   }
   return out;
 }
@@ -136,6 +141,21 @@ void Context::SetParameterVector(const Eigen::VectorXd& value) {
                           value[leaf.p_begin + i], params[i].lower, params[i].upper);
   }
   p_ = value;
+}
+
+void Context::SetParameterAt(int index, double value) {
+  if (index < 0 || index >= p_.size())
+    throw ParameterError("Context::SetParameterAt: no parameter number " + std::to_string(index) +
+                         "; '" + flat_->root().name() + "' has " + std::to_string(p_.size()));
+  for (const FlatSystem::Leaf& leaf : flat_->leaves()) {
+    if (index < leaf.p_begin || index >= leaf.p_begin + leaf.p_size) continue;
+    const auto& p = leaf.system->numeric_parameters()[index - leaf.p_begin];
+    if (!(std::isfinite(value) && value >= p.lower && value <= p.upper))
+      CheckParameterRange("block '" + leaf.system->path() + "': parameter " + p.name, value,
+                          p.lower, p.upper);
+    break;
+  }
+  p_[index] = value;
 }
 
 void Context::EvalOutputs() const {

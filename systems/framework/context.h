@@ -25,6 +25,8 @@ struct ParameterInfo {
   double default_value;
   double lower;
   double upper;
+  std::string unit;        ///< as declared ("" for none)
+  double ramp_time = 0.0;  ///< LeafSystem::NumericParameter::ramp_time [s]
 };
 
 /// Everything that changes during a run of one root system:
@@ -124,6 +126,9 @@ class Context {
   /// Sets every parameter; refuses (ParameterError naming the parameter, the value and its range,
   /// nothing changed) a wrong size or any value out of range.
   void SetParameterVector(const Eigen::VectorXd& value);
+  /// Sets entry `index` of the parameter vector; refuses (ParameterError naming the parameter, the
+  /// value and its range) an index or value out of range. Allocation-free when it succeeds.
+  void SetParameterAt(int index, double value);
 
   /// Gives an input port of the root system a value (a root's inputs have no source otherwise).
   template <typename T>

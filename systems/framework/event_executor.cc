@@ -8,6 +8,7 @@
 #include "systems/framework/flat_system.h"
 #include "systems/framework/leaf_system.h"
 #include "systems/framework/non_finite_origin.h"
+#include "systems/framework/parameter_tuner.h"
 #include "systems/framework/schedule.h"
 
 namespace forcesync::systems {
@@ -30,6 +31,8 @@ void EventExecutor::Reset() {
   for (size_t g = 0; g < groups.size(); ++g)
     next_k_[g] = FirstScheduledIndex(groups[g].offset, groups[g].period, t0, done);
 }
+
+void EventExecutor::SetParameterTuner(ParameterTuner* tuner) { tuner_ = tuner; }
 
 double EventExecutor::NextEventTime() const {
   double t = std::numeric_limits<double>::infinity();
@@ -93,6 +96,8 @@ EventStatus EventExecutor::RunEvents(double t, Changed changed) {
   EventStatus status;
   status.time = t;
   c.SetTime(t);
+  // A changed parameter may change any output: evaluate them all.
+  if (tuner_ != nullptr && tuner_->ApplyDue(t)) changed = Changed::kAnything;
   if (changed == Changed::kTimeAndContinuousState) {
     c.EvalContinuousOutputs();
   } else {

@@ -7,6 +7,8 @@
 
 namespace forcesync::systems {
 
+class ParameterTuner;
+
 /// How the events of one instant went.
 struct EventStatus {
   bool ok = true;
@@ -22,6 +24,7 @@ struct EventStatus {
 /// clock, an emulator against its own clock.
 ///
 /// The events of one instant t (RunEvents):
+///   0. the due parameter changes of a ParameterTuner, if one is set (SetParameterTuner);
 ///   1. the context's time is set to t and every output is evaluated at (t, x);
 ///   2. the due updates run one after another in the root's update order (a block after the blocks
 ///      whose updates change the inputs its update reads; ties and loops by the order blocks were
@@ -65,6 +68,12 @@ class EventExecutor {
   /// a scheduled instant lies strictly before t and was not run (a skipped tick).
   EventStatus Tick(double t);
 
+  /// Applies `tuner`'s due parameter changes at every event instant, before its updates (step 0
+  /// of RunEvents; then step 1 evaluates every output). nullptr: none. The tuner must tune this
+  /// executor's context and outlive its use here.
+  void SetParameterTuner(ParameterTuner* tuner);
+  ParameterTuner* parameter_tuner() const { return tuner_; }
+
   const Context& context() const { return *context_; }
   long events() const { return events_; }        ///< instants with at least one due event
   long updates() const { return updates_; }      ///< update functions run
@@ -74,6 +83,7 @@ class EventExecutor {
   EventStatus NonFinite(double t, int update_index);
 
   Context* context_;
+  ParameterTuner* tuner_ = nullptr;
   bool check_finite_;
   std::vector<char> stale_;   ///< per flat output: changed by an update, not re-evaluated yet
   std::vector<long> next_k_;  ///< per event group: the next k

@@ -65,15 +65,28 @@ void LeafSystem::DeclarePeriodicPublish(double period, double offset, PublishFun
 }
 
 int LeafSystem::DeclareNumericParameter(std::string name, double default_value, double lower,
-                                        double upper) {
+                                        double upper, std::string unit) {
   for (const auto& p : parameters_)
     if (p.name == name)
       throw ParameterError("block '" + this->name() + "' already has a parameter '" + name + "'");
   CheckParameterRange("block '" + this->name() + "': parameter " + name, default_value, lower,
                       upper);
-  parameters_.push_back({std::move(name), default_value, lower, upper});
+  parameters_.push_back({std::move(name), default_value, lower, upper, std::move(unit), 0.0});
   return static_cast<int>(parameters_.size()) - 1;
 }
+
+void LeafSystem::DeclareParameterRamp(int index, double seconds) {
+  if (index < 0 || index >= static_cast<int>(parameters_.size()))
+    throw ParameterError("block '" + name() + "': DeclareParameterRamp: no parameter number " +
+                         std::to_string(index) + " (it has " + std::to_string(parameters_.size()) +
+                         ")");
+  CheckPositive("block '" + name() + "': ramp time of parameter " + parameters_[index].name +
+                    " [s]",
+                seconds);
+  parameters_[index].ramp_time = seconds;
+}
+
+void LeafSystem::OnParameterChanged(Context&, int, double) const {}
 
 int LeafSystem::GetParameterIndex(std::string_view name) const {
   std::string known;

@@ -12,6 +12,11 @@
 
 namespace forcesync::systems {
 
+/// The ramp time [s] of the blocks' ramped parameters (LeafSystem::DeclareParameterRamp): long
+/// enough that a gain change moves the command by 1/100 of its step per tick of a 1 kHz loop,
+/// short enough that a tuned gain is in force within a tenth of a second.
+inline constexpr double kBumplessRampTime = 0.1;
+
 /// A block: the unit that computes. A subclass declares, in its constructor,
 /// - input ports:  `u_ = DeclareInputPort<Eigen::Vector2d>("u");`
 /// - output ports: `y_ = DeclareOutputPort<Eigen::Vector2d>("y", &MyBlock::CalcY,
@@ -59,6 +64,12 @@ class LeafSystem : public System {
     double default_value;
     double lower;
     double upper;
+    std::string unit;  ///< "N s/m", "rad/s", "" for none (dimensionless or unknown)
+    /// How a change during a run reaches the block without a jump of its outputs (bumpless):
+    /// 0 = at once (the block's state absorbs it, or the block's OnParameterChanged re-initialises
+    /// its state); > 0 = ramped linearly from the old to the new value over this time [s]
+    /// (ParameterTuner), for a parameter that an output reads algebraically (a gain on an error).
+    double ramp_time = 0.0;
   };
 
   bool is_diagram() const final { return false; }
@@ -81,6 +92,15 @@ class LeafSystem : public System {
   const std::vector<NumericParameter>& numeric_parameters() const { return parameters_; }
   /// Index of a parameter by name; throws ParameterError naming the block and its parameters.
   int GetParameterIndex(std::string_view name) const;
+
+  /// Called by ParameterTuner right after it wrote a new value of parameter `index` (of this
+  /// block) into `context` during a run, at a tick boundary before the tick's updates:
+  /// `old_value` is what it replaced. A block whose outputs would jump, or whose cached values
+  /// derived from the parameter would go stale, re-initialises its state or recomputes its cache
+  /// here (the impedance filter its Φ, Γ), so that the change is bumpless. Default: nothing (the
+  /// state absorbs the change, or the parameter is ramped: NumericParameter::ramp_time).
+  /// Allocation-free.
+  virtual void OnParameterChanged(Context& context, int index, double old_value) const;
 
   /// Writes the time derivatives of this block's continuous state. Called by the simulator with the
   /// outputs that blocks with continuous state read evaluated at the current (t, x) (the block's
@@ -152,8 +172,13 @@ class LeafSystem : public System {
                              (self->*publish)(c);
                            }));
   }
-  /// Declares a scalar parameter; the default must lie in [lower, upper]. Returns its index.
-  int DeclareNumericParameter(std::string name, double default_value, double lower, double upper);
+  /// Declares a scalar parameter; the default must lie in [lower, upper]; `unit` is shown with
+  /// it (live parameters, docs), "" for none. Returns its index.
+  int DeclareNumericParameter(std::string name, double default_value, double lower, double upper,
+                              std::string unit = "");
+  /// Declares how a change of parameter `index` during a run stays bumpless: ramped linearly
+  /// over `seconds` > 0 (see NumericParameter::ramp_time). Without it a change applies at once.
+  void DeclareParameterRamp(int index, double seconds);
 
   // --- accessors for calc, derivative and update functions (no allocation, no look-up: the
   // block's offsets into its root's flat arrays are held by the block, see layout_) ---
@@ -187,6 +212,12 @@ class LeafSystem : public System {
   }
   double parameter(const Context& context, int index) const {
     return context.parameters()[layout_.p_begin + index];
+  }
+  /// The block's discrete state, writable: for OnParameterChanged (updates get theirs as an
+  /// argument).
+  std::span<double> mutable_discrete_state(Context& context) const {
+    return {context.mutable_discrete_state().data() + layout_.xd_begin,
+            static_cast<size_t>(initial_discrete_.size())};
   }
 
  private:

@@ -28,7 +28,7 @@ class FirstOrderFilter final : public systems::LeafSystem {
     internal::CheckFiniteSignal(label, "initial", initial);
     u_ = DeclareInputPort<T>("u");
     tau_ = DeclareNumericParameter("tau", tau, std::numeric_limits<double>::min(),
-                                   std::numeric_limits<double>::max());
+                                   std::numeric_limits<double>::max(), "s");
     DeclareContinuousState(SignalToVectorXd(initial),
                            internal::ComponentLabels("y", kSignalSize<T>));
     y_ = DeclareOutputPort<T>(

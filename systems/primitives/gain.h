@@ -23,7 +23,9 @@ class Gain final : public systems::LeafSystem {
     internal::CheckFiniteComponent(internal::BlockLabel("Gain", this->name()), "k", 0, 1, k);
     u_ = DeclareInputPort<T>("u");
     k_ = DeclareNumericParameter("k", k, std::numeric_limits<double>::lowest(),
-                                 std::numeric_limits<double>::max());
+                                 std::numeric_limits<double>::max(), "(unit of y)/(unit of u)");
+    // y = k u reads k algebraically: a change is ramped so that y does not jump.
+    DeclareParameterRamp(k_, systems::kBumplessRampTime);
     y_ = DeclareOutputPort<T>(
         "y", [this](const systems::Context& c, T* y) { *y = parameter(c, k_) * EvalInput(c, u_); },
         systems::Feedthrough::All().TimeInvariant());

@@ -80,6 +80,7 @@ int Logger::Record(const Context& context, double t) {
   for (const Entry& e : entries_) context.output_value(e.flat_index).Flatten(row + e.first_column);
   for (int c = 1; c < num_columns(); ++c)
     if (!std::isfinite(row[c])) return c;
+  if (row_hook_) row_hook_(std::span<const double>(row, static_cast<size_t>(num_columns())));
   return -1;
 }
 

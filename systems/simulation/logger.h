@@ -1,6 +1,8 @@
 #pragma once
 
+#include <functional>
 #include <iosfwd>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -29,6 +31,13 @@ class Logger {
   }
   void AddPortBase(const OutputPortBase& port, std::string name = "",
                    std::vector<std::string> columns = {});
+
+  /// Called with every row as it is recorded (row[0] is t, then one value per column), after the
+  /// row is checked finite (a row the Simulator drops for a NaN/Inf is not passed on): a live view
+  /// of the run (live::LiveSink). Called on the simulating thread while stepping, so it must not
+  /// block or allocate; set it before the run. An empty hook (the default) costs one test per row.
+  using RowHook = std::function<void(std::span<const double> row)>;
+  void SetRowHook(RowHook hook) { row_hook_ = std::move(hook); }
 
   double period() const { return period_; }
   /// "t" then one name per logged double.
@@ -73,6 +82,7 @@ class Logger {
   std::vector<Entry> entries_;
   std::vector<std::string> names_{"t"};
   std::vector<double> data_;
+  RowHook row_hook_;
 };
 
 }  // namespace forcesync::systems

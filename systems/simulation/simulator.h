@@ -98,6 +98,12 @@ class Simulator {
   /// the cache are about to be recomputed, so the dynamic-state vector alone determines the run).
   SimulationStatus AdvancePendingTo(double t_final);
 
+  /// Applies `tuner`'s parameter changes at every event instant, before its updates
+  /// (EventExecutor::SetParameterTuner); the integrator restarts after the instant as at every
+  /// event, so a changed plant parameter takes effect from there. The tuner must have been made
+  /// on this simulator's context(); nullptr: none.
+  void SetParameterTuner(ParameterTuner* tuner) { events_->SetParameterTuner(tuner); }
+
   const SimulatorStats& stats() const { return stats_; }
 
  private:
