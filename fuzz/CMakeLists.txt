@@ -36,6 +36,8 @@ set(fuzz_libraries_sdo_response forcesync_hardware_canopen)
 set(fuzz_libraries_emcy forcesync_hardware_canopen)
 # The YAML config loader and the --set parser (study/, with diagrams/ for the config tables).
 set(fuzz_libraries_config_loader forcesync_study forcesync_diagrams)
+# The live server's client-message parser (live/client_message.cc: nlohmann_json only).
+set(fuzz_libraries_client_message forcesync_live)
 # e.g. set(fuzz_libraries_yaml_config forcesync_study)
 
 # In the clang fuzz build a target may instead be built from the sources it uses (listed here),
@@ -55,6 +57,8 @@ set(fuzz_sources_config_loader
     systems/framework/leaf_system.cc systems/framework/state_names.cc systems/framework/system.cc
     systems/simulation/cvode_integrator.cc systems/simulation/dopri5_integrator.cc
     systems/simulation/integrator.cc systems/simulation/rk4_integrator.cc)
+set(fuzz_sources_client_message live/client_message.cc live/live_channel.cc)
+set(fuzz_packages_client_message nlohmann_json::nlohmann_json)
 set(fuzz_packages_config_loader Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
     SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
     SUNDIALS::sunlinsoldense_shared SUNDIALS::sunnonlinsolfixedpoint_shared)
