@@ -1,1 +1,1 @@
-forcesync_test(control_tests DEPS forcesync_control forcesync_simulation)
+forcesync_test(control_tests DEPS forcesync_control forcesync_simulation forcesync_primitives)
