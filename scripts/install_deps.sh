@@ -11,7 +11,14 @@ packages=(
   libpng-dev zlib1g-dev libfreetype-dev libfontconfig-dev fonts-dejavu-core
   libopenmpi-dev openmpi-bin
   clang-14 libclang-rt-14-dev
+  # The live page's test: headless Chromium (driven by playwright-core from npm).
+  chromium
 )
+# Node and npm: the build installs the live page's charting library and the live tests' clients
+# from npm (live/page/package-lock.json, tests/live/package-lock.json). A machine that has them
+# already (another packaging of Node) keeps its own; otherwise Debian's.
+command -v node >/dev/null 2>&1 || packages+=(nodejs)
+command -v npm >/dev/null 2>&1 || packages+=(npm)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

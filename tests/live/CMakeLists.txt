@@ -1,5 +1,5 @@
 forcesync_test(live_tests DEPS forcesync_live forcesync_primitives forcesync_simulation
-               nlohmann_json::nlohmann_json Threads::Threads)
+               forcesync_test_support nlohmann_json::nlohmann_json Threads::Threads)
 target_include_directories(live_tests SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
 
 # The program the node and Chromium tests run: a sampled loop served live (tests/live/live_loop.cc).

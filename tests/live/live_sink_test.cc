@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/live/ws_test_client.h"
+#include "tests/support/counting_allocator.h"
 #include "systems/framework/diagram_builder.h"
 #include "systems/primitives/first_order_filter.h"
 #include "systems/primitives/sine_source.h"
@@ -82,6 +83,32 @@ TEST(LiveSink, PublishesTheLoggersRowsAsTheSimulatorLogsThem) {
     EXPECT_EQ(m["y"].get<double>(), logger.at(r, 2)) << "row " << r;
   }
   EXPECT_EQ(server.counters().dropped_in_queue, 0);
+}
+
+// The run's side allocates nothing: rows, free-form messages with texts, the time, the progress.
+TEST(LiveSink, PublishingAllocatesNothing) {
+  FoxgloveServerOptions o;
+  o.queue_capacity = 64;  // fills: dropping allocates nothing either
+  FoxgloveServer server(o);
+  LiveSink sink(&server);
+  sink.SetColumns({"t", "x", "y"});
+  sink.AddRowChannel("/xy", {"x", "y"});
+  const int state = sink.AddChannel("/supervisor/state", "s",
+                                    {{"state", LiveField::Kind::kText, ""}}, 0.01);
+  sink.SetFinalTime(1.0);
+  long allocations = -1;
+  {
+    forcesync::test::AllocationCounter counter;
+    for (int k = 0; k < 200; ++k) {
+      const double row[3] = {k * 1e-3, 1.0, 2.0};
+      sink.PublishRow(row);
+      const std::string_view text[1] = {"a state name longer than the small-string buffer"};
+      sink.Publish(state, k * 1e-3, {}, text);
+    }
+    allocations = counter.count();
+  }
+  EXPECT_EQ(allocations, 0) << "heap allocations while publishing";
+  EXPECT_GT(server.counters().dropped_in_queue, 0);
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include "systems/framework/event_executor.h"
 #include "systems/framework/framework_error.h"
 #include "systems/framework/leaf_system.h"
+#include "tests/support/counting_allocator.h"
 
 namespace forcesync::systems {
 namespace {
@@ -214,6 +215,31 @@ TEST_F(ParameterTunerTest, TheExecutorAppliesChangesBeforeTheTicksUpdates) {
   for (int k = 0; k <= 2; ++k) ASSERT_TRUE(executor.Tick(k * 1e-3).ok);
   EXPECT_EQ(context_->GetDiscreteState(*block_)[0], 5.0);  // seen by the update at 0.002
   EXPECT_EQ(context_->GetOutput(block_->GetOutputPort<double>("y")), 5.0);
+}
+
+}  // namespace
+}  // namespace forcesync::systems
+
+namespace forcesync::systems {
+namespace {
+
+// The tick's side allocates nothing: requests, their application, ramps (the records are
+// reserved up front).
+TEST_F(ParameterTunerTest, ApplyingChangesAllocatesNothing) {
+  long allocations = -1;
+  {
+    test::AllocationCounter counter;
+    for (int k = 0; k < 50; ++k) {
+      if (k % 10 == 0) {
+        tuner_->Request("block.gain", 1.0 + k / 10);
+        tuner_->Request("block.ramped", -5.0 + k);
+      }
+      tuner_->ApplyDue(k * 1e-3);
+    }
+    allocations = counter.count();
+  }
+  EXPECT_EQ(allocations, 0) << "heap allocations while applying changes";
+  EXPECT_EQ(tuner_->changes().size(), 10u);
 }
 
 }  // namespace
