@@ -17,6 +17,8 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <pthread.h>
+#include <sched.h>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -769,7 +771,15 @@ void FoxgloveServer::Start() {
   s.Accept();
   asio::post(s.ioc_, [impl = impl_.get()] { impl->Drain(); });
   s.running_.store(true);
-  s.thread_ = std::thread([impl = impl_.get()] { impl->ioc_.run(); });
+  s.thread_ = std::thread([impl = impl_.get()] {
+    // A thread inherits its creator's scheduling: started from a real-time (SCHED_FIFO) thread,
+    // the server would compete with the tick it must never delay. It always runs as an ordinary
+    // thread.
+    sched_param normal{};
+    normal.sched_priority = 0;
+    pthread_setschedparam(pthread_self(), SCHED_OTHER, &normal);
+    impl->ioc_.run();
+  });
 }
 
 void FoxgloveServer::Stop() {
