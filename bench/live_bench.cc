@@ -13,13 +13,13 @@
 #include <utility>
 // (first: Boost 1.74's Asio needs <utility> in C++20)
 #include <benchmark/benchmark.h>
+#include <pthread.h>
+#include <sched.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdlib>
-#include <pthread.h>
-#include <sched.h>
 #include <memory>
 #include <optional>
 #include <thread>
@@ -131,8 +131,11 @@ void BM_LiveTickLoop(benchmark::State& state) {
       if (sink) {
         const double x = context->GetOutput(hm->get_output());
         const double u = context->GetOutput(k->get_output());
-        double row[kColumns + 1] = {t, context->GetOutput(hr->get_output()), x, u / 4.0, u,
-                                    0.1 * u, 0.05 * u, 0.5 * x * x, 0.125};
+        double row[kColumns + 1] = {t,        context->GetOutput(hr->get_output()),
+                                    x,        u / 4.0,
+                                    u,        0.1 * u,
+                                    0.05 * u, 0.5 * x * x,
+                                    0.125};
         for (int c = 9; c <= kColumns; ++c) row[c] = u * c + x;
         sink->PublishRow(row);
       }
@@ -159,7 +162,8 @@ void BM_LiveTickLoop(benchmark::State& state) {
     const live::LiveCounters c = server->counters();
     state.counters["dropped_queue"] = static_cast<double>(c.dropped_in_queue);
     // Connected in this order: the stalled client (case 3) first, then the reader.
-    if (scenario == 3) state.counters["dropped_stalled"] = static_cast<double>(c.clients[0].dropped);
+    if (scenario == 3)
+      state.counters["dropped_stalled"] = static_cast<double>(c.clients[0].dropped);
     if (scenario >= 2)
       state.counters["dropped_reader"] = static_cast<double>(c.clients.back().dropped);
     state.counters["sent"] = static_cast<double>(c.sent);
@@ -169,10 +173,10 @@ void BM_LiveTickLoop(benchmark::State& state) {
 
 BENCHMARK(BM_LiveTickLoop)
     ->ArgName("case")
-    ->Arg(0)   // no_live
-    ->Arg(1)   // no_client
-    ->Arg(2)   // client
-    ->Arg(3)   // client + stalled client
+    ->Arg(0)  // no_live
+    ->Arg(1)  // no_client
+    ->Arg(2)  // client
+    ->Arg(3)  // client + stalled client
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
 

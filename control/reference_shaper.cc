@@ -40,8 +40,8 @@ ReferenceShaper<N>::ReferenceShaper(std::string name, double omega, const Signal
   for (int i = 0; i < N; ++i)
     if (!std::isfinite(AxisComponent<N>(initial_position, i)))
       throw systems::ParameterError(who + "initial_position is not finite");
-  omega_ = DeclareNumericParameter("omega", omega, std::numeric_limits<double>::min(), 1e6,
-                                   "rad/s");
+  omega_ =
+      DeclareNumericParameter("omega", omega, std::numeric_limits<double>::min(), 1e6, "rad/s");
   // ẍ_r = ω² (x_d − x_r) − 2ω ẋ_r reads ω algebraically: ramped (x_r, ẋ_r are state and stay).
   DeclareParameterRamp(omega_, systems::kBumplessRampTime);
   xd_ = DeclareInputPort<Signal>("X_d");

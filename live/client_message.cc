@@ -35,11 +35,12 @@ bool ReadId(const json& v, uint32_t* out) {
 
 ParsedClientMessage Fail(std::string why) { return {std::nullopt, std::move(why)}; }
 
-bool ReadNames(const json& msg, const char* op, std::vector<std::string>* names,
-               std::string* error, bool required) {
+bool ReadNames(const json& msg, const char* op, std::vector<std::string>* names, std::string* error,
+               bool required) {
   const auto it = msg.find("parameterNames");
   if (it == msg.end()) {
-    if (required) *error = std::string(op) + ": \"parameterNames\" (an array of strings) is missing";
+    if (required)
+      *error = std::string(op) + ": \"parameterNames\" (an array of strings) is missing";
     return !required;
   }
   if (!it->is_array()) {
@@ -132,7 +133,8 @@ ParsedClientMessage ParseClientMessage(std::string_view text) {
         return Fail("setParameters: at most " + std::to_string(kMaxItems) + " parameters at once");
       for (const json& p : *it) {
         if (!p.is_object() || !p.contains("name") || !p["name"].is_string())
-          return Fail("setParameters: every parameter must be {\"name\": string, \"value\": number}");
+          return Fail(
+              "setParameters: every parameter must be {\"name\": string, \"value\": number}");
         const std::string name = p["name"].get<std::string>();
         const auto v = p.find("value");
         if (v == p.end() || !v->is_number())
@@ -152,7 +154,8 @@ ParsedClientMessage ParseClientMessage(std::string_view text) {
                                                  : ClientMessage::Op::kUnsubscribeParameterUpdates;
       if (!ReadNames(msg, op.c_str(), &out.parameter_names, &error, true)) return Fail(error);
     } else if (op == "advertise" || op == "unadvertise") {
-      return Fail("op '" + op + "' needs the capability clientPublish, which this server does not "
+      return Fail("op '" + op +
+                  "' needs the capability clientPublish, which this server does not "
                   "offer (it only sends)");
     } else if (op == "subscribeConnectionGraph" || op == "unsubscribeConnectionGraph") {
       return Fail("op '" + op +

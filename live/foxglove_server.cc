@@ -2,7 +2,10 @@
 
 // Boost 1.74's Asio uses std::exchange in C++20 mode without including <utility> itself.
 #include <utility>
-// (clang-format keeps this include first)
+// (kept before the Boost headers: the include blocks are sorted one by one)
+#include <pthread.h>
+#include <sched.h>
+
 #include <algorithm>
 #include <atomic>
 #include <boost/asio.hpp>
@@ -17,8 +20,6 @@
 #include <map>
 #include <mutex>
 #include <optional>
-#include <pthread.h>
-#include <sched.h>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -62,8 +63,8 @@ std::string Quote(std::string_view s) {
 }
 
 std::string StatusJson(int level, std::string_view message) {
-  return R"({"op":"status","level":)" + std::to_string(level) + R"(,"message":)" +
-         Quote(message) + "}";
+  return R"({"op":"status","level":)" + std::to_string(level) + R"(,"message":)" + Quote(message) +
+         "}";
 }
 
 void AppendU32(uint32_t v, std::string* out) {
@@ -278,9 +279,8 @@ class FoxgloveServer::Impl::WsSession : public std::enable_shared_from_this<WsSe
     // A client message larger than this is refused by Beast (close code 1009).
     ws_.read_message_max(1 << 20);
     request_ = std::move(request);
-    ws_.async_accept(request_, [self = shared_from_this()](beast::error_code ec) {
-      self->OnAccept(ec);
-    });
+    ws_.async_accept(request_,
+                     [self = shared_from_this()](beast::error_code ec) { self->OnAccept(ec); });
   }
 
   /// Queues a frame; `droppable` frames (message data, time) are dropped and counted while the
@@ -296,7 +296,9 @@ class FoxgloveServer::Impl::WsSession : public std::enable_shared_from_this<WsSe
     queue_.push_back({std::move(data), text});
     if (!writing_) DoWrite();
   }
-  void Status(int level, std::string_view message) { Send(StatusJson(level, message), true, false); }
+  void Status(int level, std::string_view message) {
+    Send(StatusJson(level, message), true, false);
+  }
 
   void Close() {
     if (closed_) return;
@@ -335,9 +337,8 @@ class FoxgloveServer::Impl::WsSession : public std::enable_shared_from_this<WsSe
   }
 
   void DoRead() {
-    ws_.async_read(buffer_, [self = shared_from_this()](beast::error_code ec, size_t) {
-      self->OnRead(ec);
-    });
+    ws_.async_read(buffer_,
+                   [self = shared_from_this()](beast::error_code ec, size_t) { self->OnRead(ec); });
   }
 
   void OnRead(beast::error_code ec) {
@@ -453,10 +454,9 @@ class FoxgloveServer::Impl::WsSession : public std::enable_shared_from_this<WsSe
     }
     writing_ = true;
     ws_.text(queue_.front().text);
-    ws_.async_write(asio::buffer(queue_.front().data),
-                    [self = shared_from_this()](beast::error_code ec, size_t) {
-                      self->OnWrite(ec);
-                    });
+    ws_.async_write(
+        asio::buffer(queue_.front().data),
+        [self = shared_from_this()](beast::error_code ec, size_t) { self->OnWrite(ec); });
   }
 
   void OnWrite(beast::error_code ec) {
@@ -495,10 +495,9 @@ class FoxgloveServer::Impl::HttpSession : public std::enable_shared_from_this<Ht
   void DoRead() {
     request_ = {};
     stream_.expires_after(std::chrono::seconds(30));
-    http::async_read(stream_, buffer_, request_,
-                     [self = shared_from_this()](beast::error_code ec, size_t) {
-                       self->OnRead(ec);
-                     });
+    http::async_read(
+        stream_, buffer_, request_,
+        [self = shared_from_this()](beast::error_code ec, size_t) { self->OnRead(ec); });
   }
 
   void OnRead(beast::error_code ec) {
@@ -521,10 +520,11 @@ class FoxgloveServer::Impl::HttpSession : public std::enable_shared_from_this<Ht
       found = found || item == kSubprotocol;
     }
     if (!found)
-      return Respond(http::status::bad_request,
-                     "this server speaks the Foxglove WebSocket protocol: request the subprotocol " +
-                         std::string(kSubprotocol) + " (Sec-WebSocket-Protocol)\n",
-                     "text/plain; charset=utf-8", false);
+      return Respond(
+          http::status::bad_request,
+          "this server speaks the Foxglove WebSocket protocol: request the subprotocol " +
+              std::string(kSubprotocol) + " (Sec-WebSocket-Protocol)\n",
+          "text/plain; charset=utf-8", false);
     stream_.expires_never();
     auto stats = std::make_shared<ClientStats>();
     {
@@ -535,8 +535,7 @@ class FoxgloveServer::Impl::HttpSession : public std::enable_shared_from_this<Ht
       stats->id = server_->next_client_++;
       server_->stats_.push_back(stats);
     }
-    auto session =
-        std::make_shared<WsSession>(stream_.release_socket(), server_, std::move(stats));
+    auto session = std::make_shared<WsSession>(stream_.release_socket(), server_, std::move(stats));
     server_->sessions_.push_back(session);
     session->Run(std::move(request_));
   }
@@ -550,16 +549,15 @@ class FoxgloveServer::Impl::HttpSession : public std::enable_shared_from_this<Ht
     const auto& files = PageFiles();
     const auto it = files.find(target);
     if (it == files.end())
-      return Respond(http::status::not_found,
-                     "not found: " + target + " (the live page is at /)\n",
+      return Respond(http::status::not_found, "not found: " + target + " (the live page is at /)\n",
                      "text/plain; charset=utf-8", request_.keep_alive());
     const std::string path = server_->options_.page_directory + "/" + it->second;
     std::ifstream in(path, std::ios::binary);
     if (!in)
-      return Respond(http::status::internal_server_error,
-                     "the live page's file " + path +
-                         " is missing (build the target forcesync_live_page)\n",
-                     "text/plain; charset=utf-8", request_.keep_alive());
+      return Respond(
+          http::status::internal_server_error,
+          "the live page's file " + path + " is missing (build the target forcesync_live_page)\n",
+          "text/plain; charset=utf-8", request_.keep_alive());
     std::ostringstream body;
     body << in.rdbuf();
     Respond(http::status::ok, body.str(), ContentType(it->second), request_.keep_alive());
@@ -622,33 +620,32 @@ void FoxgloveServer::Impl::Drain() {
   int budget = options_.queue_capacity;  // bounded work per drain; the rest waits for the next
   std::shared_ptr<const LiveChannel> channel;
   while (budget-- > 0 && queue_.Consume([&](const LiveMessage& m) {
-           targets.clear();
-           for (const auto& s : sessions_) {
-             if (!s->open()) continue;
-             for (const auto& [sub, ch] : s->subscriptions_)
-               if (ch == m.channel) targets.emplace_back(s.get(), sub);
-           }
-           if (targets.empty()) return;
-           channel = FindChannel(m.channel);
-           if (!channel) return;  // removed while its messages were queued
-           std::string_view texts[LiveMessage::kMaxTexts];
-           for (int i = 0; i < m.num_texts; ++i) texts[i] = m.texts[i];
-           payload_.clear();
-           channel->FormatPayload(m.time, std::span<const double>(m.numbers, m.num_numbers),
-                                  std::span<const std::string_view>(texts, m.num_texts),
-                                  &payload_);
-           const uint64_t ns = Nanoseconds(m.time);
-           for (const auto& [session, sub] : targets) {
-             std::string frame;
-             frame.reserve(13 + payload_.size());
-             frame.push_back(1);
-             AppendU32(sub, &frame);
-             AppendU64(ns, &frame);
-             frame += payload_;
-             session->Send(std::move(frame), false, true);
-             sent_.fetch_add(1, std::memory_order_relaxed);
-           }
-         })) {
+    targets.clear();
+    for (const auto& s : sessions_) {
+      if (!s->open()) continue;
+      for (const auto& [sub, ch] : s->subscriptions_)
+        if (ch == m.channel) targets.emplace_back(s.get(), sub);
+    }
+    if (targets.empty()) return;
+    channel = FindChannel(m.channel);
+    if (!channel) return;  // removed while its messages were queued
+    std::string_view texts[LiveMessage::kMaxTexts];
+    for (int i = 0; i < m.num_texts; ++i) texts[i] = m.texts[i];
+    payload_.clear();
+    channel->FormatPayload(m.time, std::span<const double>(m.numbers, m.num_numbers),
+                           std::span<const std::string_view>(texts, m.num_texts), &payload_);
+    const uint64_t ns = Nanoseconds(m.time);
+    for (const auto& [session, sub] : targets) {
+      std::string frame;
+      frame.reserve(13 + payload_.size());
+      frame.push_back(1);
+      AppendU32(sub, &frame);
+      AppendU64(ns, &frame);
+      frame += payload_;
+      session->Send(std::move(frame), false, true);
+      sent_.fetch_add(1, std::memory_order_relaxed);
+    }
+  })) {
   }
   // The run's time.
   const double t = latest_time_.load(std::memory_order_relaxed);
@@ -856,8 +853,8 @@ LiveCounters FoxgloveServer::counters() const {
   std::lock_guard<std::mutex> lock(impl_->stats_mutex_);
   c.clients_total = static_cast<int64_t>(impl_->stats_.size());
   for (const auto& st : impl_->stats_)
-    c.clients.push_back({st->id, st->remote, st->connected.load(), st->sent.load(),
-                         st->dropped.load()});
+    c.clients.push_back(
+        {st->id, st->remote, st->connected.load(), st->sent.load(), st->dropped.load()});
   return c;
 }
 

@@ -49,16 +49,16 @@ void ValidateFoxgloveServerOptions(const FoxgloveServerOptions& options);
 
 /// Counters of a server (FoxgloveServer::counters()), for the run's summary.
 struct LiveCounters {
-  int64_t published = 0;        ///< messages the run handed to Publish
-  int64_t dropped_in_queue = 0; ///< of those, dropped because the queue was full
-  int64_t sent = 0;             ///< message data frames queued to clients
-  int64_t clients_total = 0;    ///< connections that asked for the WebSocket upgrade
+  int64_t published = 0;         ///< messages the run handed to Publish
+  int64_t dropped_in_queue = 0;  ///< of those, dropped because the queue was full
+  int64_t sent = 0;              ///< message data frames queued to clients
+  int64_t clients_total = 0;     ///< connections that asked for the WebSocket upgrade
   struct Client {
     int64_t id;
-    std::string remote;       ///< "127.0.0.1:54321"
+    std::string remote;  ///< "127.0.0.1:54321"
     bool connected;
     int64_t sent;
-    int64_t dropped;          ///< message data and time frames dropped for this client (slow)
+    int64_t dropped;  ///< message data and time frames dropped for this client (slow)
   };
   std::vector<Client> clients;  ///< every client since the start, connected or not
 };

@@ -25,11 +25,21 @@ void AppendJsonString(std::string_view s, std::string* out) {
   for (const char ch : s) {
     const auto c = static_cast<unsigned char>(ch);
     switch (c) {
-      case '"': out->append("\\\""); break;
-      case '\\': out->append("\\\\"); break;
-      case '\n': out->append("\\n"); break;
-      case '\r': out->append("\\r"); break;
-      case '\t': out->append("\\t"); break;
+      case '"':
+        out->append("\\\"");
+        break;
+      case '\\':
+        out->append("\\\\");
+        break;
+      case '\n':
+        out->append("\\n");
+        break;
+      case '\r':
+        out->append("\\r");
+        break;
+      case '\t':
+        out->append("\\t");
+        break;
       default:
         if (c < 0x20) {
           out->append("\\u00");
@@ -52,20 +62,23 @@ LiveChannel::LiveChannel(std::string topic, std::string schema_name, std::vector
   std::set<std::string> names;
   for (size_t i = 0; i < fields_.size(); ++i) {
     const LiveField& f = fields_[i];
-    if (f.name.empty()) throw std::invalid_argument(who + "field " + std::to_string(i) + " has no name");
+    if (f.name.empty())
+      throw std::invalid_argument(who + "field " + std::to_string(i) + " has no name");
     if (f.name == "t")
-      throw std::invalid_argument(who + "field name \"t\" is reserved (every message has the run's time as \"t\")");
+      throw std::invalid_argument(
+          who + "field name \"t\" is reserved (every message has the run's time as \"t\")");
     if (!names.insert(f.name).second)
       throw std::invalid_argument(who + "field \"" + f.name + "\" appears twice");
-    (f.kind == LiveField::Kind::kNumber ? number_fields_ : text_fields_).push_back(static_cast<int>(i));
+    (f.kind == LiveField::Kind::kNumber ? number_fields_ : text_fields_)
+        .push_back(static_cast<int>(i));
   }
   num_numbers_ = static_cast<int>(number_fields_.size());
   num_texts_ = static_cast<int>(text_fields_.size());
   if (num_numbers_ > LiveMessage::kMaxNumbers || num_texts_ > LiveMessage::kMaxTexts)
-    throw std::invalid_argument(who + std::to_string(num_numbers_) + " numeric and " +
-                                std::to_string(num_texts_) + " text fields; allowed at most " +
-                                std::to_string(LiveMessage::kMaxNumbers) + " and " +
-                                std::to_string(LiveMessage::kMaxTexts) + " (split it into channels)");
+    throw std::invalid_argument(
+        who + std::to_string(num_numbers_) + " numeric and " + std::to_string(num_texts_) +
+        " text fields; allowed at most " + std::to_string(LiveMessage::kMaxNumbers) + " and " +
+        std::to_string(LiveMessage::kMaxTexts) + " (split it into channels)");
 }
 
 std::string LiveChannel::JsonSchema() const {
@@ -76,7 +89,8 @@ std::string LiveChannel::JsonSchema() const {
   for (const LiveField& f : fields_) {
     s += ',';
     AppendJsonString(f.name, &s);
-    s += f.kind == LiveField::Kind::kNumber ? R"(:{"type":["number","null"])" : R"(:{"type":"string")";
+    s += f.kind == LiveField::Kind::kNumber ? R"(:{"type":["number","null"])"
+                                            : R"(:{"type":"string")";
     if (!f.unit.empty()) {
       s += R"(,"description":)";
       AppendJsonString("[" + f.unit + "]", &s);

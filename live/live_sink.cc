@@ -16,8 +16,9 @@ void LiveSink::SetColumns(std::vector<std::string> columns) {
   if (columns.empty() || columns[0] != "t")
     throw std::invalid_argument("LiveSink::SetColumns: column 0 must be the time \"t\"");
   if (!row_channels_.empty())
-    throw std::invalid_argument("LiveSink::SetColumns: row channels exist already; set the "
-                                "columns once, before AddRowChannel");
+    throw std::invalid_argument(
+        "LiveSink::SetColumns: row channels exist already; set the "
+        "columns once, before AddRowChannel");
   columns_ = std::move(columns);
 }
 
@@ -35,8 +36,8 @@ int LiveSink::AddRowChannel(std::string topic, const std::vector<std::string>& c
     throw std::invalid_argument("LiveSink::AddRowChannel('" + topic +
                                 "'): no columns; call SetColumns or AttachTo first");
   if (!units.empty() && units.size() != columns.size())
-    throw std::invalid_argument("LiveSink::AddRowChannel('" + topic + "'): " +
-                                std::to_string(units.size()) + " units for " +
+    throw std::invalid_argument("LiveSink::AddRowChannel('" + topic +
+                                "'): " + std::to_string(units.size()) + " units for " +
                                 std::to_string(columns.size()) + " columns (give one per column)");
   RowChannel rc;
   std::vector<LiveField> fields;
@@ -53,8 +54,8 @@ int LiveSink::AddRowChannel(std::string topic, const std::vector<std::string>& c
     rc.columns.push_back(found);
     fields.push_back({columns[k], LiveField::Kind::kNumber, units.empty() ? "" : units[k]});
   }
-  rc.id = AddChannel(std::move(topic), "forcesync.TrajectoryColumns", std::move(fields),
-                     min_period);
+  rc.id =
+      AddChannel(std::move(topic), "forcesync.TrajectoryColumns", std::move(fields), min_period);
   row_channels_.push_back(std::move(rc));
   return row_channels_.back().id;
 }
@@ -102,8 +103,8 @@ int LiveSink::AddChannel(std::string topic, std::string schema_name, std::vector
   if (!(min_period >= 0.0) || !std::isfinite(min_period))
     throw std::invalid_argument("LiveSink::AddChannel('" + topic + "'): min_period " +
                                 std::to_string(min_period) + " s; it must be finite and ≥ 0");
-  const int id = server_->AddChannel(
-      LiveChannel(std::move(topic), std::move(schema_name), std::move(fields)));
+  const int id =
+      server_->AddChannel(LiveChannel(std::move(topic), std::move(schema_name), std::move(fields)));
   if (static_cast<int>(throttles_.size()) <= id) throttles_.resize(static_cast<size_t>(id) + 1);
   throttles_[id].min_period = min_period;
   return id;
@@ -124,9 +125,9 @@ void LiveSink::SetFinalTime(double t_final, double progress_period) {
   t_final_ = t_final;
   progress_period_ = progress_period;
   if (progress_channel_ < 0)
-    progress_channel_ = AddChannel("/run/progress", "forcesync.RunProgress",
-                                   {{"t_final", LiveField::Kind::kNumber, "s"},
-                                    {"fraction", LiveField::Kind::kNumber, "1"}});
+    progress_channel_ = AddChannel(
+        "/run/progress", "forcesync.RunProgress",
+        {{"t_final", LiveField::Kind::kNumber, "s"}, {"fraction", LiveField::Kind::kNumber, "1"}});
 }
 
 }  // namespace forcesync::live

@@ -80,9 +80,9 @@ void LeafSystem::DeclareParameterRamp(int index, double seconds) {
     throw ParameterError("block '" + name() + "': DeclareParameterRamp: no parameter number " +
                          std::to_string(index) + " (it has " + std::to_string(parameters_.size()) +
                          ")");
-  CheckPositive("block '" + name() + "': ramp time of parameter " + parameters_[index].name +
-                    " [s]",
-                seconds);
+  CheckPositive(
+      "block '" + name() + "': ramp time of parameter " + parameters_[index].name + " [s]",
+      seconds);
   parameters_[index].ramp_time = seconds;
 }
 

@@ -102,9 +102,9 @@ void ParameterTuner::Schedule(double time, std::string_view name, double value) 
   if (!why.empty()) throw ParameterError(why);
   const Scheduled s{time, IndexOf(name), value};
   // Keep the list in time order; changes at one time apply in the order they were scheduled.
-  const auto at = std::upper_bound(
-      scheduled_.begin() + static_cast<long>(next_scheduled_), scheduled_.end(), s,
-      [](const Scheduled& a, const Scheduled& b) { return a.time < b.time; });
+  const auto at =
+      std::upper_bound(scheduled_.begin() + static_cast<long>(next_scheduled_), scheduled_.end(), s,
+                       [](const Scheduled& a, const Scheduled& b) { return a.time < b.time; });
   scheduled_.insert(at, s);
 }
 
@@ -116,8 +116,8 @@ ParameterRequestResult ParameterTuner::Request(std::string_view name, double val
   std::lock_guard<std::mutex> lock(producer_mutex_);
   const long head = head_.load(std::memory_order_relaxed);
   if (head - tail_.load(std::memory_order_acquire) >= kRequestCapacity) {
-    result.reason = "parameter '" + std::string(name) + "' not set: " +
-                    std::to_string(kRequestCapacity) +
+    result.reason = "parameter '" + std::string(name) +
+                    "' not set: " + std::to_string(kRequestCapacity) +
                     " changes are already waiting for the next tick; try again";
     return result;
   }
@@ -145,16 +145,17 @@ void ParameterTuner::Start(double t, int index, double value) {
                               [index](const Ramp& r) { return r.index == index; }),
                ramps_.end());
   const double ramp = infos_[index].ramp_time;
-  const int steps = ramp > 0.0 ? std::max(1, static_cast<int>(std::lround(ramp / tick_period_)))
-                               : 1;
+  const int steps =
+      ramp > 0.0 ? std::max(1, static_cast<int>(std::lround(ramp / tick_period_))) : 1;
   ramps_.push_back({index, old, value, 0, steps});
 }
 
 bool ParameterTuner::ApplyDue(double t) {
   const bool had_work = !ramps_.empty();
   bool started = false;
-  while (next_scheduled_ < scheduled_.size() &&
-         (scheduled_[next_scheduled_].time <= t || SameInstant(scheduled_[next_scheduled_].time, t))) {
+  while (
+      next_scheduled_ < scheduled_.size() &&
+      (scheduled_[next_scheduled_].time <= t || SameInstant(scheduled_[next_scheduled_].time, t))) {
     const Scheduled& s = scheduled_[next_scheduled_++];
     Start(t, s.index, s.value);
     started = true;

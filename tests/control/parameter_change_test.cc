@@ -68,8 +68,10 @@ void Sampler(DiagramBuilder& b, Logger& log) {
   b.Connect(Sine<double>(b, "f", 3.0, 5.0), s->GetInputPort<double>("f_measured"));
   b.Connect(Sine<Eigen::Vector2d>(b, "x", 0.1, 2.0, 0.2),
             s->GetInputPort<Eigen::Vector2d>("tip_position"));
-  b.Connect(Sine<Eigen::Vector2d>(b, "v", 0.2, 2.0), s->GetInputPort<Eigen::Vector2d>("tip_velocity"));
-  b.Connect(Sine<Eigen::Vector4d>(b, "js", 0.5, 1.0), s->GetInputPort<Eigen::Vector4d>("joint_state"));
+  b.Connect(Sine<Eigen::Vector2d>(b, "v", 0.2, 2.0),
+            s->GetInputPort<Eigen::Vector2d>("tip_velocity"));
+  b.Connect(Sine<Eigen::Vector4d>(b, "js", 0.5, 1.0),
+            s->GetInputPort<Eigen::Vector4d>("joint_state"));
   log.AddPort(s->GetOutputPort<double>("f"), "f");
 }
 
@@ -83,8 +85,8 @@ void VelocitySetpoint(DiagramBuilder& b, Logger& log) {
 
 void ComputedTorque(DiagramBuilder& b, Logger& log) {
   auto* s = b.AddSystem<JointComputedTorqueCurrent>("current", JointComputedTorqueSettings{});
-  const char* inputs[] = {"theta_r", "thetadot_r", "thetaddot_r", "theta", "thetadot",
-                          "external_torque"};
+  const char* inputs[] = {"theta_r", "thetadot_r", "thetaddot_r",
+                          "theta",   "thetadot",   "external_torque"};
   for (int i = 0; i < 6; ++i)
     b.Connect(Sine<double>(b, std::string("src_") + inputs[i], 0.3 + 0.1 * i, 1.0 + 0.7 * i),
               s->GetInputPort<double>(inputs[i]));
@@ -105,7 +107,8 @@ void Adaptive(DiagramBuilder& b, Logger& log) {
 }
 
 void Learning(DiagramBuilder& b, Logger& log) {
-  auto* e = b.AddSystem<LearningEstimator>("estimator", 0.02, 0.25, IntentionEstimate{0.2, 0, 0, 0});
+  auto* e =
+      b.AddSystem<LearningEstimator>("estimator", 0.02, 0.25, IntentionEstimate{0.2, 0, 0, 0});
   ConnectEstimatorInputs(b, e);
   b.Connect(Sine<double>(b, "fp", 0.02, 3.0), e->get_filtered_force_input());
   log.AddPort(e->get_estimate_output(), "estimate");
@@ -123,9 +126,9 @@ void InnerLoop(DiagramBuilder& b, Logger& log) {
                                            TwoLinkGeometry{0.2, 0.2});
   const char* inputs[] = {"q_d", "qdot_d", "qddot_d", "q", "qdot", "F"};
   for (int i = 0; i < 6; ++i)
-    b.Connect(Sine<Eigen::Vector2d>(b, std::string("src_") + inputs[i], 0.2 + 0.1 * i,
-                                    1.0 + 0.5 * i),
-              c->GetInputPort<Eigen::Vector2d>(inputs[i]));
+    b.Connect(
+        Sine<Eigen::Vector2d>(b, std::string("src_") + inputs[i], 0.2 + 0.1 * i, 1.0 + 0.5 * i),
+        c->GetInputPort<Eigen::Vector2d>(inputs[i]));
   log.AddPort(c->GetOutputPort<Eigen::Vector2d>("u"), "u");
 }
 

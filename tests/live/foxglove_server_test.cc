@@ -7,12 +7,12 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
-#include "tests/live/ws_test_client.h"
 #include "systems/framework/diagram_builder.h"
 #include "systems/framework/parameter_tuner.h"
 #include "systems/primitives/constant_source.h"
 #include "systems/primitives/first_order_filter.h"
 #include "systems/primitives/gain.h"
+#include "tests/live/ws_test_client.h"
 
 namespace forcesync::live {
 namespace {
@@ -23,12 +23,14 @@ using Kind = LiveField::Kind;
 
 uint32_t U32(const std::string& s, size_t at) {
   uint32_t v = 0;
-  for (int i = 0; i < 4; ++i) v |= static_cast<uint32_t>(static_cast<uint8_t>(s[at + i])) << (8 * i);
+  for (int i = 0; i < 4; ++i)
+    v |= static_cast<uint32_t>(static_cast<uint8_t>(s[at + i])) << (8 * i);
   return v;
 }
 uint64_t U64(const std::string& s, size_t at) {
   uint64_t v = 0;
-  for (int i = 0; i < 8; ++i) v |= static_cast<uint64_t>(static_cast<uint8_t>(s[at + i])) << (8 * i);
+  for (int i = 0; i < 8; ++i)
+    v |= static_cast<uint64_t>(static_cast<uint8_t>(s[at + i])) << (8 * i);
   return v;
 }
 
@@ -107,8 +109,8 @@ TEST(FoxgloveServer, ServesThePageAndRefusesAnUpgradeWithoutTheSubprotocol) {
 
 TEST(FoxgloveServer, HandshakeSendsServerInfoAndAdvertisesEveryChannel) {
   FoxgloveServer server({});
-  const int force = server.AddChannel(LiveChannel("/trajectory/force", "forcesync.Force",
-                                                  {{"f", Kind::kNumber, "N"}}));
+  const int force = server.AddChannel(
+      LiveChannel("/trajectory/force", "forcesync.Force", {{"f", Kind::kNumber, "N"}}));
   server.Start();
   WsTestClient client(server.port());
   EXPECT_EQ(client.accepted_subprotocol(), "foxglove.websocket.v1");
@@ -272,14 +274,11 @@ TEST_F(ParameterServer, ListsSetsAndRefusesParameters) {
       R"({"op":"setParameters","parameters":[{"name":"filter.tau","value":-1}],"id":"x"})");
   json status = ReadOp(client, "status");
   EXPECT_EQ(status["level"], 2);
-  EXPECT_NE(status["message"].get<std::string>().find("out of range"), std::string::npos)
-      << status;
+  EXPECT_NE(status["message"].get<std::string>().find("out of range"), std::string::npos) << status;
   EXPECT_EQ(tuner_->Value(1), 0.5);
-  client.SendText(
-      R"({"op":"setParameters","parameters":[{"name":"nope","value":1}],"id":"x"})");
+  client.SendText(R"({"op":"setParameters","parameters":[{"name":"nope","value":1}],"id":"x"})");
   status = ReadOp(client, "status");
-  EXPECT_NE(status["message"].get<std::string>().find("no parameter 'nope'"),
-            std::string::npos);
+  EXPECT_NE(status["message"].get<std::string>().find("no parameter 'nope'"), std::string::npos);
 }
 
 TEST_F(ParameterServer, ReadOnlyAndDisabledSettingAreRefusedWithAStatus) {
@@ -292,8 +291,7 @@ TEST_F(ParameterServer, ReadOnlyAndDisabledSettingAreRefusedWithAStatus) {
   WsTestClient client(server.port());
   client.SendText(R"({"op":"setParameters","parameters":[{"name":"gain.k","value":1}]})");
   const json status = ReadOp(client, "status");
-  EXPECT_NE(status["message"].get<std::string>().find("read-only"), std::string::npos)
-      << status;
+  EXPECT_NE(status["message"].get<std::string>().find("read-only"), std::string::npos) << status;
   tuner.DisableSetting("hardware without --live-tune");
   client.SendText(R"({"op":"setParameters","parameters":[{"name":"gain.k","value":1}]})");
   EXPECT_NE(ReadOp(client, "status")["message"].get<std::string>().find("--live-tune"),
@@ -342,7 +340,8 @@ TEST(FoxgloveServer, AStalledClientLosesMessagesWithoutHoldingBackAnother) {
   o.client_buffer_bytes = 256 << 10;
   FoxgloveServer server(o);
   std::vector<LiveField> fields;
-  for (int i = 0; i < 24; ++i) fields.push_back({std::string("x").append(std::to_string(i)), Kind::kNumber, ""});
+  for (int i = 0; i < 24; ++i)
+    fields.push_back({std::string("x").append(std::to_string(i)), Kind::kNumber, ""});
   const int ch = server.AddChannel(LiveChannel("/wide", "s", fields));
   server.Start();
   const std::string subscribe =

@@ -23,8 +23,8 @@ TEST(LiveChannel, SchemaListsTimeAndFieldsWithUnits) {
 }
 
 TEST(LiveChannel, PayloadRoundTripsDoublesAndEscapesTexts) {
-  LiveChannel c("/a", "s", {{"x", Kind::kNumber, ""}, {"y", Kind::kNumber, ""},
-                            {"s", Kind::kText, ""}});
+  LiveChannel c("/a", "s",
+                {{"x", Kind::kNumber, ""}, {"y", Kind::kNumber, ""}, {"s", Kind::kText, ""}});
   const double numbers[2] = {0.1 + 0.2, std::nan("")};
   const std::string_view texts[1] = {"fault \"x\"\n"};
   std::string out;
@@ -42,7 +42,8 @@ TEST(LiveChannel, RefusesBadDeclarations) {
   EXPECT_THROW(LiveChannel("/a", "s", {{"x", Kind::kNumber, ""}, {"x", Kind::kNumber, ""}}),
                std::invalid_argument);
   std::vector<LiveField> many;
-  for (int i = 0; i < 33; ++i) many.push_back({std::string("x").append(std::to_string(i)), Kind::kNumber, ""});
+  for (int i = 0; i < 33; ++i)
+    many.push_back({std::string("x").append(std::to_string(i)), Kind::kNumber, ""});
   try {
     LiveChannel("/a", "s", many);
     FAIL() << "33 numeric fields accepted";

@@ -72,17 +72,28 @@ int Run(int argc, char** argv) {
       if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
       return argv[++i];
     };
-    if (a == "--port") port = static_cast<int>(ToDouble(next(), a));
-    else if (a == "--host") host = next();
-    else if (a == "--duration") duration = ToDouble(next(), a);
-    else if (a == "--speed") speed = ToDouble(next(), a);
-    else if (a == "--wait-clients") wait_clients = static_cast<int>(ToDouble(next(), a));
-    else if (a == "--csv") csv = next();
-    else if (a == "--changes") changes_path = next();
-    else if (a == "--set-at") set_at.push_back(ParseSetAt(next()));
-    else if (a == "--no-tune") tune = false;
-    else if (a == "--linger") linger = ToDouble(next(), a);
-    else throw std::invalid_argument("unknown argument '" + a + "'");
+    if (a == "--port")
+      port = static_cast<int>(ToDouble(next(), a));
+    else if (a == "--host")
+      host = next();
+    else if (a == "--duration")
+      duration = ToDouble(next(), a);
+    else if (a == "--speed")
+      speed = ToDouble(next(), a);
+    else if (a == "--wait-clients")
+      wait_clients = static_cast<int>(ToDouble(next(), a));
+    else if (a == "--csv")
+      csv = next();
+    else if (a == "--changes")
+      changes_path = next();
+    else if (a == "--set-at")
+      set_at.push_back(ParseSetAt(next()));
+    else if (a == "--no-tune")
+      tune = false;
+    else if (a == "--linger")
+      linger = ToDouble(next(), a);
+    else
+      throw std::invalid_argument("unknown argument '" + a + "'");
   }
   constexpr double kTick = 1e-3;
 
@@ -127,10 +138,10 @@ int Run(int argc, char** argv) {
   sink.AddRowChannel("/trajectory/command", {"u"}, {"N"});
   sink.AddRowChannel("/trajectory/error", {"e"}, {"m"});
   sink.SetFinalTime(duration);
-  const int lyapunov = sink.AddChannel(
-      "/monitor/lyapunov", "forcesync.Lyapunov",
-      {{"V", live::LiveField::Kind::kNumber, "m^2"}, {"bound", live::LiveField::Kind::kNumber, "m^2"}},
-      0.01);
+  const int lyapunov = sink.AddChannel("/monitor/lyapunov", "forcesync.Lyapunov",
+                                       {{"V", live::LiveField::Kind::kNumber, "m^2"},
+                                        {"bound", live::LiveField::Kind::kNumber, "m^2"}},
+                                       0.01);
   const int supervisor = sink.AddChannel("/supervisor/state", "forcesync.SupervisorState",
                                          {{"code", live::LiveField::Kind::kNumber, ""},
                                           {"state", live::LiveField::Kind::kText, ""},
@@ -184,8 +195,7 @@ int Run(int argc, char** argv) {
       out << f[0] << "," << ch.name << "," << f[1] << "," << f[2] << "\n";
     }
   }
-  if (linger > 0.0)
-    std::this_thread::sleep_for(std::chrono::duration<double>(linger));
+  if (linger > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(linger));
   // Let the server send what is queued before it closes.
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   const live::LiveCounters c = server.counters();

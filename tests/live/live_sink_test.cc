@@ -5,14 +5,14 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
-#include "tests/live/ws_test_client.h"
-#include "tests/support/counting_allocator.h"
 #include "systems/framework/diagram_builder.h"
 #include "systems/primitives/first_order_filter.h"
 #include "systems/primitives/sine_source.h"
 #include "systems/primitives/zero_order_hold.h"
 #include "systems/simulation/logger.h"
 #include "systems/simulation/simulator.h"
+#include "tests/live/ws_test_client.h"
+#include "tests/support/counting_allocator.h"
 
 namespace forcesync::live {
 namespace {
@@ -29,8 +29,7 @@ TEST(LiveSink, RefusesUnknownColumnsNamingTheKnownOnes) {
     sink.AddRowChannel("/a", {"x", "z"});
     FAIL() << "unknown column accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("no column 'z'; the columns are: x, y"),
-              std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("no column 'z'; the columns are: x, y"), std::string::npos)
         << e.what();
   }
   EXPECT_THROW(sink.AddRowChannel("/b", {"x"}, {"m", "s"}), std::invalid_argument);
@@ -93,8 +92,8 @@ TEST(LiveSink, PublishingAllocatesNothing) {
   LiveSink sink(&server);
   sink.SetColumns({"t", "x", "y"});
   sink.AddRowChannel("/xy", {"x", "y"});
-  const int state = sink.AddChannel("/supervisor/state", "s",
-                                    {{"state", LiveField::Kind::kText, ""}}, 0.01);
+  const int state =
+      sink.AddChannel("/supervisor/state", "s", {{"state", LiveField::Kind::kText, ""}}, 0.01);
   sink.SetFinalTime(1.0);
   long allocations = -1;
   {

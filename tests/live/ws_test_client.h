@@ -84,7 +84,8 @@ class WsTestClient {
   }
   /// The next text frame whose text contains `needle` (skipping others), or nullopt.
   std::optional<std::string> ReadTextContaining(
-      const std::string& needle, std::chrono::milliseconds timeout = std::chrono::milliseconds(3000)) {
+      const std::string& needle,
+      std::chrono::milliseconds timeout = std::chrono::milliseconds(3000)) {
     const auto end = std::chrono::steady_clock::now() + timeout;
     while (std::chrono::steady_clock::now() < end) {
       auto f = Read(std::chrono::duration_cast<std::chrono::milliseconds>(

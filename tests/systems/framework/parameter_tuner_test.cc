@@ -138,7 +138,7 @@ TEST_F(ParameterTunerTest, ARampedParameterMovesLinearlyOverItsRampTime) {
   EXPECT_EQ(seen[9], 12.0);
   EXPECT_EQ(seen[11], 12.0);
   EXPECT_FALSE(tuner_->ramping());
-  EXPECT_EQ(block_->hook_calls, 10);  // after every step
+  EXPECT_EQ(block_->hook_calls, 10);        // after every step
   ASSERT_EQ(tuner_->changes().size(), 1u);  // one change, recorded at its start
   EXPECT_EQ(tuner_->changes()[0].new_value, 12.0);
 }

@@ -33,13 +33,11 @@ class BumplessPrimitives : public ::testing::TestWithParam<BumplessCase> {};
 
 TEST_P(BumplessPrimitives, OutputContinuousAcrossAChange) { test::ExpectBumpless(GetParam()); }
 
-INSTANTIATE_TEST_SUITE_P(Blocks, BumplessPrimitives,
-                         ::testing::Values(BumplessCase{"Gain_k", GainOfASine, "gain.k", 5.0},
-                                           BumplessCase{"FirstOrderFilter_tau", FilterOfASine,
-                                                        "filter.tau", 0.02}),
-                         [](const ::testing::TestParamInfo<BumplessCase>& info) {
-                           return info.param.label;
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    Blocks, BumplessPrimitives,
+    ::testing::Values(BumplessCase{"Gain_k", GainOfASine, "gain.k", 5.0},
+                      BumplessCase{"FirstOrderFilter_tau", FilterOfASine, "filter.tau", 0.02}),
+    [](const ::testing::TestParamInfo<BumplessCase>& info) { return info.param.label; });
 
 }  // namespace
 }  // namespace forcesync::primitives
