@@ -4,6 +4,7 @@
 // chart) and the supervisor's state (its badge says "running", in green). The screenshot is kept
 // in the build directory (live_page.png); with FORCESYNC_UPDATE_DOCS=1 it is copied to
 // docs/images/live_page.png, the picture in docs/live.md.
+// A gain set from the page's parameter table must then reach the run (the table shows it).
 // No network: the page's scripts come from the server (uPlot from npm, installed by the build).
 "use strict";
 const { spawn } = require("child_process");
@@ -105,6 +106,15 @@ async function main() {
       fs.copyFileSync(screenshotPath, docs);
       console.log("live_page_chromium: screenshot copied to " + docs);
     }
+    // The parameters table: listed with units, and a value set from the page reaches the run
+    // (the table follows the subscribed value through its 0.1 s ramp to the new value).
+    const row = page.locator('[id="p-gain.k"]');
+    assert.strictEqual(await row.locator("td").nth(2).textContent(), "(unit of y)/(unit of u)");
+    await row.locator("input").fill("5");
+    await row.locator("input").press("Enter");
+    await page.waitForFunction(
+      () => document.getElementById("p-gain.k").children[1].textContent === "5", null,
+      { timeout: 10000 });
     console.log("live_page_chromium: " + counts.charts.map((c) => `${c.topic} ${c.n}px`).join(", ") +
       `; badge ${counts.badge}px (${screenshotPath})`);
   } finally {
