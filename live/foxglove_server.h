@@ -79,7 +79,10 @@ struct LiveCounters {
 /// Threads: the run's thread calls Publish/PublishTime (lock-free, allocation-free: a bounded
 /// SpscQueue of LiveMessage; a full queue drops and counts); the server's thread formats and sends.
 /// Each client has its own send queue: a client that reads slowly or not at all loses message data
-/// (counted per client), never holding back the server, the other clients or the run.
+/// (counted per client), never holding back the server, the other clients or the run. A client
+/// message larger than 1 MiB ends that client's connection with WebSocket close code 1009 (too
+/// big), the protocol's own refusal; every other bad message gets a status and the connection
+/// stays.
 class FoxgloveServer {
  public:
   /// Validates `options` (ValidateFoxgloveServerOptions); binds nothing yet.
@@ -93,7 +96,7 @@ class FoxgloveServer {
   int AddChannel(LiveChannel channel);
   /// Removes a channel (clients get an unadvertise; its messages still queued are dropped).
   void RemoveChannel(int channel_id);
-  /// The channel of that id (std::out_of_range if there is none).
+  /// The channel of that id (std::out_of_range if there is none); valid until it is removed.
   const LiveChannel& channel(int channel_id) const;
 
   /// Binds and listens, starts the server's thread. Throws std::runtime_error naming the address

@@ -7,12 +7,7 @@
 
 namespace forcesync::live {
 
-/// A channel the live server advertises (Foxglove `advertise`, encoding "json"): a topic, a schema
-/// name and its fields. Every message on it is one JSON object {"t": run time [s], field: value,
-/// …}: the numeric fields in order, then the text fields. Its JSON schema (JsonSchema()) says the
-/// same, with each field's unit in its description.
-///
-/// Limits (LiveMessage): at most 32 numeric and 2 text fields; names unique, not "t", non-empty.
+/// One field of a LiveChannel: its name, whether it is a number or a text, its unit ("" for none).
 struct LiveField {
   enum class Kind { kNumber, kText };
   std::string name;
@@ -20,6 +15,12 @@ struct LiveField {
   std::string unit;  ///< "" for none
 };
 
+/// A channel the live server advertises (Foxglove `advertise`, encoding "json"): a topic, a schema
+/// name and its fields. Every message on it is one JSON object {"t": run time [s], field: value,
+/// …}: the numeric fields in order, then the text fields. Its JSON schema (JsonSchema()) says the
+/// same, with each field's unit in its description.
+///
+/// Limits (LiveMessage): at most 32 numeric and 2 text fields; names unique, not "t", non-empty.
 class LiveChannel {
  public:
   /// Refuses (std::invalid_argument naming the channel and what is allowed) an empty or

@@ -31,6 +31,9 @@ namespace forcesync::live {
 ///
 /// Throttling: a channel made with min_period > 0 [s of run time] publishes at most once per
 /// min_period (for monitors that run after every integrator step).
+///
+/// Threads: make the channels (AddRowChannel, AddChannel, SetFinalTime) before the run; during it
+/// only the run's thread calls PublishRow and Publish.
 class LiveSink {
  public:
   /// `server` must outlive the sink (it need not be started yet).
