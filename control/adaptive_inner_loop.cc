@@ -62,8 +62,9 @@ AdaptiveInnerLoop::AdaptiveInnerLoop(std::string name, std::shared_ptr<const Reg
   DeclareParameterRamp(K_[0], systems::kBumplessRampTime);
   DeclareParameterRamp(K_[1], systems::kBumplessRampTime);
   for (int i = 0; i < P_; ++i)
-    gamma_[i] = DeclareNumericParameter("Gamma" + std::to_string(i + 1), options.Gamma[i], 0.0,
-                                        kMax, "(unit of ῡ)²/(N m s)");
+    // Γ_i's unit is (unit of Υ_i)² / (N m rad), with Υ_i's unit set by the regressor: none given.
+    gamma_[i] =
+        DeclareNumericParameter("Gamma" + std::to_string(i + 1), options.Gamma[i], 0.0, kMax);
 
   qd_ = DeclareInputPort<Eigen::Vector2d>("q_d");
   wd_ = DeclareInputPort<Eigen::Vector2d>("qdot_d");
