@@ -12,6 +12,7 @@
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -113,6 +114,34 @@ struct ClientStats {
 };
 
 }  // namespace
+
+void ParseLiveAddress(std::string_view text, FoxgloveServerOptions* options) {
+  const std::string form =
+      "--live '" + std::string(text) +
+      "': expected [HOST:]PORT (e.g. 8765, 127.0.0.1:8765, [::1]:8765), PORT a whole number in "
+      "[0, 65535] (0: any free port)";
+  std::string_view host, port = text;
+  if (!text.empty() && text.front() == '[') {
+    const size_t close = text.find(']');
+    if (close == std::string_view::npos || close + 1 >= text.size() || text[close + 1] != ':')
+      throw std::invalid_argument(form);
+    host = text.substr(1, close - 1);
+    port = text.substr(close + 2);
+  } else if (const size_t colon = text.rfind(':'); colon != std::string_view::npos) {
+    if (text.find(':') != colon)  // a bare IPv6 address: it needs brackets
+      throw std::invalid_argument(form + "; write an IPv6 address in brackets");
+    host = text.substr(0, colon);
+    port = text.substr(colon + 1);
+    if (host.empty()) throw std::invalid_argument(form);
+  }
+  int value = -1;
+  const auto [end, ec] = std::from_chars(port.data(), port.data() + port.size(), value);
+  if (port.empty() || ec != std::errc() || end != port.data() + port.size() || value < 0 ||
+      value > 65535)
+    throw std::invalid_argument(form);
+  if (!host.empty()) options->host = std::string(host);
+  options->port = value;
+}
 
 void ValidateFoxgloveServerOptions(const FoxgloveServerOptions& o) {
   const auto address = ParseHost(o.host);

@@ -42,6 +42,12 @@ struct FoxgloveServerOptions {
   systems::ParameterTuner* tuner = nullptr;
 };
 
+/// Reads the argument of `--live [HOST:]PORT` into options->host and options->port: "8765",
+/// "127.0.0.1:8765", "localhost:0", "[::1]:8765". Throws std::invalid_argument naming the text and
+/// the form expected. Only parses: ValidateFoxgloveServerOptions decides whether the host is
+/// allowed.
+void ParseLiveAddress(std::string_view text, FoxgloveServerOptions* options);
+
 /// Throws std::invalid_argument, naming the option, the value and what is allowed, for options a
 /// server cannot be made with — before any socket exists. A non-loopback host without
 /// allow_non_loopback is refused naming the address and the flag that allows it.

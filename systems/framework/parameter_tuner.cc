@@ -108,6 +108,24 @@ void ParameterTuner::Schedule(double time, std::string_view name, double value) 
   scheduled_.insert(at, s);
 }
 
+void ParameterTuner::ScheduleText(std::string_view text) {
+  const std::string form = "--set-at '" + std::string(text) +
+                           "': expected T:NAME=VALUE (e.g. 1.25:controller/inner.K1=8), T the run "
+                           "time [s], NAME a parameter as the run lists it, VALUE a number";
+  const size_t colon = text.find(':');
+  const size_t eq = text.rfind('=');
+  if (colon == std::string_view::npos || eq == std::string_view::npos || eq < colon + 2)
+    throw ParameterError(form);
+  auto number = [&](std::string_view s, double* out) {
+    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), *out);
+    return !s.empty() && ec == std::errc() && end == s.data() + s.size();
+  };
+  double time = 0.0, value = 0.0;
+  if (!number(text.substr(0, colon), &time) || !number(text.substr(eq + 1), &value))
+    throw ParameterError(form);
+  Schedule(time, text.substr(colon + 1, eq - colon - 1), value);
+}
+
 ParameterRequestResult ParameterTuner::Request(std::string_view name, double value) {
   ParameterRequestResult result;
   result.reason = CheckRequest(name, value);

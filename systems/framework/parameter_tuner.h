@@ -98,6 +98,9 @@ class ParameterTuner {
   /// `simulate --set-at T:NAME=VALUE` does. Throws ParameterError with CheckRequest's reason.
   /// Call before the run (not thread-safe with ApplyDue).
   void Schedule(double time, std::string_view name, double value);
+  /// Schedule() from the text of `--set-at T:NAME=VALUE` ("1.25:controller/inner.K1=8"). Throws
+  /// ParameterError naming the text and the form expected, or Schedule()'s reason.
+  void ScheduleText(std::string_view text);
   /// Requests a change at the next tick. Thread-safe, never waits for the tick; refused at once
   /// with the reason (CheckRequest's, or a full request ring).
   ParameterRequestResult Request(std::string_view name, double value);

@@ -31,7 +31,7 @@ function readCsv(file) {
 }
 
 function startRun() {
-  const child = spawn(program, ["--port", "0", "--duration", "3", "--speed", "1",
+  const child = spawn(program, ["--live", "0", "--duration", "3", "--speed", "1",
     "--wait-clients", "1", "--csv", csvPath, "--changes", changesPath],
   { stdio: ["ignore", "pipe", "inherit"] });
   let out = "";

@@ -88,6 +88,31 @@ TEST(FoxgloveServerOptions, RefusesNonLoopbackWithoutTheFlagBeforeAnySocket) {
   EXPECT_THROW(ValidateFoxgloveServerOptions(o), std::invalid_argument);
 }
 
+TEST(FoxgloveServerOptions, ParsesTheLiveArgument) {
+  FoxgloveServerOptions o;
+  ParseLiveAddress("8765", &o);
+  EXPECT_EQ(o.host, "127.0.0.1");
+  EXPECT_EQ(o.port, 8765);
+  ParseLiveAddress("localhost:0", &o);
+  EXPECT_EQ(o.host, "localhost");
+  EXPECT_EQ(o.port, 0);
+  ParseLiveAddress("[::1]:9000", &o);
+  EXPECT_EQ(o.host, "::1");
+  EXPECT_EQ(o.port, 9000);
+  for (const char* bad :
+       {"", "x", "70000", "-1", ":80", "127.0.0.1:", "::1:80", "[::1]80", "[::1", "127.0.0.1:8o"}) {
+    try {
+      ParseLiveAddress(bad, &o);
+      ADD_FAILURE() << "accepted '" << bad << "'";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("expected [HOST:]PORT"), std::string::npos) << e.what();
+    }
+  }
+  // Parsed, then refused at validation: the flag is named.
+  ParseLiveAddress("0.0.0.0:8765", &o);
+  EXPECT_THROW(ValidateFoxgloveServerOptions(o), std::invalid_argument);
+}
+
 TEST(FoxgloveServer, ServesThePageAndRefusesAnUpgradeWithoutTheSubprotocol) {
   FoxgloveServer server({});
   server.Start();

@@ -6,7 +6,7 @@
 //   r(t) = A sin(ω t) ──▶(+)──e──▶ ZeroOrderHold (1 ms) ──▶ Gain k ──u──▶ FirstOrderFilter τ ──▶ y
 //                         ▲− ────────────────────────────────────────────────────────────────┘
 //
-// Usage: live_loop [--port P] [--host H] [--duration T] [--speed S] [--wait-clients N]
+// Usage: live_loop [--live [HOST:]PORT] [--duration T] [--speed S] [--wait-clients N]
 //                  [--csv PATH] [--changes PATH] [--set-at T:NAME=VALUE]... [--no-tune]
 //                  [--linger SECONDS]
 // --speed S: run at S × real time (0: as fast as possible). Prints "live_loop: port N" when the
@@ -46,36 +46,21 @@ double ToDouble(const std::string& s, const std::string& what) {
   return v;
 }
 
-struct SetAt {
-  double time;
-  std::string name;
-  double value;
-};
-
-SetAt ParseSetAt(const std::string& arg) {
-  const size_t colon = arg.find(':'), eq = arg.find('=');
-  if (colon == std::string::npos || eq == std::string::npos || eq < colon)
-    throw std::invalid_argument("--set-at '" + arg + "': expected T:NAME=VALUE");
-  return {ToDouble(arg.substr(0, colon), "--set-at time"), arg.substr(colon + 1, eq - colon - 1),
-          ToDouble(arg.substr(eq + 1), "--set-at value")};
-}
-
 int Run(int argc, char** argv) {
-  std::string host = "127.0.0.1", csv, changes_path;
-  int port = 0, wait_clients = 0;
+  std::string csv, changes_path;
+  live::FoxgloveServerOptions options;
+  int wait_clients = 0;
   double duration = 3.0, speed = 1.0, linger = 0.0;
   bool tune = true;
-  std::vector<SetAt> set_at;
+  std::vector<std::string> set_at;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
       if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
       return argv[++i];
     };
-    if (a == "--port")
-      port = static_cast<int>(ToDouble(next(), a));
-    else if (a == "--host")
-      host = next();
+    if (a == "--live")
+      live::ParseLiveAddress(next(), &options);
     else if (a == "--duration")
       duration = ToDouble(next(), a);
     else if (a == "--speed")
@@ -87,7 +72,7 @@ int Run(int argc, char** argv) {
     else if (a == "--changes")
       changes_path = next();
     else if (a == "--set-at")
-      set_at.push_back(ParseSetAt(next()));
+      set_at.push_back(next());
     else if (a == "--no-tune")
       tune = false;
     else if (a == "--linger")
@@ -116,7 +101,7 @@ int Run(int argc, char** argv) {
   systems::Simulator sim(*diagram, config);
   systems::ParameterTuner tuner(&sim.context(), kTick);
   if (!tune) tuner.DisableSetting("this run was started with --no-tune");
-  for (const SetAt& s : set_at) tuner.Schedule(s.time, s.name, s.value);
+  for (const std::string& s : set_at) tuner.ScheduleText(s);
   sim.SetParameterTuner(&tuner);
 
   systems::Logger logger(2e-3);
@@ -126,9 +111,6 @@ int Run(int argc, char** argv) {
   logger.AddPort(gain->get_output(), "u");
   sim.AddLogger(&logger);
 
-  live::FoxgloveServerOptions options;
-  options.host = host;
-  options.port = port;
   options.name = "forcesync live_loop";
   options.tuner = &tuner;
   live::FoxgloveServer server(options);

@@ -19,7 +19,7 @@ const executablePath = process.env.CHROMIUM || "/usr/bin/chromium";
 const screenshotPath = path.resolve("live_page.png");
 
 function startRun() {
-  const child = spawn(program, ["--port", "0", "--duration", "12", "--speed", "1",
+  const child = spawn(program, ["--live", "0", "--duration", "12", "--speed", "1",
     "--wait-clients", "1"], { stdio: ["ignore", "pipe", "inherit"] });
   let out = "";
   const exited = new Promise((resolve) => child.on("exit", (code) => resolve(code)));

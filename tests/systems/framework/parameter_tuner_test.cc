@@ -174,6 +174,28 @@ TEST_F(ParameterTunerTest, ScheduledChangesApplyAtTheFirstTickAtOrAfterTheirTime
   EXPECT_THROW(tuner_->Schedule(INFINITY, "block.gain", 2.0), ParameterError);
 }
 
+TEST_F(ParameterTunerTest, SchedulesFromTheTextOfSetAt) {
+  tuner_->ScheduleText("0.002:block.gain=7.5");
+  for (int k = 0; k <= 2; ++k) tuner_->ApplyDue(k * 1e-3);
+  EXPECT_EQ(gain(), 7.5);
+  for (const char* bad : {"", "0.1", "0.1:block.gain", "x:block.gain=1", "0.1:block.gain=y",
+                          "0.1:=1", "0.1:block.gain=1e"}) {
+    try {
+      tuner_->ScheduleText(bad);
+      ADD_FAILURE() << "accepted '" << bad << "'";
+    } catch (const ParameterError& e) {
+      EXPECT_NE(std::string(e.what()).find("expected T:NAME=VALUE"), std::string::npos) << e.what();
+    }
+  }
+  try {
+    tuner_->ScheduleText("0.1:block.gain=20");
+    ADD_FAILURE() << "out of range accepted";
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("out of range; allowed [0, 10]"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST_F(ParameterTunerTest, AFullRequestRingRefusesUntilTheNextTick) {
   for (int i = 0; i < ParameterTuner::kRequestCapacity; ++i)
     ASSERT_TRUE(tuner_->Request("block.gain", 1.0 + i % 5).accepted) << i;
