@@ -36,6 +36,8 @@ set(fuzz_libraries_sdo_response forcesync_hardware_canopen)
 set(fuzz_libraries_emcy forcesync_hardware_canopen)
 # The YAML config loader and the --set parser (study/, with diagrams/ for the config tables).
 set(fuzz_libraries_config_loader forcesync_study forcesync_diagrams)
+# The live server's client-message parser (live/client_message.cc: nlohmann_json only).
+set(fuzz_libraries_client_message forcesync_live)
 # e.g. set(fuzz_libraries_yaml_config forcesync_study)
 
 # In the clang fuzz build a target may instead be built from the sources it uses (listed here),
@@ -58,6 +60,8 @@ set(fuzz_sources_config_loader
     systems/simulation/integrator.cc systems/simulation/rk4_integrator.cc
     plants/epos2_current_regulator.cc plants/epos2_motion_regulator.cc plants/geared_motor.cc
     plants/two_link_arm_parameters.cc study/config_loader.cc study/run_budget.cc)
+set(fuzz_sources_client_message live/client_message.cc live/live_channel.cc)
+set(fuzz_packages_client_message nlohmann_json::nlohmann_json)
 set(fuzz_packages_config_loader Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
     SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
     SUNDIALS::sunlinsoldense_shared SUNDIALS::sunnonlinsolfixedpoint_shared)

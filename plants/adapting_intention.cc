@@ -8,7 +8,7 @@ using systems::Feedthrough;
 AdaptingIntention::AdaptingIntention(std::string name, double rate) : LeafSystem(std::move(name)) {
   const std::string who = "AdaptingIntention '" + this->name() + "': ";
   systems::CheckParameterRange(who + "rate [1/s]", rate, 0.0, 1e12);
-  rate_ = DeclareNumericParameter("rate", rate, 0.0, 1e12);
+  rate_ = DeclareNumericParameter("rate", rate, 0.0, 1e12, "1/s");
   nominal_ = DeclareInputPort<double>("nominal");
   position_ = DeclareInputPort<double>("position");
   DeclareContinuousState(Eigen::VectorXd::Zero(1), {"a"});
