@@ -62,7 +62,9 @@ nlohmann::json StabilityJson(const diagrams::StabilityReport& r) {
                        {"bound", FiniteJson(b.bound)},
                        {"holds", b.holds()}});
   j["l2_budget"] = budgets;
-  j["lemma2_error"] = {{"definition", "e = x - x_d (tip along the human's axis minus the command)"},
+  j["lemma2_error"] = {{"definition",
+                        "e = x - x_d (the position along the interaction axis minus the outer "
+                        "loop's command: the arm's tip x, the wrist's angle)"},
                        {"int_e_squared", FiniteJson(r.e_l2_squared)},
                        {"rms", FiniteJson(r.e_rms)},
                        {"tail_rms", FiniteJson(r.e_tail_rms)},
