@@ -103,10 +103,18 @@ std::vector<double> Microseconds(const std::vector<std::int32_t>& ns) {
 
 HardwarePlan PlanHardwareRun(const RigDefinition& rig, const HardwareRequest& request) {
   const RigHardware* hardware = rig.hardware();
-  if (hardware == nullptr)
+  if (hardware == nullptr) {
+    std::string with;
+    for (const std::string& name : RigRegistry::Global().Names()) {
+      const RigDefinition* other = RigRegistry::Global().Find(name);
+      if (other != nullptr && other->hardware() != nullptr)
+        with += (with.empty() ? "" : ", ") + name;
+    }
     throw UsageError("--rig " + std::string(rig.name()) +
-                     ": this rig has no robot to run on (its "
-                     "registration declares no hardware); simulate it instead");
+                     ": this rig has no robot to run on (its registration declares no hardware); "
+                     "simulate it instead; rigs with hardware: " +
+                     (with.empty() ? std::string("none") : with));
+  }
   if (request.config_file.empty())
     throw UsageError(
         "--config RIG.yaml is required: the rig file names the CAN bus, the drives, the sensor "

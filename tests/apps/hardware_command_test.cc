@@ -217,6 +217,17 @@ TEST_F(HardwareCommand, AMissingUsbCanAdapterIsOneLineAndStatus2) {
       << o.err;
 }
 
+TEST_F(HardwareCommand, ARigWithoutHardwareIsRefusedNamingTheRigsThatHaveOne) {
+  const fs::path out = dir_ / "out";
+  const Outcome o = Run({"hardware", "--rig", "arm", "--config", rig_file_.string(), "--out",
+                         out.string(), "--no-plots"});
+  EXPECT_EQ(o.status, 2) << o.err;
+  EXPECT_EQ(CountLines(o.err), 1) << o.err;
+  EXPECT_NE(o.err.find("--rig arm: this rig has no robot to run on"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("rigs with hardware: wrist"), std::string::npos) << o.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 // ----------------------------------------------------------------- against emulators
 
 /// The drive (IdealJointPhysics behind the EPOS2 node emulator) on a cannelloni endpoint and the

@@ -212,6 +212,56 @@ TEST_F(SweepCommandTest, AnOldKeySpellingRunsUnderItsNewNameWithAWarningEvenWhen
   EXPECT_THAT(lin.err, HasSubstr("key 'controller_period' is deprecated"));
 }
 
+// One sweep file, two rigs: only its top-level `rig:` differs (the keys are the same on every
+// rig); the table's rows are the rig's, in the rig's units, and `--rig` must agree with the file.
+TEST_F(SweepCommandTest, OneSweepFileRunsOnEitherRigByItsTopLevelRig) {
+  const std::string body =
+      "base:\n  run.duration: 1\n  log.period: 0.01\n  run.controller: adaptive\n"
+      "grid:\n  adaptive.gamma: [0.01, 0.05]\n  controller.period: [0.001, 0.002]\n";
+  for (const std::string rig : {"arm", "wrist"}) {
+    SCOPED_TRACE(rig);
+    const std::string file = WriteSweep(rig + "_same.yaml", "rig: " + rig + "\n" + body);
+    const fs::path out = dir_ / (rig + "_same");
+    const Outcome o = Forcesync({"sweep", "--config", file, "--out", out.string(), "--no-plots",
+                                 "-q", "--set", "arm.backend=analytic"});
+    if (rig == "wrist") {  // the arm's key is not the wrist's: refused, naming it
+      EXPECT_EQ(o.status, 2);
+      EXPECT_THAT(o.err, HasSubstr("arm.backend"));
+      ASSERT_EQ(
+          Forcesync({"sweep", "--config", file, "--out", out.string(), "--no-plots", "-q"}).status,
+          0);
+    } else {
+      ASSERT_EQ(o.status, 0) << o.err;
+    }
+    const nlohmann::json j = nlohmann::json::parse(Read(out / "results.json"));
+    EXPECT_EQ(j["rows"].size(), 4u);
+    EXPECT_THAT(Read(out / "run_info.json"), HasSubstr("\"" + rig + "\""));
+    const std::string csv = Read(out / "results.csv");
+    EXPECT_THAT(csv, HasSubstr(rig == "arm" ? "max_joint_error" : "max_tracking_error"));
+    const Outcome other =
+        Forcesync({"sweep", "--config", file, "--rig", rig == "arm" ? "wrist" : "arm", "--out",
+                   (dir_ / (rig + "_disagree")).string(), "--no-plots"});
+    EXPECT_EQ(other.status, 2) << other.err;
+    EXPECT_FALSE(fs::exists(dir_ / (rig + "_disagree")));
+  }
+}
+
+// `linearize --rig wrist`: damping control's equilibrium, and the impedance.c_d boundary that the
+// wrist's sweep measures between 0.0500 and 0.0525 (tests/rigs/wrist_linearization_test.cc).
+TEST_F(SweepCommandTest, LinearizeRigWristPredictsTheDampingBoundary) {
+  const std::string out = (dir_ / "lin_wrist").string();
+  const Outcome o =
+      Forcesync({"linearize", "--rig", "wrist", "--set", "run.controller=impedance", "--out", out,
+                 "--boundary", "impedance.c_d", "--from", "0.001", "--to", "0.8"});
+  ASSERT_EQ(o.status, 0) << o.err;
+  const nlohmann::json j = nlohmann::json::parse(Read(dir_ / "lin_wrist" / "linearization.json"));
+  EXPECT_TRUE(j["stable"].get<bool>());
+  ASSERT_TRUE(j["boundary"]["found"].get<bool>()) << j["boundary"].dump();
+  const double boundary = j["boundary"]["boundary"].get<double>();
+  EXPECT_GT(boundary, 0.0500);
+  EXPECT_LT(boundary, 0.0525);
+}
+
 // Issue 9: `mpirun -np 2 forcesync sweep …` splits the runs and rank 0 merges the table, equal
 // byte for byte to the single-process one.
 // On either rig (the sweep file names it).
