@@ -34,7 +34,7 @@ AdaptiveEstimator::AdaptiveEstimator(std::string name, double gamma,
 void AdaptiveEstimator::Update(const Context& c, std::span<double> theta) const {
   const double f = EvalInput(c, f_), x = EvalInput(c, x_), xd = EvalInput(c, xd_);
   const double gamma = parameter(c, gamma_);
-  const double dt_gamma = period_ * gamma;
+  const double dt_gamma = law_.RateStep(period_) * gamma;
   std::span<double> held = mutable_cache(c);
   for (int i = 0; i < 4; ++i) held[i] = theta[i];  // the output of tick k: θ̂_k
   const double leak = law_.sigma * period_ * (theta[0] - initial_.x_h_hat);

@@ -16,6 +16,10 @@ CHatLaw ParseCHatLaw(std::string_view key, std::string_view text) {
                               "' is not a c_h law; allowed: paper, corrected");
 }
 
+std::string_view GammaReadingName(GammaReading reading) {
+  return reading == GammaReading::kPerTick ? "per-tick" : "continuous";
+}
+
 bool IntentionLawOptions::IsPaper() const {
   constexpr double inf = std::numeric_limits<double>::infinity();
   return c_h_law == CHatLaw::kPaper && boundary_layer == 0.0 && dead_zone == 0.0 && sigma == 0.0 &&

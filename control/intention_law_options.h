@@ -25,12 +25,27 @@ std::string_view CHatLawName(CHatLaw law);
 /// The inverse of CHatLawName; std::invalid_argument naming `key` and the allowed values.
 CHatLaw ParseCHatLaw(std::string_view key, std::string_view text);
 
+/// How the laws' rate gains γ are read (docs/wrist_experiment.md §6): the continuous-time gain of
+/// dθ̂/dt = −γ Y f, stepped by forward Euler (θ̂ ← θ̂ − dt γ Y f), or the step of each controller
+/// tick (θ̂ ← θ̂ − γ Y f, the continuous gain γ/dt). It applies to every update with a dt in it:
+/// x̂_h of (18), the weights of (21) and ĉ_h, k̂1, k̂2 of (18) in all three laws; the learning
+/// memory of (20) is a per-sample update in both readings (x̂_h(t) = x̂_h(t − T) − γ f), and the
+/// σ-modification's leak stays a rate [1/s].
+enum class GammaReading {
+  kContinuous,  ///< the reading of the arm's reproduction (Section 5.1)
+  kPerTick,     ///< the reading in which the experiment's claims (Section 5.2) can hold
+};
+
+/// "continuous" | "per-tick".
+std::string_view GammaReadingName(GammaReading reading);
+
 /// How an intention estimator (AdaptiveEstimator, LearningEstimator, RbfEstimator) and the rest
 /// position (RestPosition) modify the paper's laws. The defaults are the paper's laws, bit for bit
 /// (every option off takes the unmodified arithmetic). Each option, what it does to the proofs and
 /// what it costs: docs/stability_analysis.md, "Robust variants of the laws".
 ///
 /// - c_h_law: the sign of the ĉ_h law (above).
+/// - gamma_reading: how γ is read (above); like c_h_law a reading of the paper, not a variant.
 /// - boundary_layer φ [N] ≥ 0: sgn(f) → sat(f/φ) wherever the laws switch on the sign of f:
 ///   x_δ = (k̂1 |x| + k̂2 |ẋ|) sat(f/φ) in (16) (sgn(x f) x = |x| sgn(f)), the k̂ updates of (18)
 ///   with the same regressors, and −sat(f/φ) ε in (21). 0 = sgn (the paper).
@@ -47,6 +62,7 @@ CHatLaw ParseCHatLaw(std::string_view key, std::string_view text);
 ///   increases V (the proofs survive it). +inf = off.
 struct IntentionLawOptions {
   CHatLaw c_h_law = CHatLaw::kPaper;
+  GammaReading gamma_reading = GammaReading::kContinuous;
   double boundary_layer = 0.0;
   double dead_zone = 0.0;
   double sigma = 0.0;
@@ -54,8 +70,12 @@ struct IntentionLawOptions {
   double k1_hat_max = std::numeric_limits<double>::infinity();
   double k2_hat_max = std::numeric_limits<double>::infinity();
 
-  /// Whether every option is off (the paper's laws).
+  /// Whether every option is off (the paper's laws; in either reading of γ).
   bool IsPaper() const;
+  /// The factor of γ in one tick's update of a rate law: dt (continuous reading) or 1 (per tick).
+  double RateStep(double dt) const { return gamma_reading == GammaReading::kPerTick ? 1.0 : dt; }
+  /// The continuous-time gain that γ is in this reading: γ, or γ/dt per tick.
+  double ContinuousGain(double gamma, double dt) const { return gamma * RateStep(dt) / dt; }
   /// Throws systems::ParameterError naming `who`, the option, the value and the allowed range.
   void Validate(const std::string& who) const;
 };
@@ -79,7 +99,7 @@ inline double RobustTerm(const IntentionEstimate& e, double f, double x, double 
 }
 
 /// One forward-Euler step of the ĉ_h, k̂1, k̂2 laws of (18) with the options (recipe §4 stage 2):
-/// with g = dt·γ, f_a = D(f) and s = sat(f/φ),
+/// with g = dt·γ (per tick: g = γ, GammaReading), f_a = D(f) and s = sat(f/φ),
 ///   ĉ_h ← ĉ_h ∓ g ẋ f_a   (− for CHatLaw::kPaper, + for kCorrected),
 ///   k̂1 ← k̂1 − g sgn(x f) x f_a  (φ = 0)  or  k̂1 − g |x| s f_a  (φ > 0), likewise k̂2 with ẋ,
 /// then the leak −dt σ (θ̂ − θ̂(0)) on the pre-update values and the projection onto the box.
@@ -87,7 +107,7 @@ inline double RobustTerm(const IntentionEstimate& e, double f, double x, double 
 /// With every option off this is StepAuxiliaryEstimates, bit for bit.
 inline void StepAuxiliaryEstimates(double dt, double gamma, double f, double x, double xdot,
                                    const IntentionLawOptions& o, const double* initial, double* e) {
-  const double dt_gamma = dt * gamma;
+  const double dt_gamma = o.RateStep(dt) * gamma;
   const double fa = DeadZone(f, o.dead_zone);
   const double leak[3] = {o.sigma * dt * (e[0] - initial[0]), o.sigma * dt * (e[1] - initial[1]),
                           o.sigma * dt * (e[2] - initial[2])};

@@ -148,7 +148,7 @@ void RbfEstimator::Update(const Context& ctx, std::span<double> s) const {
   held[2] = s[1];
   held[3] = s[2];
   for (int i = 0; i < P; ++i) held[4 + i] = w[i];
-  const double step = period_ * gamma * DeadZone(f, law_.dead_zone);
+  const double step = law_.RateStep(period_) * gamma * DeadZone(f, law_.dead_zone);
   if (law_.sigma != 0.0) {  // σ-modification: leak towards ŵ(0), on the pre-update weights
     const double leak = law_.sigma * period_;
     for (int i = 0; i < P; ++i) w[i] -= leak * (held[4 + i] - initial_weights_[i]);

@@ -228,6 +228,14 @@ void AddLawKeys(Table* t, const InteractionUnits& u) {
       "f)",
       [](C& c) -> control::CHatLaw& { return c.loop.law_options.c_h_law; },
       {{"paper", control::CHatLaw::kPaper}, {"corrected", control::CHatLaw::kCorrected}})));
+  t->Add(ForEstimators(config::ChoiceKey<C>(
+      "estimator.gamma_reading",
+      "how the gains gamma are read: continuous (d theta/dt = -gamma Y f) or per-tick (theta <- "
+      "theta - gamma Y f each tick, the continuous gain gamma/controller.period; the learning "
+      "memory is per sample in both)",
+      [](C& c) -> control::GammaReading& { return c.loop.law_options.gamma_reading; },
+      {{"continuous", control::GammaReading::kContinuous},
+       {"per-tick", control::GammaReading::kPerTick}})));
   auto robust = [&](const char* key, std::string help, Interval allowed,
                     double control::IntentionLawOptions::*field) {
     t->Add(ForEstimators(NumberKey<C>(key, std::move(help), [field](C& c) -> double& {

@@ -44,6 +44,7 @@ StabilityMonitors::StabilityMonitors(const systems::Diagram& diagram, LoopSignal
       integrator_(config.loop.integrator),
       integrator_settings_(config.loop.settings),
       c_h_law_(control::CHatLawName(config.loop.law_options.c_h_law)),
+      gamma_reading_(control::GammaReadingName(config.loop.law_options.gamma_reading)),
       dt_(config.loop.controller_period),
       gamma_(0.0),
       k_h_(config.loop.human.k_h) {
@@ -59,6 +60,9 @@ StabilityMonitors::StabilityMonitors(const systems::Diagram& diagram, LoopSignal
   }
   const control::IntentionLaw& law = config.law();
   if (!law.gamma_key.empty()) gamma_ = config.loop.laws.Number(law.gamma_key);
+  // The rate laws' continuous gain (γ, or γ/dt per tick); the learning memory's λ = γ is per
+  // sample in both readings.
+  rate_gamma_ = config.loop.law_options.ContinuousGain(gamma_, dt_);
   const control::LawContext law_context = config.LawContextOf();
   force_ = analysis::PortReader<double>(signals_.force);
   position_ = ScalarSignalReader(signals_.position);
@@ -232,13 +236,13 @@ double StabilityMonitors::Lyapunov(const systems::Context& context, int reading)
   switch (law_) {
     case Law::kAdaptive: {
       const double dx = e.x_h_hat - intention_.Read(context);
-      return (dx * dx + u) / (2.0 * gamma_);
+      return (dx * dx + u) / (2.0 * rate_gamma_);
     }
     case Law::kLearning:
-      return u / (2.0 * gamma_) + dt_ / (2.0 * gamma_) * window_->Sum();
+      return u / (2.0 * rate_gamma_) + dt_ / (2.0 * gamma_) * window_->Sum();
     case Law::kNetwork: {
       const Eigen::VectorXd& w = weights_.Read(context);
-      return ((w - ideal_weights_).squaredNorm() + u) / (2.0 * gamma_);
+      return ((w - ideal_weights_).squaredNorm() + u) / (2.0 * rate_gamma_);
     }
     case Law::kNone:
       break;
@@ -356,6 +360,7 @@ StabilityReport StabilityMonitors::Report() const {
   r.tick = dt_;
   r.ticks = ticks_;
   r.c_h_law = c_h_law_;
+  r.gamma_reading = gamma_reading_;
   r.robust_variants = robust_variants_;
   r.signals = signals_.held_signals ? "sampled" : "continuous";
   r.not_checked = not_checked_;

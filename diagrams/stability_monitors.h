@@ -105,12 +105,12 @@ class StabilityMonitors {
   MonitorSettings settings_;
   systems::IntegratorKind integrator_;
   systems::IntegratorSettings integrator_settings_;
-  std::string c_h_law_;
+  std::string c_h_law_, gamma_reading_;
   bool robust_variants_ = false;
   double learning_period_ = 0.0;
   Law law_ = Law::kNone;
   std::string not_checked_;
-  double dt_, gamma_, k_h_, t_final_ = 0.0, tail_start_ = 0.0;
+  double dt_, gamma_, rate_gamma_ = 0.0, k_h_, t_final_ = 0.0, tail_start_ = 0.0;
   std::array<Eigen::Vector3d, 2> xi_;  ///< [c_h/k_h, ±k1/k_h, ±k2/k_h]: paper, corrected
   double c_ = 0.0;                     ///< dissipation coefficient
   const control::LearningEstimator* learning_ = nullptr;

@@ -68,6 +68,7 @@ struct StabilityReport {
   std::string theorem;            ///< "Theorem 1" | "Theorem 2" | "Theorem 3" | "" (no estimator)
   std::string lyapunov_function;  ///< its definition in words
   std::string c_h_law;            ///< the ĉ_h law that ran: "paper" | "corrected"
+  std::string gamma_reading;      ///< how γ was read: "continuous" | "per-tick"
   bool robust_variants = false;   ///< a robust variant was on (the plain proofs do not apply)
   std::string signals;            ///< "continuous" (true f, tip x) | "sampled" (the idealised loop)
   std::string not_checked;        ///< why no Lyapunov function was watched (e.g. impedance), or ""

@@ -97,15 +97,23 @@ std::vector<study::KnownInstability> WristRig::KnownInstabilities(
   // from the 3rd period in the periodic case.
   constexpr double kLargestDocumentedStableGamma = 2.5;
   const double gamma = c.loop.laws.Number("adaptive.gamma");
+  const double continuous_gain = c.loop.law_options.ContinuousGain(gamma, c.loop.controller_period);
   if (c.loop.law == "adaptive" && c.loop.scenario != diagrams::Scenario::kArbitrary &&
-      gamma > kLargestDocumentedStableGamma)
+      continuous_gain > kLargestDocumentedStableGamma) {
+    const bool per_tick = c.loop.law_options.gamma_reading == control::GammaReading::kPerTick;
     out.push_back({"wrist-adaptive-large-gamma",
                    "known instability: adaptive.gamma = " + config::FormatNumber(gamma) +
+                       (per_tick ? " per tick (a continuous gain of " +
+                                       config::FormatNumber(continuous_gain) + ")"
+                                 : std::string()) +
                        " in the " + std::string(diagrams::ToString(c.loop.scenario)) +
-                       " case; the docs show it stable up to 2.5 and, at the per-tick reading "
-                       "60, a limit cycle at the current limit point to point and divergence "
-                       "from the 3rd period periodic (c_h, k1, k2 estimates drift negative)",
+                       " case with the paper's laws; the docs show it stable up to a continuous "
+                       "gain of 2.5 and, at 60 (0.06 per tick), a limit cycle at the current limit "
+                       "point to point and divergence from the 3rd period periodic (c_h, k1, k2 "
+                       "estimates drift negative); estimator.c_h_law=corrected with "
+                       "robust.boundary_layer=0.05 keeps them bounded",
                    "docs/wrist_experiment.md §6"});
+  }
   return out;
 }
 

@@ -6,11 +6,13 @@ namespace forcesync::rigs {
 
 /// The paper's experiment (Section 5.2) in simulation (`forcesync paper --rig wrist`,
 /// docs/wrist_experiment.md): point to point impedance vs adaptive (γ = 0.06), periodic impedance
-/// vs learning (γ = 0.36), arbitrary impedance vs network (γ = 0.01) — and, because at those gains
-/// γ C_d < 1 makes the adaptive and network laws slower than damping control (§5–6), the same
-/// laws with γ C_d > 1: adaptive at γ = 2/C_d, the network at γ = 0.25 and at the per-tick reading
-/// γ/dt. The bounds are derived in docs/wrist_experiment.md §5 from the closed loop of each law
-/// with the hand; figures in the spirit of Figs. 14–19.
+/// vs learning (γ = 0.36), arbitrary impedance vs network (γ = 0.01, p = 10). The experiment's
+/// claims are judged in the per-tick reading of γ (control::GammaReading::kPerTick, the continuous
+/// gain γ/dt) with the corrected ĉ_h law, a boundary layer and a projection of ĉ_h, k̂1, k̂2 (§6),
+/// each law's run repeated for 10× the paper's duration; the continuous reading's runs (the paper's
+/// laws as printed, where γ C_d < 1 makes the adaptive and network laws slower than damping
+/// control) are beside them with their own bounds. The bounds are derived in
+/// docs/wrist_experiment.md §5–6; figures in the spirit of Figs. 14–19.
 class WristStudy final : public study::StudyDefinition {
  public:
   std::string title() const override;

@@ -46,6 +46,7 @@ nlohmann::json StabilityJson(const diagrams::StabilityReport& r) {
   j["theorem"] = r.theorem;
   j["lyapunov_function"] = r.lyapunov_function;
   j["c_h_law"] = r.c_h_law;
+  j["gamma_reading"] = r.gamma_reading;
   j["robust_variants"] = r.robust_variants;
   j["signals"] = r.signals;
   if (!r.not_checked.empty()) j["not_checked"] = r.not_checked;

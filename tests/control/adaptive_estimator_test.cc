@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "systems/simulation/simulator.h"
 
 namespace forcesync::control {
@@ -54,6 +56,31 @@ TEST(AdaptiveEstimatorTest, OneTickUpdateIsForwardEulerOfLaw18) {
   EXPECT_NEAR(e1.k2_hat - e0.k2_hat, -g * (+1.0) * s0.xdot * s0.f, 1e-17);
   // |x f| is always learned downwards: dk̂1/dt = −γ |x f|.
   EXPECT_LT(e1.k1_hat, e0.k1_hat);
+}
+
+// The per-tick reading (θ̂ ← θ̂ − γ Y f) is the continuous reading at γ/dt: over 200 ticks of a
+// varying force the two estimators agree to rounding.
+TEST(AdaptiveEstimatorTest, PerTickReadingIsTheContinuousLawAtGammaOverDt) {
+  IntentionLawOptions tick;
+  tick.gamma_reading = GammaReading::kPerTick;
+  const IntentionEstimate initial{0.2, 0.0, 0.0, 0.0};
+  AdaptiveEstimator per_tick("tick", 0.06, initial, kDt, tick);
+  AdaptiveEstimator continuous("continuous", 0.06 / kDt, initial, kDt);
+  systems::Simulator a(per_tick, per_tick.CreateDefaultContext());
+  systems::Simulator b(continuous, continuous.CreateDefaultContext());
+  for (int k = 0; k <= 200; ++k) {
+    const Sample s{0.3 * std::sin(0.05 * k), 0.2 + 0.001 * k, 0.1 * std::cos(0.03 * k)};
+    Fix(a.context(), per_tick, s);
+    Fix(b.context(), continuous, s);
+    ASSERT_TRUE(a.AdvanceTo(k * kDt).ok());
+    ASSERT_TRUE(b.AdvanceTo(k * kDt).ok());
+  }
+  const IntentionEstimate ea = Output(a, per_tick), eb = Output(b, continuous);
+  EXPECT_NEAR(ea.x_h_hat, eb.x_h_hat, 1e-12);
+  EXPECT_NEAR(ea.c_h_hat, eb.c_h_hat, 1e-12);
+  EXPECT_NEAR(ea.k1_hat, eb.k1_hat, 1e-12);
+  EXPECT_NEAR(ea.k2_hat, eb.k2_hat, 1e-12);
+  EXPECT_GT(std::abs(ea.x_h_hat - 0.2), 1e-3);  // it did adapt, at 60/s
 }
 
 TEST(AdaptiveEstimatorTest, ZeroForceOrZeroStateLeavesEstimatesUnchanged) {

@@ -57,6 +57,32 @@ TEST(IntentionLawOptionsTest, CorrectedCHatLawFlipsOnlyTheCHatStep) {
   EXPECT_EQ(paper[2], fixed[2]);
 }
 
+// The per-tick reading of γ steps by γ where the continuous reading steps by dt γ: the same step as
+// the continuous reading at the gain γ/dt, up to the rounding of γ/dt · dt. It is a reading, not a
+// robust variant: the options stay the paper's laws.
+TEST(IntentionLawOptionsTest, PerTickReadingStepsByGammaAsTheContinuousGainGammaOverDt) {
+  IntentionLawOptions tick;
+  tick.gamma_reading = GammaReading::kPerTick;
+  EXPECT_TRUE(tick.IsPaper());
+  EXPECT_EQ(tick.RateStep(kDt), 1.0);
+  EXPECT_EQ(IntentionLawOptions{}.RateStep(kDt), kDt);
+  EXPECT_DOUBLE_EQ(tick.ContinuousGain(0.06, kDt), 60.0);
+  EXPECT_EQ(IntentionLawOptions{}.ContinuousGain(0.06, kDt), 0.06);
+  EXPECT_EQ(GammaReadingName(GammaReading::kPerTick), "per-tick");
+  EXPECT_EQ(GammaReadingName(GammaReading::kContinuous), "continuous");
+  const double initial[3] = {0.0, 0.0, 0.0};
+  for (const Sample& s : kSamples) {
+    double per_tick[3] = {0.013, -0.021, 0.004}, continuous[3] = {0.013, -0.021, 0.004};
+    StepAuxiliaryEstimates(kDt, kGamma, s.f, s.x, s.xdot, tick, initial, per_tick);
+    StepAuxiliaryEstimates(kDt, kGamma / kDt, s.f, s.x, s.xdot, IntentionLawOptions{}, initial,
+                           continuous);
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(per_tick[i], continuous[i], 1e-15) << i;
+    double one[3] = {0.0, 0.0, 0.0};  // and the step itself is γ times the regressor
+    StepAuxiliaryEstimates(kDt, kGamma, s.f, s.x, s.xdot, tick, initial, one);
+    EXPECT_DOUBLE_EQ(one[0], -kGamma * s.xdot * s.f);
+  }
+}
+
 // Boundary layer φ: the k̂ laws use |x| sat(f/φ) f, which is the paper's sgn(x f) x f once |f| ≥ φ
 // and shrinks to 0 linearly (times f) inside the layer.
 TEST(IntentionLawOptionsTest, BoundaryLayerSaturatesTheSignOfF) {

@@ -399,8 +399,17 @@ TEST(FoxgloveServer, AStalledClientLosesMessagesWithoutHoldingBackAnother) {
       ++refused;
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
-    // 20 000 messages/s: more than a 1 kHz run with a dozen channels publishes.
+    // 20 000 messages/s: more than a 1 kHz run with a dozen channels publishes. A reader that a
+    // loaded machine has not scheduled for a while is waited for (at most 100 messages, ≈ 60 kB,
+    // behind, well within its 256 KiB), so that only the stalled client's buffer overflows; the
+    // stalled one is never waited for.
     if (i % 200 == 199) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (i % 50 == 49) {
+      const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+      while (received.load() < i + 1 - 100 && !done.load() &&
+             std::chrono::steady_clock::now() < deadline)
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
   }
   read.join();
   EXPECT_EQ(received.load(), kMessages);

@@ -119,6 +119,39 @@ TEST_P(EveryRigTest, TheCorrectedCHatLawIsTheOneThatRuns) {
   EXPECT_GT(MaxAbsDifference(a, b), 1e-3 * std::max(1e-12, paper.MaxAbsOfColumns({"ch_hat"})));
 }
 
+// estimator.gamma_reading=per-tick reads γ as a tick's step: the run is the continuous reading's
+// at γ/dt (trajectories and Lyapunov functions equal to rounding), on every law and every rig,
+// and the report names the reading.
+TEST_P(EveryRigTest, ThePerTickReadingIsTheContinuousReadingAtGammaOverDt) {
+  const double dt = Config({})->loop.controller_period;
+  for (const char* law : {"adaptive", "nn"}) {
+    SCOPED_TRACE(law);
+    const std::string key = std::string(law) + ".gamma";
+    const double gamma = Config({})->loop.laws.Number(key);
+    const std::vector<std::string> common = {std::string("run.controller=") + law, "run.duration=3",
+                                             "monitor.lyapunov=true"};
+    std::vector<std::string> tick = common, continuous = common;
+    tick.push_back("estimator.gamma_reading=per-tick");
+    tick.push_back(key + "=" + config::FormatNumber(gamma * dt));
+    continuous.push_back(key + "=" + config::FormatNumber(gamma));
+    const study::RunResult a = Run(tick), b = Run(continuous);
+    EXPECT_EQ(a.stability.gamma_reading, "per-tick");
+    EXPECT_EQ(b.stability.gamma_reading, "continuous");
+    const std::string f = facts().force;
+    EXPECT_LT(MaxAbsDifference(a.Column(f), b.Column(f)), 1e-9 * facts().force_scale);
+    ASSERT_EQ(a.stability.inequalities.size(), b.stability.inequalities.size());
+    for (size_t i = 0; i < a.stability.inequalities.size(); ++i) {
+      const auto& va = a.stability.inequalities[i].v;
+      const auto& vb = b.stability.inequalities[i].v;
+      ASSERT_EQ(va.size(), vb.size());
+      ASSERT_FALSE(va.empty()) << a.stability.inequalities[i].name;
+      for (size_t k = 0; k < va.size(); ++k)
+        ASSERT_NEAR(va[k], vb[k], 1e-9 * std::max(1.0, std::abs(vb[k])))
+            << a.stability.inequalities[i].name << " at sample " << k;
+    }
+  }
+}
+
 // Every robust variant (docs/stability_analysis.md, "Robust variants of the laws") is accepted,
 // changes the run, and is reported as a variant (the paper's proofs do not cover it).
 TEST_P(EveryRigTest, EveryRobustVariantRunsAndIsReported) {

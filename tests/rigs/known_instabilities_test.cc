@@ -118,6 +118,20 @@ TEST(KnownInstabilitiesTest, TheWristsAdaptiveLawAtPerTickGains) {
   EXPECT_TRUE(KnownInstabilitiesOf(w).empty());
   w.loop.laws.SetNumber("adaptive.gamma", 60.0);
   EXPECT_EQ(Ids(KnownInstabilitiesOf(w)), std::vector<std::string>{"wrist-adaptive-large-gamma"});
+  // The paper's 0.06 read per tick is the same continuous gain, 60: warned, naming the reading.
+  w.loop.laws.SetNumber("adaptive.gamma", 0.06);
+  w.loop.law_options.gamma_reading = control::GammaReading::kPerTick;
+  const auto per_tick = KnownInstabilitiesOf(w);
+  ASSERT_EQ(Ids(per_tick), std::vector<std::string>{"wrist-adaptive-large-gamma"});
+  EXPECT_NE(per_tick[0].message.find("per tick (a continuous gain of 60)"), std::string::npos)
+      << per_tick[0].message;
+  // With the corrected law and a boundary layer (paper --rig wrist's reading) it is not the
+  // paper's law any more, and the docs show it bounded.
+  w.loop.law_options.c_h_law = control::CHatLaw::kCorrected;
+  w.loop.law_options.boundary_layer = 0.05;
+  EXPECT_TRUE(KnownInstabilitiesOf(w).empty());
+  w.loop.law_options = {};
+  w.loop.laws.SetNumber("adaptive.gamma", 60.0);
   w.loop.scenario = Scenario::kArbitrary;  // documented to work there
   EXPECT_TRUE(KnownInstabilitiesOf(w).empty());
 }
