@@ -58,6 +58,9 @@ class RigConfig {
   /// Whether a variant of the paper's laws runs (a robust term, the corrected ĉ_h law; the rig's
   /// own variants, e.g. the arm's inner loop): the documented instability regions are the laws'.
   virtual bool ModifiedLaws() const;
+  /// Why the loop's tick map is not one fixed map (a world whose timing varies per tick), or "":
+  /// linearisation refuses such a loop with this reason.
+  virtual std::string VaryingTickMap() const { return ""; }
   /// The run's periodic clocks by key, for its cost (study::RunBudget): the controller's period
   /// and any faster one of the world's (the wrist's drive); the fastest bounds the simulator's
   /// steps.

@@ -1,6 +1,7 @@
 #include "diagrams/wrist_config.h"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "diagrams/loop_keys.h"
@@ -101,6 +102,29 @@ config::KeyTable<RigConfig> BuildKeys() {
   t.Add(NumberKey<C>("drive.current_limit", "current demand limit [A]", [](C& c) -> double& {
           return AsWrist(c).motion_regulator.current_limit;
         }).Allowed(Positive("A")));
+  t.Add(config::WholeKey<C>(
+            "timing.angle_delay",
+            "ticks the angle and velocity the controller gets are old (1: sampled at the previous "
+            "SYNC, as the EPOS2's TPDO gives them)",
+            [](C& c) -> int& { return AsWrist(c).timing.angle_delay; }, 0, 1000)
+            .Allowed("0 to 1000 ticks"));
+  t.Add(NumberKey<C>("timing.jitter",
+                     "per-tick command latency jitter [s]: uniform in drive.latency +- jitter, "
+                     "taken at the drive's current cycle (drive.current_period)",
+                     [](C& c) -> double& { return AsWrist(c).timing.jitter; })
+            .Allowed("[0, controller.period) s"));
+  t.Add(config::WholeKey<C>(
+            "timing.seed", "seed of the command latency jitter",
+            [](C& c) -> std::uint64_t& { return AsWrist(c).timing.seed; }, 0,
+            std::numeric_limits<std::int64_t>::max())
+            .Allowed("a whole number >= 0")
+            .When("timing.jitter > 0", [](const C& c) { return AsWrist(c).timing.jitter > 0; }));
+  t.Add(config::TextKey<C>("timing.from",
+                           "latency.csv of a forcesync hardware run: each tick's command latency "
+                           "from its command_us column (repeated past its end; instead of "
+                           "timing.jitter); the drive takes the newest command at its cycle",
+                           [](C& c) -> std::string& { return AsWrist(c).timing.from; })
+            .Allowed("a file path, or empty"));
   loop_keys::AddHumanKeys(&t, u);
   auto p2p = [](const C& c) {
     return c.loop.scenario == Scenario::kPointToPoint && c.loop.intention_csv.empty();
@@ -325,6 +349,14 @@ IntentionSpec WristConfig::Intention() const {
   return spec;
 }
 
+std::string WristConfig::VaryingTickMap() const {
+  if (!timing.VaryingLatency()) return "";
+  return (timing.from.empty() ? "timing.jitter = " + FormatNumber(timing.jitter) + " s"
+                              : "timing.from = " + timing.from) +
+         " varies the command's latency tick by tick: linearisation needs one tick map "
+         "(timing.jitter = 0 and timing.from empty; a fixed latency is drive.latency)";
+}
+
 void WristConfig::ValidateRig() const {
   if (drive_mode == hardware::epos2::Epos2Mode::kProfilePosition)
     throw std::invalid_argument(
@@ -339,6 +371,15 @@ void WristConfig::ValidateRig() const {
   const plants::Epos2MotionRegulatorSettings& mr = motion_regulator;
   Require(finite(mr.offset) && mr.offset >= 0 && mr.offset < mr.period, "drive.latency", mr.offset,
           "[0, drive.period) s");
+  Require(finite(timing.jitter) && timing.jitter >= 0 && timing.jitter < loop.controller_period,
+          "timing.jitter", timing.jitter,
+          "[0, controller.period = " + FormatNumber(loop.controller_period) + ") s");
+  if (timing.VaryingLatency()) {
+    const double ratio = loop.controller_period / cr.period;
+    Require(std::abs(ratio - std::round(ratio)) <= 1e-9 * ratio, "drive.current_period", cr.period,
+            "a whole fraction of controller.period = " + FormatNumber(loop.controller_period) +
+                " s when the command latency varies (timing.jitter, timing.from)");
+  }
   Require(finite(stroke_duration) && stroke_duration > 0 && stroke_duration <= period / 2,
           "intention.stroke", stroke_duration,
           "(0, intention.period / 2 = " + FormatNumber(period / 2) + "] s");

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <numbers>
 #include <string>
@@ -45,6 +46,19 @@ class WristConfig final : public RigConfig {
   /// default joint, 2π·10 Hz / 2π·20 Hz, 6 A.
   plants::Epos2MotionRegulatorSettings motion_regulator = DefaultMotionRegulator();
 
+  /// The loop's timing on the robot (timing.*; docs/running_on_the_robot.md, "The robot's timing
+  /// in the model"). Off by default: the controller sees the joint at its tick and the drive takes
+  /// the command at drive.latency after it.
+  struct Timing {
+    int angle_delay = 0;     ///< ticks the angle and velocity the controller gets are old, 0–1000
+    double jitter = 0.0;     ///< ± [s] uniform per tick around drive.latency, ≥ 0
+    std::uint64_t seed = 1;  ///< of the jitter
+    std::string from;        ///< a latency.csv of `forcesync hardware`: its command_us per tick
+    /// Whether the command's latency varies per tick (a CommandLatency block in the world).
+    bool VaryingLatency() const { return jitter > 0.0 || !from.empty(); }
+  };
+  Timing timing;
+
   // Intention θ_h(t).
   double start_angle = 0.0;              ///< point-to-point start (and the joint's) [rad]
   double target_angle = 25.0 * kDegree;  ///< point-to-point target [rad] (≈ 25°, Fig. 14)
@@ -76,6 +90,7 @@ class WristConfig final : public RigConfig {
   std::string_view rig_name() const override { return "wrist"; }
   std::unique_ptr<RigConfig> Clone() const override { return std::make_unique<WristConfig>(*this); }
   std::unique_ptr<RigConfig> Defaults() const override { return std::make_unique<WristConfig>(); }
+  std::string VaryingTickMap() const override;
   const config::KeyTable<RigConfig>& Keys() const override;
   InteractionUnits units() const override { return InteractionUnits::Joint(); }
   /// 12 s point-to-point (Figs. 14–15), six periods periodic (the paper's "6th iteration"), one

@@ -1,6 +1,7 @@
 #include "diagrams/wrist_world.h"
 
 #include "diagrams/adapting_human.h"
+#include "diagrams/command_latency_file.h"
 #include "diagrams/force_sensor_chain.h"
 #include "diagrams/intention_source.h"
 #include "diagrams/wrist_controller.h"
@@ -10,6 +11,8 @@
 #include "plants/joint_human_limb.h"
 #include "plants/single_joint_plant.h"
 #include "systems/framework/diagram_builder.h"
+#include "systems/primitives/command_latency.h"
+#include "systems/primitives/delay_line.h"
 
 namespace forcesync::diagrams {
 
@@ -39,7 +42,24 @@ std::unique_ptr<systems::Diagram> BuildWorld(const WristConfig& config, bool dem
       b, config.loop.human.adaptation_rate, AddIntentionSource(b, config.Intention()),
       ScalarSignal::Of(joint->get_angle_output()));
 
-  b.ExportInput(regulator->get_setpoint_input(), joint_ports::kDriveSetpoint);
+  // The robot's timing (timing.*): the command taken L_k after each tick, at the current cycle.
+  const WristConfig::Timing& timing = config.timing;
+  if (timing.VaryingLatency()) {
+    const double T = config.loop.controller_period, h = config.current_regulator.period;
+    const double start =
+        config.drive_mode == hardware::epos2::Epos2Mode::kPosition ? config.StartPosition() : 0.0;
+    auto* latency =
+        timing.from.empty()
+            ? b.AddSystem<primitives::CommandLatency>("command_latency", T, h,
+                                                      config.motion_regulator.offset, timing.jitter,
+                                                      timing.seed, start)
+            : b.AddSystem<primitives::CommandLatency>(
+                  "command_latency", T, h, ReadCommandLatencies("timing.from", timing.from), start);
+    b.ExportInput(latency->get_input(), joint_ports::kDriveSetpoint);
+    b.Connect(latency->get_output(), regulator->get_setpoint_input());
+  } else {
+    b.ExportInput(regulator->get_setpoint_input(), joint_ports::kDriveSetpoint);
+  }
   if (demand_kind_input) b.ExportInput(regulator->get_demand_kind_input(), kDriveDemandKind);
   b.Connect(joint->get_angle_output(), regulator->get_angle_input());
   b.Connect(joint->get_angular_velocity_output(), regulator->get_angular_velocity_input());
@@ -56,8 +76,20 @@ std::unique_ptr<systems::Diagram> BuildWorld(const WristConfig& config, bool dem
   b.ExportOutput(AddSensorModel(b, config.loop.sensor, config.loop.controller_period,
                                 human->get_torque_output()),
                  joint_ports::kExternalTorque);
-  b.ExportOutput(joint->get_angle_output(), joint_ports::kAngle);
-  b.ExportOutput(joint->get_angular_velocity_output(), joint_ports::kAngularVelocity);
+  if (timing.angle_delay > 0) {  // what the controller gets is that many ticks old
+    const double T = config.loop.controller_period;
+    auto* angle = b.AddSystem<primitives::DelayLine<double>>("angle_delay", T, timing.angle_delay,
+                                                             config.StartPosition());
+    auto* rate =
+        b.AddSystem<primitives::DelayLine<double>>("velocity_delay", T, timing.angle_delay, 0.0);
+    b.Connect(joint->get_angle_output(), angle->get_input());
+    b.Connect(joint->get_angular_velocity_output(), rate->get_input());
+    b.ExportOutput(angle->get_output(), joint_ports::kAngle);
+    b.ExportOutput(rate->get_output(), joint_ports::kAngularVelocity);
+  } else {
+    b.ExportOutput(joint->get_angle_output(), joint_ports::kAngle);
+    b.ExportOutput(joint->get_angular_velocity_output(), joint_ports::kAngularVelocity);
+  }
   b.ExportOutput(human->get_torque_output(), "true_torque");
   b.ExportOutput(intention, "intention");
   b.ExportOutput(motor->get_current_output(), "motor_current");

@@ -72,6 +72,8 @@ LoopLinearization LinearizeLoop(const RigDefinition& rig, const diagrams::RigCon
         Printf("sensor noise (%g %s) makes the loop random: linearisation needs "
                "sensor.noise = 0",
                l.sensor.noise_stddev, config.units().force.c_str()));
+  if (const std::string varying = config.VaryingTickMap(); !varying.empty())
+    throw UsageError(varying);
   if (!(options.settle_time >= 0) || options.max_states < 1 || !(options.fixed_point_tolerance > 0))
     throw UsageError("linearisation: settle time must be >= 0, max states >= 1, tolerance > 0");
   if (l.integrator != systems::IntegratorKind::kRk4) {

@@ -1,10 +1,15 @@
 #include "diagrams/wrist_world.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <memory>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "diagrams/wrist_controller.h"
 #include "plants/human_limb.h"
@@ -54,6 +59,75 @@ WorldState RunWorld(const WristConfig& config, double setpoint, double t_final) 
 double HandTorque(const WristConfig& c, double theta, double rate) {
   return plants::HumanLimb::PaperForce(c.loop.human.c_h, c.loop.human.k_h, c.loop.human.k1,
                                        c.loop.human.k2, theta, rate, 0.0);
+}
+
+// The world's exported angle at each controller tick t_k = k T, under a constant drive setpoint
+// from t = 0 (the monitor sees the outputs after each event).
+std::vector<double> AngleAtTicks(const WristConfig& config, double setpoint, int ticks) {
+  const auto world = BuildWristWorld(config);
+  auto context = world->CreateDefaultContext();
+  context->FixInputPort(world->GetInputPort<double>(joint_ports::kDriveSetpoint), setpoint);
+  systems::SimulatorConfig sim_config;
+  sim_config.integrator = config.loop.integrator;
+  sim_config.settings = config.loop.settings;
+  systems::Simulator sim(*world, std::move(context), sim_config);
+  std::vector<double> angles;
+  const double T = config.loop.controller_period;
+  for (int k = 0; k < ticks; ++k) {
+    EXPECT_TRUE(sim.AdvanceTo(k * T).ok());
+    sim.context().EvalOutputs();
+    angles.push_back(sim.context().GetOutput(world->GetOutputPort<double>(joint_ports::kAngle)));
+  }
+  return angles;
+}
+
+// timing.angle_delay = 1: the controller gets the angle of the previous tick (the EPOS2's TPDO,
+// sampled at the previous SYNC); the joint itself moves as without the delay.
+TEST(WristWorldTest, TheTimingModelsAngleIsOneTickOld) {
+  WristConfig now = StillHand(hardware::epos2::Epos2Mode::kPosition);
+  WristConfig old = now;
+  old.timing.angle_delay = 1;
+  EXPECT_TRUE(HasSubsystem(*BuildWristWorld(old), "angle_delay"));
+  EXPECT_FALSE(HasSubsystem(*BuildWristWorld(now), "angle_delay"));
+  const std::vector<double> a = AngleAtTicks(now, 0.1, 40), b = AngleAtTicks(old, 0.1, 40);
+  EXPECT_EQ(b[0], now.StartPosition());
+  for (int k = 1; k < 40; ++k) EXPECT_NEAR(b[k], a[k - 1], 1e-12) << "tick " << k;
+  EXPECT_GT(a.back() - a[1], 1e-3);  // it moved
+}
+
+// A command handed to the bus L after the tick is taken at the drive's next cycle after it: with
+// timing.from's 500 µs every tick and the drive's cycle 600 µs after the tick, nothing changes;
+// with the cycle at the tick (drive.latency = 0), the command waits for the next one.
+TEST(WristWorldTest, ALatencyFromARecordedRunIsTakenAtTheDrivesNextCycle) {
+  const std::string csv = (std::filesystem::temp_directory_path() /
+                           ("wrist_world_latency_" + std::to_string(::getpid()) + ".csv"))
+                              .string();
+  {
+    std::ofstream f(csv);
+    f << "tick,wake_up_us,compute_us,command_us\n0,12,30,500\n1,9,31,500\n";
+  }
+  WristConfig on_time = StillHand(hardware::epos2::Epos2Mode::kPosition);
+  on_time.motion_regulator.offset = 6e-4;
+  WristConfig late = on_time;
+  late.timing.from = csv;
+  EXPECT_TRUE(HasSubsystem(*BuildWristWorld(late), "command_latency"));
+  const std::vector<double> a = AngleAtTicks(on_time, 0.1, 40), b = AngleAtTicks(late, 0.1, 40);
+  for (int k = 0; k < 40; ++k) EXPECT_NEAR(b[k], a[k], 1e-12) << "tick " << k;
+  on_time.motion_regulator.offset = late.motion_regulator.offset = 0.0;
+  const std::vector<double> c = AngleAtTicks(on_time, 0.1, 40), d = AngleAtTicks(late, 0.1, 40);
+  EXPECT_GT(c[1] - on_time.StartPosition(), 1e-6);  // moving after one tick
+  EXPECT_EQ(d[1], on_time.StartPosition());         // not yet: the command came after the cycle
+  EXPECT_GT(d[2] - on_time.StartPosition(), 1e-6);
+  std::filesystem::remove(csv);
+  late.timing.from = csv;  // gone: refused when the world is built, naming the key and the file
+  try {
+    BuildWristWorld(late);
+    ADD_FAILURE() << "a missing latency.csv was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("timing.from = " + csv + ": not a regular file"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(WristWorldTest, TheBoundaryMatchesTheController) {

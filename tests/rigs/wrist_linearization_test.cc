@@ -18,6 +18,7 @@
 #include "study/stability_map.h"
 #include "study/sweep_directory.h"
 #include "study/sweep_study.h"
+#include "study/usage_error.h"
 #include "tests/support/test_directory.h"
 
 namespace forcesync::rigs {
@@ -37,6 +38,27 @@ TEST(WristLinearizationTest, TheDampingControlEquilibriumIsStable) {
   EXPECT_TRUE(l.stable()) << l.modes.transversal_radius;
   EXPECT_TRUE(l.at_fixed_point) << l.fixed_point_distance;
   EXPECT_LT(l.modes.transversal_radius, 1.0);
+}
+
+// The timing model's delays are state of the tick map: a one-tick-old angle adds the two delayed
+// samples (angle and velocity); a latency that varies per tick is no single map, and refused.
+TEST(WristLinearizationTest, TheTimingModelsDelaysAreStateAndAVaryingLatencyIsRefused) {
+  diagrams::WristConfig delayed = Impedance();
+  delayed.timing.angle_delay = 1;
+  const study::LoopLinearization a = study::LinearizeLoop(kWrist, Impedance());
+  const study::LoopLinearization b = study::LinearizeLoop(kWrist, delayed);
+  EXPECT_EQ(b.map.x0.size(), a.map.x0.size() + 2);
+  EXPECT_TRUE(b.stable()) << b.modes.transversal_radius;
+  diagrams::WristConfig jittered = Impedance();
+  jittered.timing.jitter = 1e-4;
+  try {
+    study::LinearizeLoop(kWrist, jittered);
+    ADD_FAILURE() << "a jittered latency was linearised";
+  } catch (const study::UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("timing.jitter = 0.0001 s varies the command's latency"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(WristLinearizationTest, ThePredictedCdBoundaryAgreesWithTheSweepWithinTenPercent) {
