@@ -37,8 +37,10 @@ struct WorldState {
   double angle, rate, current, true_torque, measured_torque;
 };
 
-// Runs the world alone under a constant drive setpoint for t_final.
-WorldState RunWorld(const WristConfig& config, double setpoint, double t_final) {
+// The world alone under a constant drive setpoint, simulated with the config's integrator; calls
+// `visit(simulator, world)` and returns what it returns.
+template <typename Visit>
+auto WithWorld(const WristConfig& config, double setpoint, Visit visit) {
   const auto world = BuildWristWorld(config);
   auto context = world->CreateDefaultContext();
   context->FixInputPort(world->GetInputPort<double>(joint_ports::kDriveSetpoint), setpoint);
@@ -46,14 +48,21 @@ WorldState RunWorld(const WristConfig& config, double setpoint, double t_final) 
   sim_config.integrator = config.loop.integrator;
   sim_config.settings = config.loop.settings;
   systems::Simulator sim(*world, std::move(context), sim_config);
-  const systems::SimulationStatus status = sim.AdvanceTo(t_final);
-  EXPECT_TRUE(status.ok()) << status.message;
-  sim.context().EvalOutputs();
-  auto out = [&](const char* name) {
-    return sim.context().GetOutput(world->GetOutputPort<double>(name));
-  };
-  return {out(joint_ports::kAngle), out(joint_ports::kAngularVelocity), out("motor_current"),
-          out("true_torque"), out(joint_ports::kExternalTorque)};
+  return visit(sim, *world);
+}
+
+// Runs the world alone under a constant drive setpoint for t_final.
+WorldState RunWorld(const WristConfig& config, double setpoint, double t_final) {
+  return WithWorld(config, setpoint, [&](systems::Simulator& sim, const systems::Diagram& world) {
+    const systems::SimulationStatus status = sim.AdvanceTo(t_final);
+    EXPECT_TRUE(status.ok()) << status.message;
+    sim.context().EvalOutputs();
+    auto out = [&](const char* name) {
+      return sim.context().GetOutput(world.GetOutputPort<double>(name));
+    };
+    return WorldState{out(joint_ports::kAngle), out(joint_ports::kAngularVelocity),
+                      out("motor_current"), out("true_torque"), out(joint_ports::kExternalTorque)};
+  });
 }
 
 double HandTorque(const WristConfig& c, double theta, double rate) {
@@ -64,21 +73,16 @@ double HandTorque(const WristConfig& c, double theta, double rate) {
 // The world's exported angle at each controller tick t_k = k T, under a constant drive setpoint
 // from t = 0 (the monitor sees the outputs after each event).
 std::vector<double> AngleAtTicks(const WristConfig& config, double setpoint, int ticks) {
-  const auto world = BuildWristWorld(config);
-  auto context = world->CreateDefaultContext();
-  context->FixInputPort(world->GetInputPort<double>(joint_ports::kDriveSetpoint), setpoint);
-  systems::SimulatorConfig sim_config;
-  sim_config.integrator = config.loop.integrator;
-  sim_config.settings = config.loop.settings;
-  systems::Simulator sim(*world, std::move(context), sim_config);
-  std::vector<double> angles;
-  const double T = config.loop.controller_period;
-  for (int k = 0; k < ticks; ++k) {
-    EXPECT_TRUE(sim.AdvanceTo(k * T).ok());
-    sim.context().EvalOutputs();
-    angles.push_back(sim.context().GetOutput(world->GetOutputPort<double>(joint_ports::kAngle)));
-  }
-  return angles;
+  return WithWorld(config, setpoint, [&](systems::Simulator& sim, const systems::Diagram& world) {
+    std::vector<double> angles;
+    const double T = config.loop.controller_period;
+    for (int k = 0; k < ticks; ++k) {
+      EXPECT_TRUE(sim.AdvanceTo(k * T).ok());
+      sim.context().EvalOutputs();
+      angles.push_back(sim.context().GetOutput(world.GetOutputPort<double>(joint_ports::kAngle)));
+    }
+    return angles;
+  });
 }
 
 // timing.angle_delay = 1: the controller gets the angle of the previous tick (the EPOS2's TPDO,
