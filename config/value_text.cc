@@ -73,14 +73,16 @@ std::int64_t ParseWhole(std::string_view key, std::string_view text, std::int64_
         !std::isfinite(d) || d != std::floor(d))
       throw std::invalid_argument(std::string(key) + ": '" + std::string(text) +
                                   "' is not a whole number" + range);
+    // A whole number all the same ("1e9"): too large or too small, never "not whole".
     if (d < static_cast<double>(lo) || d > static_cast<double>(hi))
       throw std::invalid_argument(std::string(key) + " = " + std::string(text) +
-                                  " is out of range" + range);
+                                  " is out of range" +
+                                  (d > static_cast<double>(hi) ? " (too large)" : "") + range);
     v = static_cast<std::int64_t>(d);
   }
   if (v < lo || v > hi)
     throw std::invalid_argument(std::string(key) + " = " + std::string(text) + " is out of range" +
-                                range);
+                                (v > hi ? " (too large)" : "") + range);
   return v;
 }
 

@@ -381,28 +381,13 @@ class FlatteningHandler final : public YAML::EventHandler {
 
 }  // namespace
 
-std::vector<YamlItem> YamlConfigReader::Parse(std::string_view text, const std::string& name,
-                                              const YamlLimits& limits) {
-  if (text.size() > limits.max_bytes)
-    throw UsageError(name + ": the file has " + std::to_string(text.size()) +
-                     " bytes; a config file may have at most " + std::to_string(limits.max_bytes));
+namespace {
+
+/// yaml-cpp's exceptions as UsageError "NAME:LINE:COLUMN: YAML parse error: …".
+template <class Read>
+auto Translated(const std::string& name, Read&& read) {
   try {
-    // Pass 1: syntax and the limits, before anything about the content. The handlers refuse a
-    // second document when it starts; the loops read to the end so that one is seen.
-    {
-      std::istringstream in{std::string(text)};
-      YAML::Parser parser(in);
-      LimitsHandler limits_handler(name, text, limits);
-      while (parser.HandleNextDocument(limits_handler)) {
-      }
-    }
-    // Pass 2: the keys and values, within limits already known to hold.
-    std::istringstream in{std::string(text)};
-    YAML::Parser parser(in);
-    FlatteningHandler handler(name, text.size(), limits);
-    while (parser.HandleNextDocument(handler)) {
-    }
-    return handler.TakeItems();
+    return read();
   } catch (const YAML::ParserException& e) {
     throw UsageError(name + ":" + std::to_string(e.mark.line + 1) + ":" +
                      std::to_string(e.mark.column + 1) + ": YAML parse error: " + e.msg);
@@ -411,8 +396,41 @@ std::vector<YamlItem> YamlConfigReader::Parse(std::string_view text, const std::
   }
 }
 
-std::vector<YamlItem> YamlConfigReader::ReadFile(const std::string& file,
-                                                 const YamlLimits& limits) {
+}  // namespace
+
+void YamlConfigReader::CheckLimits(std::string_view text, const std::string& name,
+                                   const YamlLimits& limits) {
+  if (text.size() > limits.max_bytes)
+    throw UsageError(name + ": the file has " + std::to_string(text.size()) +
+                     " bytes; a config file may have at most " + std::to_string(limits.max_bytes));
+  // The handler refuses a second document when it starts; the loop reads to the end so that one
+  // is seen.
+  Translated(name, [&] {
+    std::istringstream in{std::string(text)};
+    YAML::Parser parser(in);
+    LimitsHandler limits_handler(name, text, limits);
+    while (parser.HandleNextDocument(limits_handler)) {
+    }
+    return 0;
+  });
+}
+
+std::vector<YamlItem> YamlConfigReader::Parse(std::string_view text, const std::string& name,
+                                              const YamlLimits& limits) {
+  // Pass 1: syntax and the limits, before anything about the content.
+  CheckLimits(text, name, limits);
+  // Pass 2: the keys and values, within limits already known to hold.
+  return Translated(name, [&] {
+    std::istringstream in{std::string(text)};
+    YAML::Parser parser(in);
+    FlatteningHandler handler(name, text.size(), limits);
+    while (parser.HandleNextDocument(handler)) {
+    }
+    return handler.TakeItems();
+  });
+}
+
+std::string YamlConfigReader::ReadText(const std::string& file, const YamlLimits& limits) {
   // Opened without blocking and checked on the descriptor: a FIFO, a device (/dev/zero) or a
   // directory is refused at once, before anything is read, and nothing is raced between a check
   // of the path and the open.
@@ -452,7 +470,12 @@ std::vector<YamlItem> YamlConfigReader::ReadFile(const std::string& file,
   if (text.size() > limits.max_bytes)
     throw UsageError(file + ": the file is larger than " + std::to_string(limits.max_bytes) +
                      " bytes, the most a config file may have");
-  return Parse(text, file, limits);
+  return text;
+}
+
+std::vector<YamlItem> YamlConfigReader::ReadFile(const std::string& file,
+                                                 const YamlLimits& limits) {
+  return Parse(ReadText(file, limits), file, limits);
 }
 
 }  // namespace forcesync::config

@@ -36,12 +36,27 @@ struct YamlLimits {
 /// a key given twice — in one map, or as the same dotted key in two places (both lines named); a
 /// second document; a merge key (<<); a list; a key that is not a plain scalar; a key without a
 /// value; a document that is not a map. An empty file (or only comments) gives no items.
+///
+/// Every YAML file any command reads goes through ReadText and CheckLimits (a config, a rig file,
+/// a sweep file): the same refusals of what is not a regular file, the same size, depth, alias
+/// and document limits, whatever is made of the content afterwards.
 class YamlConfigReader {
  public:
   static std::vector<YamlItem> ReadFile(const std::string& file, const YamlLimits& limits = {});
   /// The same for text already in memory; `name` stands for the file in messages.
   static std::vector<YamlItem> Parse(std::string_view text, const std::string& name,
                                      const YamlLimits& limits = {});
+  /// The bytes of `file`, opened without blocking: a directory, a FIFO, a device (/dev/zero) or
+  /// a socket is refused before anything is read ("it is a FIFO; a config file must be a regular
+  /// file"), and so is a file larger than limits.max_bytes (read at most one byte past it).
+  /// Throws UsageError naming the file.
+  static std::string ReadText(const std::string& file, const YamlLimits& limits = {});
+  /// The limits on text already read, before any node is built: its size, the syntax, the
+  /// nesting depth (maps and lists), a second document, alias cycles and the alias expansion
+  /// budget. For a file whose content is then read another way (a sweep file, as YAML nodes).
+  /// Throws UsageError "NAME:LINE:COLUMN: …".
+  static void CheckLimits(std::string_view text, const std::string& name,
+                          const YamlLimits& limits = {});
 };
 
 }  // namespace forcesync::config

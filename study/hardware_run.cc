@@ -170,7 +170,7 @@ HardwarePlan PlanHardwareRun(const RigDefinition& rig, const HardwareRequest& re
       text += (i ? "; " : "") + config::WithOrigins(unreachable[i], plan.setup_origin);
     throw UsageError(text);
   }
-  PrepareOutputDirectory(plan.out);
+  plan.dir = OutputDirectory::Prepare(plan.out);
   return plan;
 }
 
@@ -333,6 +333,10 @@ void WritePreflight(const HardwarePlan& plan, const hardware::rig::PreflightRepo
   j["preflight"] = PreflightJson(report);
   j["rig"] = std::string(plan.rig->name());
   j["robot"] = plan.setup->KeysJson();
+  OutputDirectory dir = plan.dir;
+  dir.Wrote("preflight.json");
+  j["files"] = dir.written();
+  j["removed_stale_files"] = dir.RemoveStale();
   analysis::JsonSummary::WriteTo(j, plan.out / "preflight.json");
 }
 
@@ -388,6 +392,9 @@ std::vector<std::string> WriteHardwareRun(const HardwarePlan& plan,
   files.push_back("summary.json");
   summary["plots"] = plots;
   summary["files"] = files;
+  OutputDirectory dir = plan.dir;
+  for (const std::string& f : files) dir.Wrote(f);
+  summary["removed_stale_files"] = dir.RemoveStale();
   analysis::JsonSummary::WriteTo(summary, plan.out / "summary.json");
   return files;
 }

@@ -9,6 +9,7 @@
 
 #include "hardware/rig/joint_rig_report.h"
 #include "study/config_loader.h"
+#include "study/output_directory.h"
 #include "study/rig_definition.h"
 #include "study/rig_hardware.h"
 #include "study/run_result.h"
@@ -41,6 +42,9 @@ struct HardwarePlan {
   /// the robot does not use them (said, not refused: the same file can serve the emulator).
   std::vector<std::string> unused_world_keys;
   std::filesystem::path out;
+  /// `out` prepared as `simulate`'s (OutputDirectory): what the previous run there wrote and this
+  /// one does not rewrite is removed when this one's summary (or preflight.json) is written.
+  OutputDirectory dir;
   bool dry_run = false;
   bool reset_fault = false;
   bool plots = true;
@@ -84,7 +88,8 @@ hardware::rig::PreflightReport DryRunHardware(HardwarePlan& plan, std::string* e
 /// run's stale files removed); returns the file names. Throws std::runtime_error naming the file.
 std::vector<std::string> WriteHardwareRun(const HardwarePlan& plan,
                                           const HardwareRunResult& result);
-/// DIR/preflight.json of a dry run.
+/// DIR/preflight.json of a dry run, through the same rule (a previous run's trajectory and
+/// summary removed and listed in its `removed_stale_files`).
 void WritePreflight(const HardwarePlan& plan, const hardware::rig::PreflightReport& report,
                     const std::string& error);
 

@@ -55,10 +55,21 @@ OperatingPointKind ParseOperatingPointKind(const std::string& text) {
   throw UsageError("--about '" + text + "' is unknown; allowed: auto, equilibrium, periodic-orbit");
 }
 
-LoopLinearization LinearizeLoop(const RigDefinition& rig, const diagrams::RigConfig& given,
-                                const LinearizationOptions& options,
-                                const Eigen::VectorXd* operating_state) {
+namespace {
+
+/// What LinearizeLoop sets up before it runs anything: the config as linearised, the operating
+/// point's kind, span and time, the loop and the simulator's settings, the state count checked.
+struct Prepared {
   LoopLinearization out;
+  diagrams::ClosedLoop loop;
+  systems::SimulatorConfig sim;
+  int states = 0;
+};
+
+Prepared Prepare(const RigDefinition& rig, const diagrams::RigConfig& given,
+                 const LinearizationOptions& options) {
+  Prepared p;
+  LoopLinearization& out = p.out;
   out.config = given.Clone();
   diagrams::RigConfig& config = *out.config;
   diagrams::LoopSettings& l = config.loop;
@@ -104,12 +115,10 @@ LoopLinearization LinearizeLoop(const RigDefinition& rig, const diagrams::RigCon
                ? std::ceil(settle / out.span - 1e-9) * out.span
                : std::round(settle / dt) * dt;
 
-  const diagrams::ClosedLoop loop = rig.BuildLoop(config);
-  systems::SimulatorConfig sim;
-  sim.integrator = l.integrator;
-  sim.settings = l.settings;
-  systems::Simulator simulator(*loop.diagram, sim);
-  const int n = simulator.context().num_dynamic_states();
+  p.loop = rig.BuildLoop(config);
+  p.sim.integrator = l.integrator;
+  p.sim.settings = l.settings;
+  const int n = systems::Simulator(*p.loop.diagram, p.sim).context().num_dynamic_states();
   if (n > options.max_states)
     throw UsageError(
         Printf("the loop has %d dynamic states, over the limit of %d: its "
@@ -118,6 +127,26 @@ LoopLinearization LinearizeLoop(const RigDefinition& rig, const diagrams::RigCon
                "its period); linearise the point-to-point or NN loops, or raise the "
                "limit (--max-states)",
                n, options.max_states, 4 * n + 1, out.ticks, n, n));
+  p.states = n;
+  return p;
+}
+
+}  // namespace
+
+void CheckLinearizable(const RigDefinition& rig, const diagrams::RigConfig& config,
+                       const LinearizationOptions& options) {
+  Prepare(rig, config, options);
+}
+
+LoopLinearization LinearizeLoop(const RigDefinition& rig, const diagrams::RigConfig& given,
+                                const LinearizationOptions& options,
+                                const Eigen::VectorXd* operating_state) {
+  Prepared p = Prepare(rig, given, options);
+  LoopLinearization out = std::move(p.out);
+  const diagrams::ClosedLoop& loop = p.loop;
+  const systems::SimulatorConfig& sim = p.sim;
+  const int n = p.states;
+  systems::Simulator simulator(*loop.diagram, sim);
   if (operating_state) {
     if (operating_state->size() != n)
       throw UsageError(Printf("the operating point has %ld states but this config's loop has %d",

@@ -81,6 +81,12 @@ LoopLinearization LinearizeLoop(const RigDefinition& rig, const diagrams::RigCon
                                 const LinearizationOptions& options = {},
                                 const Eigen::VectorXd* operating_state = nullptr);
 
+/// Every refusal of LinearizeLoop that needs no run, without running: the config invalid, sensor
+/// noise, bad options, a period that is not a whole number of ticks, more dynamic states than
+/// options.max_states (the loop is built to count them). Throws UsageError.
+void CheckLinearizable(const RigDefinition& rig, const diagrams::RigConfig& config,
+                       const LinearizationOptions& options = {});
+
 /// "equilibrium", "periodic-orbit", "auto"; ParseOperatingPointKind throws UsageError.
 std::string OperatingPointName(OperatingPointKind kind);
 OperatingPointKind ParseOperatingPointKind(const std::string& text);

@@ -34,10 +34,14 @@ bool InsideRelative(const std::string& p) {
   return true;
 }
 
-/// The `files` of DIR/summary.json if it is forcesync's, else nothing.
-std::vector<std::string> ReadManifest(const fs::path& dir) {
+/// The files whose `files` list what a run wrote: a run's summary.json, a hardware dry run's
+/// preflight.json.
+constexpr const char* kManifests[] = {"summary.json", "preflight.json"};
+
+/// The `files` of DIR/`name` if it is forcesync's, else nothing.
+std::vector<std::string> ReadManifest(const fs::path& dir, const char* name) {
   std::vector<std::string> files;
-  const fs::path summary = dir / "summary.json";
+  const fs::path summary = dir / name;
   std::error_code ec;
   if (!fs::is_regular_file(summary, ec) || fs::file_size(summary, ec) > kMaxManifestBytes)
     return files;
@@ -97,7 +101,10 @@ OutputDirectory OutputDirectory::Prepare(const fs::path& dir) {
   fs::remove(probe, ec);
   OutputDirectory out;
   out.dir_ = dir;
-  out.previous_ = ReadManifest(dir);
+  for (const char* manifest : kManifests)
+    for (std::string& f : ReadManifest(dir, manifest))
+      if (std::find(out.previous_.begin(), out.previous_.end(), f) == out.previous_.end())
+        out.previous_.push_back(std::move(f));
   return out;
 }
 
@@ -111,8 +118,8 @@ std::vector<std::string> OutputDirectory::RemoveStale() {
   std::error_code ec;
   const std::set<std::string> keep(written_.begin(), written_.end());
   std::set<fs::path> dirs_of_ours{fs::path()};  // relative directories that held our files
-  std::set<std::string> names_of_ours{"trajectory.csv", "summary.json", "report.md",
-                                      ".forcesync-probe"};
+  std::set<std::string> names_of_ours{"trajectory.csv", "summary.json", "preflight.json",
+                                      "report.md", ".forcesync-probe"};
   for (const std::vector<std::string>* list : {&previous_, &written_})
     for (const std::string& f : *list) {
       dirs_of_ours.insert(fs::path(f).parent_path());

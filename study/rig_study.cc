@@ -131,6 +131,22 @@ std::vector<std::string> StudyRunNames(const RigDefinition& rig) {
   return names;
 }
 
+std::vector<std::string> StudyOptions::ParseCases(const std::string& text) {
+  std::vector<std::string> names;
+  for (size_t begin = 0;;) {
+    const size_t comma = text.find(',', begin);
+    const std::string name =
+        text.substr(begin, comma == std::string::npos ? std::string::npos : comma - begin);
+    if (name.empty())
+      throw UsageError("--cases '" + text +
+                       "': an empty case name; give scenario or run names separated by commas, "
+                       "e.g. --cases periodic,arbitrary-nn");
+    names.push_back(name);
+    if (comma == std::string::npos) return names;
+    begin = comma + 1;
+  }
+}
+
 Study PlanStudy(const RigDefinition& rig, const ResolvedConfig& base, const StudyOptions& options) {
   const StudyDefinition& definition = DefinitionOf(rig);
   const std::vector<StudyCase> cases = definition.Cases(*base.config);

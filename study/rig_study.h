@@ -68,7 +68,10 @@ struct StudyOptions {
   /// empty = all. An unknown name is a UsageError listing the allowed ones.
   std::vector<std::string> cases;
   ResourceLimits limits;  ///< per run (--max-rows, --max-steps)
-  bool strict = false;    ///< a key that no run reads is an error, not a warning
+  /// --cases as given ("periodic,arbitrary-nn") split at its commas; UsageError for an empty
+  /// name (--cases "", --cases ",", "a,,b", a comma at an end).
+  static std::vector<std::string> ParseCases(const std::string& text);
+  bool strict = false;  ///< a key that no run reads is an error, not a warning
 };
 
 /// The runs of `rig`'s study over `base` (scenario, law and the case's keys set per run; those

@@ -8,27 +8,54 @@
 
 namespace forcesync::study {
 
-BoundarySearchResult FindStabilityBoundary(const RigDefinition& rig,
-                                           const diagrams::RigConfig& base,
-                                           const LinearizationOptions& linearization,
-                                           const BoundarySearchOptions& search) {
+namespace {
+
+std::unique_ptr<diagrams::RigConfig> ConfigAt(const diagrams::RigConfig& base,
+                                              const BoundarySearchOptions& search, double value) {
+  std::unique_ptr<diagrams::RigConfig> c = base.Clone();
+  try {
+    c->SetValue(search.key, NumberText(value));
+  } catch (const std::exception& e) {
+    throw UsageError(e.what());
+  }
+  return c;
+}
+
+}  // namespace
+
+void CheckBoundarySearch(const RigDefinition& rig, const diagrams::RigConfig& base,
+                         const LinearizationOptions& linearization,
+                         const BoundarySearchOptions& search) {
   if (!(search.low < search.high) || !std::isfinite(search.low) || !std::isfinite(search.high))
     throw UsageError(
         Printf("the bracket [%g, %g] needs finite low < high", search.low, search.high));
   if (search.log && !(search.low > 0))
-    throw UsageError(Printf("a log bisection needs low > 0 (got %g)", search.low));
-  if (!(search.relative_tolerance > 0) || search.max_iterations < 1)
-    throw UsageError("the bisection needs a tolerance > 0 and at least one iteration");
-  auto config_at = [&](double value) {
-    std::unique_ptr<diagrams::RigConfig> c = base.Clone();
+    throw UsageError(
+        Printf("a log bisection needs low > 0 (got %g; --linear bisects linearly)", search.low));
+  if (!(search.relative_tolerance > 0 && search.relative_tolerance < 1) ||
+      search.max_iterations < 1)
+    throw UsageError(
+        Printf("the bisection needs a tolerance in (0, 1) (got %g) and at least one "
+               "iteration",
+               search.relative_tolerance));
+  // Both ends as configs of their own: a value the key refuses, or a config that is not valid or
+  // not linearisable with it, is named here, before anything runs.
+  for (const auto& [end, value] : {std::pair{"low", search.low}, std::pair{"high", search.high}}) {
     try {
-      c->SetValue(search.key, NumberText(value));
-    } catch (const std::exception& e) {
-      throw UsageError(e.what());
+      CheckLinearizable(rig, *ConfigAt(base, search, value), linearization);
+    } catch (const UsageError& e) {
+      throw UsageError(Printf("the bracket's %s end, %s = %g: ", end, search.key.c_str(), value) +
+                       e.what());
     }
-    return c;
-  };
-  config_at(search.low);  // a bad key fails here, before anything runs
+  }
+}
+
+BoundarySearchResult FindStabilityBoundary(const RigDefinition& rig,
+                                           const diagrams::RigConfig& base,
+                                           const LinearizationOptions& linearization,
+                                           const BoundarySearchOptions& search) {
+  CheckBoundarySearch(rig, base, linearization, search);
+  auto config_at = [&](double value) { return ConfigAt(base, search, value); };
 
   BoundarySearchResult result;
   result.key = search.key;

@@ -45,6 +45,13 @@ struct BoundarySearchResult {
 /// bisection visits about that same operating point (when the point is no longer within the
 /// fixed-point tolerance at a value, the value's own operating point is searched by running
 /// it). Throws UsageError for a bad key, bracket or tolerance, and what LinearizeLoop throws.
+/// The refusals of FindStabilityBoundary that need no run: a bracket that is not finite low <
+/// high (low > 0 for a log bisection), a tolerance outside (0, 1), and either end a value the key
+/// refuses or a config that CheckLinearizable refuses. Throws UsageError.
+void CheckBoundarySearch(const RigDefinition& rig, const diagrams::RigConfig& base,
+                         const LinearizationOptions& linearization,
+                         const BoundarySearchOptions& search);
+
 BoundarySearchResult FindStabilityBoundary(const RigDefinition& rig,
                                            const diagrams::RigConfig& base,
                                            const LinearizationOptions& linearization,

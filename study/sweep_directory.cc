@@ -7,6 +7,7 @@
 #include "analysis/json_summary.h"
 #include "study/run_output.h"
 #include "study/stability_map.h"
+#include "study/sweep_row.h"
 #include "study/usage_error.h"
 
 namespace forcesync::study {
@@ -63,7 +64,7 @@ SweepDirectory SweepDirectory::Open(const std::filesystem::path& dir, const Swee
 
 std::vector<SweepRow> SweepDirectory::ReadRows(JournalReadReport* report) const {
   return SweepJournal::ReadAll(journal_dir(), plan_->fingerprint(), SweepColumns(*plan_).size(),
-                               plan_->size(), report);
+                               plan_->size(), report, VerdictColumn(*plan_));
 }
 
 std::vector<std::string> SweepDirectory::WriteOutputs(const SweepTable& table, bool plots,

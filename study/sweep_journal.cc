@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "study/run_output.h"
+#include "study/run_verdict.h"
 #include "study/usage_error.h"
 
 namespace forcesync::study {
@@ -27,6 +28,16 @@ std::string ReadWhole(const std::filesystem::path& file) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+bool IsVerdict(const SweepRow& row, size_t column) {
+  if (column >= row.fields.size()) return false;
+  try {
+    ParseVerdict(row.fields[column]);
+    return true;
+  } catch (const std::invalid_argument&) {
+    return false;
+  }
 }
 
 }  // namespace
@@ -78,7 +89,9 @@ SweepJournal::SweepJournal(const std::filesystem::path& file, const std::string&
       throw UsageError("journal '" + file.string() + "' belongs to another sweep ('" + first +
                        "'; this one is plan=" + fingerprint + ")");
     }
-    if (existing.back() != '\n') prefix.assign(1, '\n');  // end a torn last line: it stays invalid
+    // End a torn last line with a mark after its checksum field, so that it stays invalid even
+    // when only its newline was missing.
+    if (existing.back() != '\n') prefix = " (torn)\n";
   }
   if (!prefix.empty() &&
       ::write(fd_, prefix.data(), prefix.size()) != static_cast<ssize_t>(prefix.size())) {
@@ -108,7 +121,7 @@ void SweepJournal::Append(const SweepRow& row) {
 
 void SweepJournal::ParseText(const std::string& text, const std::string& fingerprint,
                              size_t columns, long total, std::vector<SweepRow>* rows,
-                             JournalReadReport* report) {
+                             JournalReadReport* report, std::optional<size_t> verdict_column) {
   JournalReadReport ignored;
   JournalReadReport& r = report ? *report : ignored;
   size_t begin = 0;
@@ -131,7 +144,8 @@ void SweepJournal::ParseText(const std::string& text, const std::string& fingerp
     SweepRow row;
     if (comma == std::string::npos || line.size() - comma != 9 ||
         Printf("%08x", Crc32(line.substr(0, comma))) != line.substr(comma + 1) ||
-        !SweepRow::ParseCsvLine(line.substr(0, comma), columns, &row) || row.index >= total) {
+        !SweepRow::ParseCsvLine(line.substr(0, comma), columns, &row) || row.index >= total ||
+        (verdict_column && !IsVerdict(row, *verdict_column))) {
       ++r.torn_lines;
       continue;
     }
@@ -156,7 +170,8 @@ std::vector<SweepRow> SweepJournal::Merge(std::vector<SweepRow> rows, JournalRea
 
 std::vector<SweepRow> SweepJournal::ReadAll(const std::filesystem::path& journal_dir,
                                             const std::string& fingerprint, size_t columns,
-                                            long total, JournalReadReport* report) {
+                                            long total, JournalReadReport* report,
+                                            std::optional<size_t> verdict_column) {
   std::vector<SweepRow> rows;
   std::error_code ec;
   if (!std::filesystem::is_directory(journal_dir, ec)) return rows;
@@ -166,7 +181,7 @@ std::vector<SweepRow> SweepJournal::ReadAll(const std::filesystem::path& journal
   std::sort(files.begin(), files.end());  // a deterministic order for "the first is kept"
   for (const auto& file : files) {
     if (report) ++report->files;
-    ParseText(ReadWhole(file), fingerprint, columns, total, &rows, report);
+    ParseText(ReadWhole(file), fingerprint, columns, total, &rows, report, verdict_column);
   }
   return Merge(std::move(rows), report);
 }

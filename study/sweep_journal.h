@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,7 +26,8 @@ struct JournalReadReport {
 ///
 /// A partial line is detected by its missing newline or its checksum, and ignored: the run it
 /// held is simply run again on --resume. (Before appending to a file whose last line is torn the
-/// journal ends that line, so the fragment stays an invalid line of its own.)
+/// journal ends that line with a mark that no checksum field has, so the fragment stays an
+/// invalid line of its own — even one that lacked only its newline.)
 ///
 /// One process writes one journal (DIR/journal/shard-i-of-N.csv), locked with flock(2) so that a
 /// second process cannot write it at the same time. Append() is thread-safe.
@@ -47,13 +49,18 @@ class SweepJournal {
   /// The rows of every journal in `journal_dir` written for `fingerprint` with `columns` fields,
   /// sorted by index, one per run (index < total). Journals of other plans are skipped (counted
   /// nowhere: SweepDirectory refuses a directory of another plan before it gets here).
+  /// With `verdict_column`, a line whose checksum holds but whose field there is not a verdict
+  /// (ParseVerdict: a forged line, or one of another version) is counted as torn: its run is run
+  /// again on --resume, as a cut-off line's is.
   static std::vector<SweepRow> ReadAll(const std::filesystem::path& journal_dir,
                                        const std::string& fingerprint, size_t columns, long total,
-                                       JournalReadReport* report = nullptr);
+                                       JournalReadReport* report = nullptr,
+                                       std::optional<size_t> verdict_column = std::nullopt);
   /// Parses journal text (the content of one file) into `rows`; used by ReadAll and by MPI ranks
   /// that send their lines to rank 0.
   static void ParseText(const std::string& text, const std::string& fingerprint, size_t columns,
-                        long total, std::vector<SweepRow>* rows, JournalReadReport* report);
+                        long total, std::vector<SweepRow>* rows, JournalReadReport* report,
+                        std::optional<size_t> verdict_column = std::nullopt);
   /// Sorts `rows` by index and keeps one per run.
   static std::vector<SweepRow> Merge(std::vector<SweepRow> rows, JournalReadReport* report);
 

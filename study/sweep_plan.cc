@@ -1,5 +1,6 @@
 #include "study/sweep_plan.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cstdint>
 #include <stdexcept>
@@ -66,7 +67,7 @@ std::unique_ptr<diagrams::RigConfig> SweepPlan::Config(long index) const {
   return config;
 }
 
-SweepPlan SweepPlan::Make(SweepSpec spec, const std::vector<std::string>& sets) {
+SweepPlan SweepPlan::Make(SweepSpec spec, const std::vector<std::string>& sets, long max_runs) {
   SweepPlan plan;
   const std::string file = spec.file;  // a copy: spec is moved into the plan below
   auto at = [&](int line) { return file + ":" + std::to_string(line) + ": "; };
@@ -79,6 +80,7 @@ SweepPlan SweepPlan::Make(SweepSpec spec, const std::vector<std::string>& sets) 
     }
     plan.base_assignments_.emplace_back(item.key, item.value);
   }
+  std::vector<std::pair<std::string, std::string>> set_keys;  // canonical key, the --set
   for (const std::string& set : sets) {
     const auto [given, value] = config::SplitAssignment(set);
     config::KeyAssignment done;
@@ -89,6 +91,7 @@ SweepPlan SweepPlan::Make(SweepSpec spec, const std::vector<std::string>& sets) 
     }
     if (!done.warning.empty()) spec.warnings.push_back("--set " + set + ": " + done.warning);
     plan.base_assignments_.emplace_back(done.key, value);
+    set_keys.emplace_back(done.key, set);
   }
   if (!spec.converged_rms_given)
     spec.criteria.converged_rms = plan.base_->loop.monitors.converged_rms;
@@ -103,14 +106,23 @@ SweepPlan SweepPlan::Make(SweepSpec spec, const std::vector<std::string>& sets) 
         throw UsageError(at(axis.value_lines[i]) + "grid: " + e.what());
       }
     }
-    if (plan.grid_points_ > 100000000 / static_cast<long>(axis.values.size()))
+    if (plan.grid_points_ > kMaxRuns / static_cast<long>(axis.values.size()))
       throw UsageError(at(axis.line) + "grid: more than 1e8 grid points");
     plan.grid_points_ *= static_cast<long>(axis.values.size());
   }
+  if (max_runs < 1 || max_runs > kMaxRuns)
+    throw UsageError(
+        Printf("--max-runs %ld is out of range; allowed: 1 to %ld", max_runs, kMaxRuns));
+  const long runs = plan.grid_points_ * std::max(1L, spec.monte_carlo.runs);
+  if (runs > max_runs)
+    throw UsageError(
+        at(spec.monte_carlo.runs > 0 ? spec.monte_carlo.line : spec.grid.front().line) +
+        Printf("the sweep has %ld runs (%ld grid point(s) x %ld sample(s)), over the limit of %ld "
+               "runs: every run is drawn and checked before the first starts (about 110 bytes "
+               "and 11 us per run and parameter); raise the limit with --max-runs (at most %ld)",
+               runs, plan.grid_points_, std::max(1L, spec.monte_carlo.runs), max_runs, kMaxRuns));
   if (spec.monte_carlo.runs > 0) {
     plan.samples_ = spec.monte_carlo.runs;
-    if (plan.grid_points_ * plan.samples_ > 100000000)
-      throw UsageError(at(spec.monte_carlo.line) + "monte_carlo: more than 1e8 runs in all");
     const MonteCarloSampler sampler(spec.monte_carlo.seed);
     for (const SweepDistribution& d : spec.monte_carlo.parameters)
       plan.varied_keys_.push_back(d.key);
@@ -128,17 +140,21 @@ SweepPlan SweepPlan::Make(SweepSpec spec, const std::vector<std::string>& sets) 
 
   // Every run's config, whole: a value may be valid alone and not with the others (a learning
   // period that is not a whole number of this run's controller periods).
-  auto line_of = [&](const std::string& message, int fallback) {
-    for (const SweepAxis& a : plan.spec_.grid)
-      if (message.rfind(a.key, 0) == 0) return a.line;
-    for (const SweepDistribution& d : plan.spec_.monte_carlo.parameters)
-      if (message.rfind(d.key, 0) == 0) return d.line;
-    for (const config::YamlItem& b : plan.spec_.base)
-      if (message.rfind(b.key, 0) == 0) return b.line;
-    return fallback;
-  };
+  // Where the value an error names was set: its grid axis or distribution, else the --set that
+  // gave it (over the file's base), else its base: line, else the first axis.
   const int first_line =
       !plan.spec_.grid.empty() ? plan.spec_.grid.front().line : plan.spec_.monte_carlo.line;
+  auto where = [&](const std::string& message) {
+    for (const SweepAxis& a : plan.spec_.grid)
+      if (message.rfind(a.key, 0) == 0) return at(a.line);
+    for (const SweepDistribution& d : plan.spec_.monte_carlo.parameters)
+      if (message.rfind(d.key, 0) == 0) return at(d.line);
+    for (const auto& [key, set] : set_keys)
+      if (message.rfind(key, 0) == 0) return "--set " + set + ": ";
+    for (const config::YamlItem& b : plan.spec_.base)
+      if (message.rfind(b.key, 0) == 0) return at(b.line);
+    return at(first_line);
+  };
   for (long i = 0; i < plan.size(); ++i) {
     auto describe = [&] {
       const std::vector<std::string> v = plan.Values(i);
@@ -151,12 +167,12 @@ SweepPlan SweepPlan::Make(SweepSpec spec, const std::vector<std::string>& sets) 
     try {
       config = plan.Config(i);
     } catch (const std::exception& e) {
-      throw UsageError(at(line_of(e.what(), first_line)) + describe() + e.what());
+      throw UsageError(where(e.what()) + describe() + e.what());
     }
     try {
       config->Validate();
     } catch (const std::exception& e) {
-      throw UsageError(at(line_of(e.what(), first_line)) + describe() + e.what());
+      throw UsageError(where(e.what()) + describe() + e.what());
     }
     if (i == 0) {
       try {

@@ -26,8 +26,15 @@ class SweepPlan {
   /// Applies every run's values and validates every run's config; builds the first run's loop
   /// once (so what Validate() cannot see is refused too). Throws UsageError "FILE:LINE: …" naming
   /// the key and the value (and the run, for a value that is valid alone but not in its run);
-  /// "--set …: …" for a bad --set.
-  static SweepPlan Make(SweepSpec spec, const std::vector<std::string>& sets = {});
+  /// "--set …: …" for a bad --set, or a run that only the --set value makes invalid. A plan of
+  /// more than `max_runs` runs (grid points × Monte Carlo samples) is refused before any is
+  /// drawn or checked, naming --max-runs; kMaxRuns is the most --max-runs allows.
+  static SweepPlan Make(SweepSpec spec, const std::vector<std::string>& sets = {},
+                        long max_runs = kDefaultMaxRuns);
+  /// Each run is drawn and checked before the first starts (≈ 110 bytes and 11 µs per run and
+  /// parameter): 1e6 runs take ≈ 10 s and 100 MB to plan.
+  static constexpr long kDefaultMaxRuns = 1000000;
+  static constexpr long kMaxRuns = 100000000;
 
   SweepPlan() = default;
   SweepPlan(SweepPlan&&) = default;

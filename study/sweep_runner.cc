@@ -1,15 +1,25 @@
 #include "study/sweep_runner.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <exception>
 #include <mutex>
+#include <system_error>
 #include <thread>
 #include <vector>
 
 #include "study/loop_run.h"
+#include "study/run_output.h"
 
 namespace forcesync::study {
+
+int SweepRunOptions::ThreadCap(int requested, long runs, int cores) {
+  const long cap = std::min<long>({static_cast<long>(std::max(1, requested)), std::max(1L, runs),
+                                   static_cast<long>(kThreadsPerCore) * std::max(1, cores)});
+  return static_cast<int>(cap);
+}
 
 SweepRunReport RunSweep(const SweepPlan& plan, const std::set<long>& done, SweepJournal* journal,
                         const SweepRunOptions& options) {
@@ -23,10 +33,10 @@ SweepRunReport RunSweep(const SweepPlan& plan, const std::set<long>& done, Sweep
     else
       pending.push_back(i);
   }
-  int threads =
-      options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
-  threads =
-      std::max(1, std::min<int>(threads, std::max<long>(1, static_cast<long>(pending.size()))));
+  const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int requested = options.threads > 0 ? options.threads : cores;
+  const long to_do = static_cast<long>(pending.size());
+  const int threads = SweepRunOptions::ThreadCap(requested, to_do, cores);
   report.threads = threads;
 
   std::atomic<size_t> next{0};
@@ -79,8 +89,41 @@ SweepRunReport RunSweep(const SweepPlan& plan, const std::set<long>& done, Sweep
   if (threads == 1) {
     worker();
   } else {
+    // Every worker waits at the gate until all have started: a failed start runs nothing.
+    std::mutex gate_mutex;
+    std::condition_variable gate;
+    bool open = false, cancelled = false;
+    auto gated = [&] {
+      {
+        std::unique_lock<std::mutex> lock(gate_mutex);
+        gate.wait(lock, [&] { return open || cancelled; });
+        if (cancelled) return;
+      }
+      worker();
+    };
     std::vector<std::jthread> pool;
-    for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+    pool.reserve(static_cast<size_t>(threads));
+    try {
+      for (int t = 0; t < threads; ++t) pool.emplace_back(gated);
+    } catch (const std::system_error& e) {
+      const size_t started = pool.size();
+      {
+        std::lock_guard<std::mutex> lock(gate_mutex);
+        cancelled = true;
+      }
+      gate.notify_all();
+      pool.clear();  // joins the started workers, which run nothing
+      throw std::runtime_error(
+          Printf("could not start worker thread %zu of %d (%s); no run was "
+                 "started: give fewer --threads (the system's limit of "
+                 "threads or memory was reached)",
+                 started + 1, threads, e.what()));
+    }
+    {
+      std::lock_guard<std::mutex> lock(gate_mutex);
+      open = true;
+    }
+    gate.notify_all();
   }
   report.wall_time = std::chrono::duration<double>(Clock::now() - start).count();
   if (journal_error) std::rethrow_exception(journal_error);

@@ -23,8 +23,14 @@ struct SweepProgress {
 };
 
 struct SweepRunOptions {
-  /// Worker threads; 0 = std::thread::hardware_concurrency().
+  /// Worker threads; 0 = std::thread::hardware_concurrency(). Capped at SweepRunOptions::
+  /// ThreadCap: more threads than runs, or than kThreadsPerCore per hardware core, only cost
+  /// memory (a stack and a diagram each) and can fail to start.
   int threads = 0;
+  /// The cap of worker threads per hardware core.
+  static constexpr int kThreadsPerCore = 4;
+  /// min(requested, runs, kThreadsPerCore × cores), at least 1 (cores ≥ 1).
+  static int ThreadCap(int requested, long runs, int cores);
   /// The runs of this process.
   SweepShard shard;
   /// Called after every finished run, from the worker that finished it, one call at a time.
@@ -46,7 +52,9 @@ struct SweepRunReport {
 /// `journal` as it finishes. Workers take the pending runs in index order from a shared counter;
 /// a run's result does not depend on which worker runs it or when. A run that throws becomes a
 /// "failed" row; a run that diverges is a row like any other: the sweep never stops for a run.
-/// Throws only if the journal cannot be written.
+/// Every worker is started before any run begins: a thread that cannot be started (the system's
+/// limit of threads or memory) is a std::runtime_error naming how many started, with nothing run
+/// and nothing journaled. Otherwise throws only if the journal cannot be written.
 SweepRunReport RunSweep(const SweepPlan& plan, const std::set<long>& done, SweepJournal* journal,
                         const SweepRunOptions& options);
 

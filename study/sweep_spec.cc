@@ -3,16 +3,11 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <limits>
 #include <optional>
 #include <set>
-#include <sstream>
 
 #include "config/renamed_keys.h"
 #include "config/value_text.h"
@@ -158,14 +153,18 @@ class Parser {
         Fail(line, where + ": a range needs exactly one of lin: [a, b] or log: [a, b]");
       if (!node["count"]) Fail(line, where + ": a range needs count: n (the number of values)");
       const auto [a, b] = Pair(node[lin ? "lin" : "log"], where + (lin ? ": lin" : ": log"));
-      const long n = Count(node["count"], where + ": count", 1, 1000000);
+      // One rule: a range runs upwards from low < high over count >= 2 values; one value, or
+      // values in another order, are a list.
+      const long n = Count(node["count"], where + ": count", 2, 1000000);
       if (log && !(a > 0 && b > 0))
         Fail(line, where + ": log range bounds must be > 0 (got " + Printf("%g, %g", a, b) + ")");
-      if (n == 1 && a != b)
-        Fail(line, where + ": count 1 needs equal bounds (got " + Printf("%g, %g", a, b) +
-                       "); an empty or one-point range is a list: [v]");
-      if (n > 1 && a == b)
-        Fail(line, where + ": an empty range (both bounds " + Printf("%g", a) + ")");
+      if (a == b)
+        Fail(line, where + ": an empty range (both bounds " + Printf("%g", a) +
+                       "); a range needs low < high, one value is a list: [" + Printf("%g", a) +
+                       "]");
+      if (!(a < b))
+        Fail(line, where + ": a range needs low < high (got " + Printf("%g, %g", a, b) +
+                       "); values in descending order are a list: [v1, v2, ...]");
       axis.numeric = true;
       axis.log_spaced = log;
       for (long i = 0; i < n; ++i) {
@@ -418,19 +417,14 @@ class Parser {
 }  // namespace
 
 SweepSpec ParseSweepSpec(const std::string& text, const std::string& file, const std::string& rig) {
+  // The limits of every config file (size, depth, a second document, alias cycles and
+  // expansion) on the events, before yaml-cpp builds a node of it.
+  config::YamlConfigReader::CheckLimits(text, file);
   return Parser(file).Parse(text, rig);
 }
 
 SweepSpec ReadSweepSpec(const std::string& file, const std::string& rig) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(file, ec))
-    throw UsageError("cannot read sweep file '" + file + "': it is a directory");
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw UsageError("cannot read sweep file '" + file + "': " + std::strerror(errno));
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw UsageError("cannot read sweep file '" + file + "': read failed");
-  return ParseSweepSpec(text.str(), file, rig);
+  return ParseSweepSpec(config::YamlConfigReader::ReadText(file), file, rig);
 }
 
 }  // namespace forcesync::study

@@ -7,6 +7,7 @@
 #include "study/run_output.h"
 #include "study/sweep_directory.h"
 #include "study/sweep_plan.h"
+#include "study/sweep_row.h"
 #include "study/sweep_table.h"
 #include "study/usage_error.h"
 
@@ -57,10 +58,15 @@ SweepOutcome ExecuteSweep(const SweepRequest& request, const MpiSession& mpi,
   outcome.shard = request.shard.Split(mpi.rank(), mpi.size());
   if (request.merge_only && mpi.size() > 1)
     throw UsageError("--merge runs in one process (not under mpirun)");
+  if (request.merge_only && request.resume)
+    throw UsageError(
+        "--merge and --resume together: --merge runs nothing (it collects the journals), --resume "
+        "runs what they lack; give one");
 
   std::optional<SweepPlan> plan;
   Collectively(mpi, [&] {
-    plan.emplace(SweepPlan::Make(ReadSweepSpec(request.sweep_file, request.rig), request.sets));
+    plan.emplace(SweepPlan::Make(ReadSweepSpec(request.sweep_file, request.rig), request.sets,
+                                 request.max_runs));
   });
   outcome.total = plan->size();
   outcome.plan = plan->fingerprint();
@@ -91,11 +97,18 @@ SweepOutcome ExecuteSweep(const SweepRequest& request, const MpiSession& mpi,
     for (const SweepRow& row : dir->ReadRows()) done.insert(row.index);
     SweepRunOptions options;
     options.shard = outcome.shard;
-    options.threads = request.threads;
-    if (options.threads <= 0) {
-      const int cores = static_cast<int>(std::thread::hardware_concurrency());
-      options.threads = std::max(1, cores / std::max(1, mpi.local_size()));
-    }
+    const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    options.threads =
+        request.threads > 0 ? request.threads : std::max(1, cores / std::max(1, mpi.local_size()));
+    const long shard_runs = std::max(
+        0L, (plan->size() - outcome.shard.index + outcome.shard.count - 1) / outcome.shard.count);
+    const int capped = SweepRunOptions::ThreadCap(options.threads, shard_runs, cores);
+    if (request.threads > capped && mpi.rank() == 0 && warn)
+      warn(
+          Printf("--threads %d capped at %d: at most one thread per run of this process (%ld) and "
+                 "%d per hardware core (%d cores)",
+                 request.threads, capped, shard_runs, SweepRunOptions::kThreadsPerCore, cores));
+    options.threads = capped;
     options.progress = progress;
     say(Printf("sweep: plan %s, %ld runs; this process: shard %s, %d thread(s)%s",
                plan->fingerprint().c_str(), plan->size(), outcome.shard.Text().c_str(),
@@ -109,7 +122,7 @@ SweepOutcome ExecuteSweep(const SweepRequest& request, const MpiSession& mpi,
     const std::vector<std::string> parts = mpi.Gather(ReadWhole(journal->path()));
     for (const std::string& text : parts)
       SweepJournal::ParseText(text, plan->fingerprint(), SweepColumns(*plan).size(), plan->size(),
-                              &gathered, nullptr);
+                              &gathered, nullptr, VerdictColumn(*plan));
   }
   if (mpi.rank() != 0) return outcome;
 

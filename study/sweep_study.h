@@ -10,6 +10,7 @@
 
 #include "study/mpi_session.h"
 #include "study/sweep_journal.h"
+#include "study/sweep_plan.h"
 #include "study/sweep_runner.h"
 #include "study/sweep_shard.h"
 
@@ -27,6 +28,7 @@ struct SweepRequest {
   bool merge_only = false;  ///< only collect the journals into the table (after SLURM shards)
   SweepShard shard;         ///< this process's shard (split further among MPI ranks)
   int threads = 0;          ///< per process; 0 = the node's cores shared among its ranks
+  long max_runs = SweepPlan::kDefaultMaxRuns;  ///< --max-runs: the most runs a plan may have
   bool plots = true;
   std::vector<std::string> command_line;
 };

@@ -30,6 +30,8 @@ struct RunCheckFlags {
   bool strict = false;     ///< --strict: a key the run does not use is an error
   bool json = false;       ///< --json: the summary's status and metrics on stdout
 };
+/// Adds --max-rows and --max-steps to `app`, bound to `flags`.
+void AddResourceLimitFlags(CLI::App* app, RunCheckFlags* flags);
 /// Adds --max-rows, --max-steps, --strict and --json to `app`, bound to `flags`.
 void AddRunCheckFlags(CLI::App* app, RunCheckFlags* flags);
 /// Prints each warning as one line "forcesync: warning: …" on stderr (even with --quiet).

@@ -36,7 +36,7 @@ void AddCommonRunFlags(CLI::App* app, std::string* plant, std::string* integrato
   app->add_flag("-q,--quiet", *quiet, "No progress or information on stderr (errors still)");
 }
 
-void AddRunCheckFlags(CLI::App* app, RunCheckFlags* flags) {
+void AddResourceLimitFlags(CLI::App* app, RunCheckFlags* flags) {
   app->add_option("--max-rows", flags->max_rows,
                   "Most trajectory rows the run may log (run.duration / log.period + 1; the log "
                   "is held in memory and written as CSV); default 1e6")
@@ -47,6 +47,10 @@ void AddRunCheckFlags(CLI::App* app, RunCheckFlags* flags) {
                   "default 2e8")
       ->type_name("N")
       ->check(CLI::PositiveNumber);
+}
+
+void AddRunCheckFlags(CLI::App* app, RunCheckFlags* flags) {
+  AddResourceLimitFlags(app, flags);
   app->add_flag("--strict", flags->strict,
                 "A key the run does not use (another controller's gain, …) is an error, not a "
                 "warning");

@@ -7,6 +7,7 @@
 #include "apps/forcesync/cli_common.h"
 #include "config/renamed_keys.h"
 #include "study/config_loader.h"
+#include "study/linearization_plan.h"
 #include "study/loop_linearization.h"
 #include "study/rig_definition.h"
 #include "study/run_output.h"
@@ -21,57 +22,44 @@ struct LinearizeOptions {
   double settle = 0.0, from = 0.0, to = 0.0, tolerance = 1e-3;
   int max_states = 400, modes = 8;
   bool linear = false, matrix = false, quiet = false;
+  RunCheckFlags checks;
+  /// Whether --boundary, --from, --to were given (an empty --boundary is refused, not ignored).
+  CLI::Option *boundary_given = nullptr, *from_given = nullptr, *to_given = nullptr;
 };
 
 int Run(const LinearizeOptions& o, const std::vector<std::string>& command_line) {
   auto info = [&](const std::string& line) {
     if (!o.quiet) std::fprintf(stderr, "%s\n", line.c_str());
   };
-  const study::RigDefinition* rig = nullptr;
-  std::unique_ptr<diagrams::RigConfig> config;
-  study::LinearizationOptions options;
-  study::BoundarySearchOptions search;
+  study::LinearizationPlan plan;
   try {
-    rig = &study::RigRegistry::Global().Get(o.rig);
-    study::ConfigRequest request;
-    request.config_file = o.config_file;
-    if (!o.plant.empty()) request.flags.push_back({"--plant", "arm.backend", o.plant});
-    request.sets = o.sets;
-    study::ResolvedConfig resolved = study::ResolveConfig(*rig, request);
-    study::ValidateConfig(*resolved.config, resolved.origin);
-    config = std::move(resolved.config);
-    std::vector<std::string> warnings = resolved.warnings;
-    if (!o.integrator.empty() && o.integrator != "rk4")
-      throw study::UsageError(
-          "--integrator: the linearisation integrates with rk4 (fixed step); "
-          "set its step with --set integrator.fixed_step=H");
-    options.kind = study::ParseOperatingPointKind(o.about);
-    options.settle_time = o.settle;
-    options.max_states = o.max_states;
-    if (o.out.empty()) throw study::UsageError("--out DIR is required");
-    if (!o.boundary_key.empty()) {
-      const config::KeyEntry<diagrams::RigConfig>* e = config->Keys().Find(o.boundary_key);
-      if (e == nullptr || !e->number || !e->replaced_by.empty())
-        throw study::UsageError("--boundary " + o.boundary_key +
-                                ": not a numeric key of the rig '" + std::string(rig->name()) +
-                                "' (see 'forcesync keys --rig " + std::string(rig->name()) + "')");
-      search.key = e->key;
-      if (search.key != o.boundary_key)
-        warnings.push_back("--boundary " + o.boundary_key + ": " +
-                           config::DeprecationMessage(o.boundary_key, search.key));
-      search.low = o.from;
-      search.high = o.to;
-      search.log = !o.linear;
-      search.relative_tolerance = o.tolerance;
-      if (!(o.from < o.to))
-        throw study::UsageError("--boundary needs --from LO --to HI with LO < HI");
-    }
-    study::PrepareOutputDirectory(o.out);
-    PrintWarnings(warnings);
+    const study::RigDefinition& rig = study::RigRegistry::Global().Get(o.rig);
+    study::LinearizationRequest request;
+    request.config.config_file = o.config_file;
+    if (!o.plant.empty()) request.config.flags.push_back({"--plant", "arm.backend", o.plant});
+    request.config.sets = o.sets;
+    request.integrator = o.integrator;
+    request.about = o.about;
+    request.settle = o.settle;
+    request.max_states = o.max_states;
+    request.modes = o.modes;
+    if (o.boundary_given->count() > 0) request.boundary = o.boundary_key;
+    if (o.from_given->count() > 0) request.from = o.from;
+    if (o.to_given->count() > 0) request.to = o.to;
+    request.tolerance = o.tolerance;
+    request.linear = o.linear;
+    request.limits.max_rows = o.checks.max_rows;
+    request.limits.max_steps = o.checks.max_steps;
+    request.out = o.out;
+    plan = study::PlanLinearization(rig, request);
+    PrintWarnings(plan.warnings);
   } catch (const study::UsageError& e) {
     PrintError(std::string("linearize: ") + e.what());
     return kExitUsage;
   }
+  const study::RigDefinition* rig = plan.rig;
+  const diagrams::RigConfig* config = plan.config.get();
+  const study::LinearizationOptions& options = plan.options;
   nlohmann::json out;
   try {
     const study::LoopLinearization l = study::LinearizeLoop(*rig, *config, options);
@@ -96,7 +84,8 @@ int Run(const LinearizeOptions& o, const std::vector<std::string>& command_line)
     }
     for (const std::string& note : l.notes) info("linearize: note: " + note);
     out = study::LinearizationJson(l, 40, o.matrix);
-    if (!search.key.empty()) {
+    if (plan.search) {
+      const study::BoundarySearchOptions& search = *plan.search;
       info("linearize: bisection on " + search.key + " ...");
       const study::BoundarySearchResult b =
           study::FindStabilityBoundary(*rig, *config, options, search);
@@ -107,12 +96,13 @@ int Run(const LinearizeOptions& o, const std::vector<std::string>& command_line)
                           search.key.c_str(), b.boundary, b.stable_below ? "below" : "above",
                           b.stable_value, b.unstable_value, b.steps.size()));
       else
-        info("linearize: no boundary in the bracket: " + b.note);
+        PrintWarnings({study::Printf("linearize: no stability boundary of %s lies in [%g, %g]: %s",
+                                     search.key.c_str(), search.low, search.high, b.note.c_str())});
       out["boundary"] = study::BoundarySearchJson(b);
     }
     out["command_line"] = command_line;
     out["rig"] = std::string(rig->name());
-    analysis::JsonSummary::WriteTo(out, std::filesystem::path(o.out) / "linearization.json");
+    analysis::JsonSummary::WriteTo(out, plan.out.path() / "linearization.json");
   } catch (const study::UsageError& e) {
     PrintError(std::string("linearize: ") + e.what());
     return kExitUsage;
@@ -140,21 +130,24 @@ Command AddLinearizeCommand(CLI::App& app) {
                   "orbit) | equilibrium | periodic-orbit")
       ->type_name("KIND");
   cmd->add_option("--settle", o->settle,
-                  "Run this long before linearising [s] (default 0: the config's duration)")
+                  "Run this long before linearising [s] (default 0: the config's duration; "
+                  "bounded as run.duration is, with --max-rows and --max-steps)")
       ->type_name("S");
   cmd->add_option("--max-states", o->max_states, "Refuse loops with more dynamic states (400)")
       ->type_name("N");
   cmd->add_option("--modes", o->modes, "How many modes to print (8)")->type_name("N");
-  cmd->add_option("--boundary", o->boundary_key,
-                  "Predict the stability boundary of this numeric key by bisection on the "
-                  "spectral radius (with --from, --to)")
-      ->type_name("KEY");
-  cmd->add_option("--from", o->from, "Bracket low end")->type_name("LO");
-  cmd->add_option("--to", o->to, "Bracket high end")->type_name("HI");
+  o->boundary_given =
+      cmd->add_option("--boundary", o->boundary_key,
+                      "Predict the stability boundary of this numeric key by bisection on the "
+                      "spectral radius (with --from, --to)")
+          ->type_name("KEY");
+  o->from_given = cmd->add_option("--from", o->from, "Bracket low end")->type_name("LO");
+  o->to_given = cmd->add_option("--to", o->to, "Bracket high end")->type_name("HI");
   cmd->add_option("--tolerance", o->tolerance, "Relative width of the final bracket (1e-3)")
       ->type_name("TOL");
   cmd->add_flag("--linear", o->linear, "Bisect linearly (default: geometrically)");
   cmd->add_flag("--matrix", o->matrix, "Also write the Jacobian and state names to the JSON");
+  AddResourceLimitFlags(cmd, &o->checks);
   c.run = [o](const std::vector<std::string>& command_line) { return Run(*o, command_line); };
   return c;
 }

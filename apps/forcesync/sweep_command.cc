@@ -19,7 +19,9 @@ struct SweepOptions {
   std::string sweep_file, out, shard, rig;
   std::vector<std::string> sets;
   int threads = 0;
+  long max_runs = study::SweepPlan::kDefaultMaxRuns;
   bool resume = false, merge = false, no_plots = false, quiet = false;
+  CLI::Option* shard_given = nullptr;  ///< an empty --shard is refused, not ignored
 };
 
 std::string Counts(const std::array<long, 5>& v) {
@@ -68,11 +70,12 @@ int RunSweepCommand(const SweepOptions& o, const std::vector<std::string>& comma
   request.resume = o.resume;
   request.merge_only = o.merge;
   request.threads = o.threads;
+  request.max_runs = o.max_runs;
   request.plots = !o.no_plots;
   request.command_line = command_line;
   study::SweepOutcome outcome;
   try {
-    if (!o.shard.empty()) request.shard = study::SweepShard::Parse(o.shard);
+    if (o.shard_given->count() > 0) request.shard = study::SweepShard::Parse(o.shard);
     if (o.threads < 0) throw study::UsageError("--threads must be >= 0 (0 = every core)");
     outcome = study::ExecuteSweep(request, *mpi, progress, info,
                                   [](const std::string& w) { PrintWarnings({w}); });
@@ -129,12 +132,19 @@ Command AddSweepCommand(CLI::App& app) {
       ->allow_extra_args(false);
   sweep
       ->add_option("--threads", o->threads,
-                   "Worker threads (default 0: every core, shared among the MPI ranks of a node)")
+                   "Worker threads (default 0: every core, shared among the MPI ranks of a node); "
+                   "capped with a warning at the runs to do and 4 per hardware core")
       ->type_name("N");
   sweep
-      ->add_option("--shard", o->shard,
-                   "Run only the runs with index = i mod N (e.g. one SLURM array task each)")
-      ->type_name("i/N");
+      ->add_option("--max-runs", o->max_runs,
+                   "Most runs a sweep may have (default 1e6, at most 1e8): every run is drawn and "
+                   "checked before the first starts")
+      ->type_name("N");
+  o->shard_given =
+      sweep
+          ->add_option("--shard", o->shard,
+                       "Run only the runs with index = i mod N (e.g. one SLURM array task each)")
+          ->type_name("i/N");
   sweep->add_flag("--resume", o->resume,
                   "Continue a sweep that DIR holds: run only what its journals lack");
   sweep->add_flag("--merge", o->merge,

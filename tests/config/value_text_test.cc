@@ -41,7 +41,7 @@ TEST(ValueTextTest, WholeNumbersMayBeWrittenAsNumbersThatAreWhole) {
   // 1e9 is a whole number — too large, not malformed (issue 19: "count: 1e9 told 'is not a whole
   // number'").
   EXPECT_EQ(Refusal([] { ParseWhole("count", "1e9", 1, 1000000); }),
-            "count = 1e9 is out of range; allowed: a whole number from 1 to 1000000");
+            "count = 1e9 is out of range (too large); allowed: a whole number from 1 to 1000000");
   EXPECT_EQ(Refusal([] { ParseWhole("count", "-2", 0, 10); }),
             "count = -2 is out of range; allowed: a whole number from 0 to 10");
   EXPECT_THAT(Refusal([] { ParseWhole("n", "inf", 0, 10); }), HasSubstr("is not a whole number"));
