@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
@@ -30,6 +31,8 @@
 #include <thread>
 #include <vector>
 
+#include "study/sweep_journal.h"
+#include "tests/support/emulate_process.h"
 #include "tests/support/test_directory.h"
 
 extern char** environ;
@@ -69,6 +72,12 @@ struct RunOptions {
   bool as_nobody = false;
   /// Called with the child's pid while it runs (e.g. to signal it).
   std::function<void(pid_t)> while_running;
+  /// RLIMIT_NPROC of the child (0 = none), set after the switch to nobody (root is not bound by
+  /// it): the threads it may start, counting every process of nobody's.
+  rlim_t nproc_limit = 0;
+  /// SIGKILL the child after this long [s] (0 = never): a read that blocks fails the test
+  /// instead of hanging it.
+  double kill_after = 60.0;
 };
 
 std::string ReadFile(const fs::path& path) {
@@ -102,6 +111,13 @@ std::set<std::string> FilesUnder(const fs::path& dir) {
   for (const auto& e : fs::recursive_directory_iterator(dir))
     if (e.is_regular_file()) files.insert(fs::relative(e.path(), dir).string());
   return files;
+}
+
+/// A sweep journal's line for `body` (the row's CSV) with a checksum that holds.
+std::string SweepJournalLine(const std::string& body) {
+  char hex[16];
+  std::snprintf(hex, sizeof hex, "%08x", forcesync::study::SweepJournal::Crc32(body));
+  return body + "," + hex;
 }
 
 class ForcesyncHardeningTest : public ::testing::Test {
@@ -152,6 +168,10 @@ class ForcesyncHardeningTest : public ::testing::Test {
         if (::setgroups(1, &nogroup) != 0 || ::setgid(65534) != 0 || ::setuid(65534) != 0)
           ::_exit(126);
       }
+      if (options.nproc_limit > 0) {
+        const struct rlimit limit { options.nproc_limit, options.nproc_limit };
+        ::setrlimit(RLIMIT_NPROC, &limit);
+      }
       ::execve(argv[0], argv.data(), env.data());
       ::_exit(127);
     }
@@ -162,10 +182,23 @@ class ForcesyncHardeningTest : public ::testing::Test {
       ADD_FAILURE() << "fork failed";
       return o;
     }
+    std::atomic<bool> ended{false};
+    std::thread watchdog([&] {
+      const auto deadline = start + std::chrono::duration<double>(options.kill_after);
+      while (options.kill_after > 0 && !ended) {
+        if (std::chrono::steady_clock::now() > deadline) {
+          ::kill(pid, SIGKILL);
+          return;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+    });
     if (options.while_running) options.while_running(pid);
     int status = 0;
     struct rusage usage {};
     ::wait4(pid, &status, 0, &usage);
+    ended = true;
+    watchdog.join();
     o.wall_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (WIFEXITED(status)) o.status = WEXITSTATUS(status);
@@ -833,6 +866,334 @@ TEST_F(ForcesyncHardeningTest, KeysShowRangeControllersAndRigs) {
   EXPECT_NE(line_of("integrator.fixed_step").find("all; rk4"), std::string::npos);
   EXPECT_NE(line_of("arm.m1").find("  arm  "), std::string::npos);
   EXPECT_EQ(line_of("controller_period"), "");  // deprecated spellings are not listed
+}
+
+// --- The second round (issue 19) -----------------------------------------------------------------
+
+/// A small sweep file: three 0.05 s runs of the analytic arm (`extra` appended, e.g. a section).
+std::string SmallSweep(const std::string& grid = "  inner.K2: [5, 6, 7]\n") {
+  return "name: small\nbase: {run.duration: 0.05, arm.backend: analytic}\ngrid:\n" + grid;
+}
+
+// Item 1: a sweep file is read by the reader every config file is read by, with its limits.
+TEST_F(ForcesyncHardeningTest, Round2SweepFilesHaveTheLimitsOfEveryConfigFile) {
+  struct Case {
+    std::string yaml;
+    std::vector<std::string> needles;
+  };
+  std::string deep;
+  for (int i = 0; i < 5000; ++i) deep += "{a: ";
+  const std::vector<Case> cases = {
+      {"name: t\nbase: &b {x: *b}\ngrid:\n  inner.K2: [5]\n", {"x.yaml:2:", "alias cycle"}},
+      {"name: t\nbase: {human: &h {k_h: *h}}\ngrid:\n  inner.K2: [5]\n",
+       {"x.yaml:2:", "alias cycle"}},
+      {SmallSweep() + "---\nname: other\n", {"x.yaml:5:", "a second YAML document"}},
+      {SmallSweep() + "---\n", {"x.yaml:5:", "a second YAML document"}},
+      {AliasBomb(30) + SmallSweep(), {"x.yaml:", "aliases expand the document beyond"}},
+      {"name: t\nbase: " + deep + "1" + std::string(5000, '}') + "\ngrid:\n  inner.K2: [5]\n",
+       {"x.yaml:2:", "nested deeper than 16 levels"}},
+      {"# " + std::string(2u << 20, 'x') + "\n" + SmallSweep(), {"larger than 1048576 bytes"}},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.yaml.substr(0, 80));
+    WriteFile(dir_ / "x.yaml", c.yaml);
+    const Outcome o =
+        Run({"sweep", "--config", (dir_ / "x.yaml").string(), "--out", (dir_ / "out").string()});
+    EXPECT_EQ(o.signal, 0) << "killed by signal " << o.signal;
+    ExpectUsageError(o, c.needles);
+    EXPECT_FALSE(fs::exists(dir_ / "out"));
+  }
+}
+
+// Item 2: what is not a regular file is refused at once by every command that reads a file.
+TEST_F(ForcesyncHardeningTest, Round2WhatIsNotARegularFileIsRefusedByEveryCommand) {
+  const fs::path fifo = dir_ / "fifo.yaml";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::string out = (dir_ / "out").string();
+  const std::vector<std::vector<std::string>> commands = {
+      {"sweep"}, {"simulate"}, {"linearize"}, {"paper"}, {"hardware", "--dry-run"}};
+  for (const auto& command : commands) {
+    for (const auto& [file, kind] :
+         {std::pair<std::string, std::string>{"/dev/zero", "a character device"},
+          {fifo.string(), "a FIFO"},
+          {dir_.string(), "a directory"}}) {
+      SCOPED_TRACE(command[0] + " --config " + file);
+      std::vector<std::string> args = command;
+      args.insert(args.end(), {"--config", file, "--out", out});
+      const Outcome o = Run(args, {.kill_after = 10});
+      ExpectUsageError(o, {file, "it is " + kind, "a config file must be a regular file"});
+      EXPECT_LT(o.wall_seconds, 5.0);
+      EXPECT_FALSE(fs::exists(out));
+    }
+  }
+}
+
+// Item 3: too many --threads are capped with a warning; a thread that cannot start runs nothing.
+TEST_F(ForcesyncHardeningTest, Round2ThreadsAreCappedAndAFailedStartRunsNothing) {
+  WriteFile(dir_ / "s.yaml", SmallSweep());
+  const fs::path out = dir_ / "capped";
+  const Outcome o = Run({"sweep", "--config", (dir_ / "s.yaml").string(), "--threads", "50000",
+                         "--no-plots", "--out", out.string()});
+  ASSERT_EQ(o.status, 0) << o.err;
+  ExpectWithinBounds(o);
+  EXPECT_NE(o.err.find("forcesync: warning: --threads 50000 capped at 3: at most one thread per "
+                       "run of this process (3) and 4 per hardware core"),
+            std::string::npos)
+      << o.err;
+  EXPECT_NE(o.err.find("3 thread(s)"), std::string::npos) << o.err;
+  EXPECT_TRUE(fs::exists(out / "results.csv"));
+  const nlohmann::json info = nlohmann::json::parse(ReadFile(out / "run_info.json"));
+  EXPECT_EQ(info["threads"], 3);
+
+  // As nobody with room for one more thread (RLIMIT_NPROC 2; root is not bound by it): the second
+  // worker cannot start. Nothing runs, the journal holds only its header, no table, exit 1.
+  fs::permissions(dir_, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
+                            fs::perms::others_read | fs::perms::others_exec);
+  fs::create_directory(dir_ / "nobody");
+  ::chown((dir_ / "nobody").c_str(), 65534, 65534);
+  fs::copy_file(dir_ / "s.yaml", dir_ / "nobody" / "s.yaml");
+  ::chown((dir_ / "nobody" / "s.yaml").c_str(), 65534, 65534);
+  if (::geteuid() != 0) GTEST_SKIP() << "needs root to run as nobody with RLIMIT_NPROC";
+  const fs::path failed = dir_ / "nobody" / "out";
+  const Outcome f = Run({"sweep", "--config", (dir_ / "nobody" / "s.yaml").string(), "--threads",
+                         "3", "--no-plots", "--out", failed.string()},
+                        {.as_nobody = true, .nproc_limit = 2});
+  EXPECT_EQ(f.status, 1) << f.err;
+  ExpectWithinBounds(f);
+  EXPECT_NE(f.err.find("forcesync: error: sweep: could not start worker thread"), std::string::npos)
+      << f.err;
+  EXPECT_NE(f.err.find("no run was started: give fewer --threads"), std::string::npos) << f.err;
+  const std::string journal = ReadFile(failed / "journal" / "shard-0-of-1.csv");
+  EXPECT_EQ(CountLines(journal), 1) << journal;  // the header only
+  EXPECT_FALSE(fs::exists(failed / "results.csv"));
+}
+
+// Item 5: linearize checks every argument before any work and creates nothing on a refusal.
+TEST_F(ForcesyncHardeningTest, Round2LinearizeChecksEveryArgumentBeforeAnyWork) {
+  const fs::path out = dir_ / "lin";
+  struct Case {
+    std::vector<std::string> args;
+    std::vector<std::string> needles;
+  };
+  const std::vector<Case> cases = {
+      {{"--boundary", "nope.key", "--from", "1", "--to", "2"},
+       {"--boundary nope.key", "not a numeric key"}},
+      {{"--boundary", "run.scenario", "--from", "1", "--to", "2"}, {"not a numeric key"}},
+      {{"--set", "run.scenario=arbitrary", "--set", "run.controller=nn", "--boundary", "inner.K9",
+        "--from", "1", "--to", "10"},
+       {"--boundary inner.K9", "not a numeric key"}},
+      {{"--boundary", "inner.K2", "--from", "10", "--to", "1"}, {"[10, 1]", "low < high"}},
+      {{"--boundary", "inner.K2", "--from", "-1", "--to", "10"}, {"log bisection needs low > 0"}},
+      {{"--boundary", "inner.K2", "--linear", "--from", "-1", "--to", "10"},
+       {"the bracket's low end", "inner.K2 = -1"}},
+      {{"--boundary", "inner.K2", "--from", "1"}, {"needs the bracket --from LO --to HI"}},
+      {{"--from", "1", "--to", "2"}, {"--from without --boundary KEY"}},
+      {{"--to", "2"}, {"--to without --boundary KEY"}},
+      {{"--boundary", ""}, {"--boundary \"\"", "give a numeric key"}},
+      {{"--settle", "-1"}, {"--settle -1", ">= 0 s"}},
+      {{"--settle", "1e300"}, {"run.duration = 1e+300", "[1e-6, 1e6] s", "--settle 1e+300"}},
+      {{"--settle", "5000"}, {"5e+06 rows", "--max-rows"}},
+      {{"--max-states", "0"}, {"--max-states 0", ">= 1"}},
+      {{"--set", "run.scenario=periodic", "--set", "run.controller=learning"},
+       {"4016 dynamic states", "over the limit of 400", "--max-states"}},
+      {{"--set", "sensor.noise=0.1"}, {"sensor noise", "sensor.noise = 0"}},
+      {{"--integrator", "dopri5"}, {"--integrator", "rk4"}},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.args[0] + " " + c.args.back());
+    std::vector<std::string> args{"linearize"};
+    args.insert(args.end(), c.args.begin(), c.args.end());
+    args.insert(args.end(), {"--out", out.string()});
+    const Outcome o = Run(args);
+    ExpectUsageError(o, c.needles);
+    EXPECT_LT(o.cpu_seconds, 1.0) << "work done before the refusal?";
+    EXPECT_FALSE(fs::exists(out));
+  }
+}
+
+// Item 6: a hardware run and a dry run keep the output directory's rule of simulate.
+TEST_F(ForcesyncHardeningTest, Round2HardwareRunsRemoveTheStaleFilesOfTheRunBefore) {
+  const int master_port = forcesync::test::FreeUdpPort();
+  forcesync::test::EmulateProcess emulator(
+      FORCESYNC_BINARY, dir_,
+      {"--rig", "wrist", "--can",
+       "cannelloni:127.0.0.1:" + std::to_string(master_port) + "?local=0", "--netft", "127.0.0.1:0",
+       "--log", (dir_ / "emulate.jsonl").string(), "--duration", "60"});
+  ASSERT_TRUE(emulator.WaitReady()) << emulator.Stderr();
+  auto hardware = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args{
+        "hardware",
+        "--config",
+        std::string(FORCESYNC_SOURCE_DIR) + "/examples/rigs/emulated_wrist.yaml",
+        "--out",
+        (dir_ / "hw").string(),
+        "--set",
+        "can.uri=cannelloni:" + emulator.cannelloni() + "?local=" + std::to_string(master_port),
+        "--set",
+        "netft.port=" + std::to_string(emulator.netft_port()),
+        "-q"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return Run(args);
+  };
+  // An earlier plotted run's directory: its summary lists the plots and the latencies.
+  fs::create_directory(dir_ / "hw");
+  const std::vector<std::string> plots{"angle.png", "torque.png", "drive.png", "estimates.png",
+                                       "latency.png"};
+  nlohmann::json earlier = {{"tool", "forcesync"}, {"world", "hardware"}};
+  earlier["files"] = {"trajectory.csv", "latency.csv", "summary.json"};
+  for (const std::string& p : plots) {
+    WriteFile(dir_ / "hw" / p, "an old plot\n");
+    earlier["files"].push_back(p);
+  }
+  WriteFile(dir_ / "hw" / "summary.json", earlier.dump());
+  WriteFile(dir_ / "hw" / "notes.txt", "mine\n");
+  const Outcome run =
+      hardware({"--scenario", "point-to-point", "--controller", "impedance", "--duration", "0.3",
+                "--no-plots", "--set", "limits.deadline_misses=100000"});
+  ASSERT_TRUE(fs::exists(dir_ / "hw" / "summary.json")) << run.err;
+  EXPECT_EQ(run.status, 0) << run.err;
+  ExpectWithinBounds(run);
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(dir_ / "hw" / "summary.json"));
+  std::set<std::string> removed;
+  for (const auto& f : j["removed_stale_files"]) removed.insert(f.get<std::string>());
+  EXPECT_EQ(removed, std::set<std::string>(plots.begin(), plots.end()));
+  for (const std::string& p : plots) EXPECT_FALSE(fs::exists(dir_ / "hw" / p)) << p;
+  EXPECT_EQ(FilesUnder(dir_ / "hw"),
+            (std::set<std::string>{"trajectory.csv", "latency.csv", "summary.json", "notes.txt"}));
+
+  // A dry run into that run's directory: its trajectory, latencies and summary go.
+  const Outcome dry = hardware({"--dry-run"});
+  EXPECT_EQ(dry.status, 0) << dry.err;
+  ExpectWithinBounds(dry);
+  EXPECT_EQ(FilesUnder(dir_ / "hw"), (std::set<std::string>{"preflight.json", "notes.txt"}));
+  const nlohmann::json p = nlohmann::json::parse(ReadFile(dir_ / "hw" / "preflight.json"));
+  EXPECT_EQ(p["files"], nlohmann::json({"preflight.json"}));
+  removed.clear();
+  for (const auto& f : p["removed_stale_files"]) removed.insert(f.get<std::string>());
+  EXPECT_EQ(removed, (std::set<std::string>{"trajectory.csv", "latency.csv", "summary.json"}));
+}
+
+// Item 9: the smaller ones.
+TEST_F(ForcesyncHardeningTest, Round2RangesFollowOneRule) {
+  const std::string out = (dir_ / "out").string();
+  struct Case {
+    std::string range;
+    std::vector<std::string> needles;
+  };
+  const std::vector<Case> cases = {
+      {"{lin: [10, 5], count: 3}", {"x.yaml:4:", "a range needs low < high (got 10, 5)", "a list"}},
+      {"{log: [10, 5], count: 3}", {"x.yaml:4:", "a range needs low < high (got 10, 5)"}},
+      {"{lin: [5, 5], count: 3}", {"x.yaml:4:", "an empty range", "a list: [5]"}},
+      {"{lin: [5, 5], count: 1}", {"x.yaml:4:", "count = 1 is out of range", "from 2 to"}},
+      {"{lin: [1, 5], count: 1}", {"x.yaml:4:", "count = 1 is out of range"}},
+      {"{lin: [1, 5], count: 1e9}",
+       {"x.yaml:4:", "count = 1e9 is out of range (too large)", "from 2 to 1000000"}},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.range);
+    WriteFile(dir_ / "x.yaml", SmallSweep("  inner.K2: " + c.range + "\n"));
+    ExpectUsageError(Run({"sweep", "--config", (dir_ / "x.yaml").string(), "--out", out}),
+                     c.needles);
+    EXPECT_FALSE(fs::exists(out));
+  }
+  // An ascending range of two or more values runs.
+  WriteFile(dir_ / "ok.yaml", SmallSweep("  inner.K2: {lin: [5, 6], count: 2}\n"));
+  const Outcome ok = Run({"sweep", "--config", (dir_ / "ok.yaml").string(), "--no-plots", "-q",
+                          "--out", (dir_ / "ok").string()});
+  EXPECT_EQ(ok.status, 0) << ok.err;
+}
+
+TEST_F(ForcesyncHardeningTest, Round2EmptyFlagsContradictionsAndBlameAreRefusedAsSuch) {
+  WriteFile(dir_ / "s.yaml", SmallSweep());
+  const std::string sweep = (dir_ / "s.yaml").string(), out = (dir_ / "out").string();
+  ExpectUsageError(Run({"sweep", "--config", sweep, "--shard", "", "--out", out}),
+                   {"--shard ''", "expected i/N"});
+  ExpectUsageError(Run({"sweep", "--config", sweep, "--merge", "--resume", "--out", out}),
+                   {"--merge and --resume together", "give one"});
+  // An out-of-range --set is blamed on the --set, not on a line of the sweep file.
+  const Outcome set =
+      Run({"sweep", "--config", sweep, "--set", "controller.period=5", "--out", out});
+  ExpectUsageError(set, {"--set controller.period=5: ", "controller.period = 5 is out of range"});
+  EXPECT_EQ(set.err.find("s.yaml:"), std::string::npos) << set.err;
+  // 1e7 Monte Carlo runs: refused before any is drawn, naming the limit and the flag.
+  WriteFile(dir_ / "mc.yaml",
+            "name: mc\nbase: {run.duration: 0.05}\nmonte_carlo:\n  runs: 10000000\n  parameters:\n"
+            "    human.k_h: {uniform: [20, 200]}\n");
+  ExpectUsageError(Run({"sweep", "--config", (dir_ / "mc.yaml").string(), "--out", out}),
+                   {"mc.yaml:3:", "10000000 runs", "over the limit of 1000000 runs", "--max-runs"});
+  const Outcome raised = Run(
+      {"sweep", "--config", (dir_ / "mc.yaml").string(), "--max-runs", "200000000", "--out", out});
+  ExpectUsageError(raised, {"--max-runs 200000000 is out of range", "1 to 100000000"});
+  // paper --cases with an empty name.
+  for (const std::string cases : {",", "", "periodic,,arbitrary", "periodic,"}) {
+    SCOPED_TRACE("--cases '" + cases + "'");
+    ExpectUsageError(Run({"paper", "--cases", cases, "--out", out}),
+                     {"--cases '" + cases + "'", "an empty case name"});
+  }
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(ForcesyncHardeningTest, Round2JournalLinesThatCannotBeTrustedAreRunAgain) {
+  WriteFile(dir_ / "s.yaml", SmallSweep());
+  const std::string sweep = (dir_ / "s.yaml").string();
+  for (const std::string damage : {"no final newline", "unknown verdict"}) {
+    SCOPED_TRACE(damage);
+    const fs::path out = dir_ / (damage == "unknown verdict" ? "forged" : "cut");
+    ASSERT_EQ(Run({"sweep", "--config", sweep, "--no-plots", "-q", "--out", out.string()}).status,
+              0);
+    const std::string table = ReadFile(out / "results.csv");
+    const fs::path journal = out / "journal" / "shard-0-of-1.csv";
+    std::vector<std::string> lines = Lines(ReadFile(journal));
+    ASSERT_EQ(lines.size(), 4u);
+    std::string text;
+    if (damage == "no final newline") {
+      for (size_t i = 0; i < lines.size(); ++i)
+        text += lines[i] + (i + 1 < lines.size() ? "\n" : "");
+    } else {
+      // A line whose checksum holds but whose verdict no version of forcesync writes.
+      std::string body = lines[3].substr(0, lines[3].rfind(','));
+      const size_t v = body.find(",bounded,");
+      ASSERT_NE(v, std::string::npos) << body;
+      body.replace(v, 9, ",wobbly,");
+      lines[3] = SweepJournalLine(body);
+      for (const std::string& l : lines) text += l + "\n";
+    }
+    WriteFile(journal, text);
+    fs::remove(out / "results.csv");
+    const Outcome o =
+        Run({"sweep", "--config", sweep, "--resume", "--no-plots", "--out", out.string()});
+    EXPECT_EQ(o.status, 0) << o.err;
+    ExpectWithinBounds(o);
+    EXPECT_NE(o.err.find("resumed: 2 run(s)"), std::string::npos) << o.err;
+    EXPECT_NE(o.err.find("1 torn journal line(s) ignored"), std::string::npos) << o.err;
+    EXPECT_NE(o.err.find("1 run here"), std::string::npos) << o.err;
+    EXPECT_EQ(ReadFile(out / "results.csv"), table);
+  }
+}
+
+TEST_F(ForcesyncHardeningTest, Round2LinearizeSaysWhatItFoundOrDidNot) {
+  // The adaptive controller does not read learning.period: searching it is warned about.
+  const Outcome unused =
+      Run({"linearize", "--plant", "analytic", "--set", "run.controller=adaptive", "--boundary",
+           "learning.period", "--from", "1", "--to", "2", "-q", "--out", (dir_ / "u").string()},
+          {.kill_after = 100});
+  EXPECT_NE(unused.err.find("forcesync: warning: --boundary learning.period: key "
+                            "'learning.period' is not used by this run (controller adaptive"),
+            std::string::npos)
+      << unused.err;
+  // Stable at both ends: a warning (even with -q) that no boundary lies in the bracket, exit 0,
+  // and boundary.found false in linearization.json.
+  const fs::path out = dir_ / "both";
+  const Outcome o = Run({"linearize", "--plant", "analytic", "--boundary", "inner.K2", "--from",
+                         "5", "--to", "6", "-q", "--out", out.string()});
+  EXPECT_EQ(o.status, 0) << o.err;
+  ExpectWithinBounds(o);
+  EXPECT_NE(o.err.find("forcesync: warning: linearize: no stability boundary of inner.K2 lies in "
+                       "[5, 6]: the loop is stable at both ends"),
+            std::string::npos)
+      << o.err;
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(out / "linearization.json"));
+  EXPECT_FALSE(j["boundary"]["found"].get<bool>());
 }
 
 }  // namespace
