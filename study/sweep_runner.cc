@@ -6,7 +6,6 @@
 #include <condition_variable>
 #include <exception>
 #include <mutex>
-#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -105,7 +104,7 @@ SweepRunReport RunSweep(const SweepPlan& plan, const std::set<long>& done, Sweep
     pool.reserve(static_cast<size_t>(threads));
     try {
       for (int t = 0; t < threads; ++t) pool.emplace_back(gated);
-    } catch (const std::system_error& e) {
+    } catch (const std::exception& e) {  // std::system_error (EAGAIN), or std::bad_alloc
       const size_t started = pool.size();
       {
         std::lock_guard<std::mutex> lock(gate_mutex);

@@ -38,7 +38,9 @@ study::ConfigRequest Request(const PaperOptions& o) {
 
 study::StudyOptions Options(const PaperOptions& o) {
   study::StudyOptions options;
-  if (o.cases_given->count() > 0) options.cases = study::StudyOptions::ParseCases(o.cases);
+  for (const std::string& list : o.cases)
+    for (std::string& name : study::StudyOptions::ParseCases(list))
+      options.cases.push_back(std::move(name));
   options.limits.max_rows = o.checks.max_rows;
   options.limits.max_steps = o.checks.max_steps;
   options.strict = o.checks.strict;
@@ -116,13 +118,13 @@ Command AddPaperCommand(CLI::App& app) {
   AddCommonRunFlags(c.app, &paper->plant, &paper->integrator, &paper->config_file, &paper->sets,
                     &paper->out, &paper->quiet);
   AddRunCheckFlags(c.app, &paper->checks);
-  paper->cases_given =
-      c.app
-          ->add_option("--cases", paper->cases,
-                       "Only these cases (comma-separated): a scenario (point-to-point, periodic, "
-                       "arbitrary: both of its runs) or a run name (periodic-learning, …); the "
-                       "bounds of the others are skipped")
-          ->type_name("LIST");
+  c.app
+      ->add_option("--cases", paper->cases,
+                   "Only these cases (comma-separated; repeatable): a scenario (point-to-point, "
+                   "periodic, arbitrary: both of its runs) or a run name (periodic-learning, …); "
+                   "the bounds of the others are skipped")
+      ->type_name("LIST")
+      ->allow_extra_args(false);
   c.app
       ->add_option("--jobs", paper->jobs,
                    "Runs in parallel (each builds its own diagram; the results and the report "

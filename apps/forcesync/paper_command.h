@@ -16,8 +16,7 @@ struct PaperOptions {
   std::vector<std::string> sets;
   bool quiet = false;
   bool no_plots = false;                  ///< --no-plots
-  std::string cases;                      ///< --cases, as given (comma-separated)
-  CLI::Option* cases_given = nullptr;     ///< whether --cases was given (an empty one is refused)
+  std::vector<std::string> cases;         ///< each --cases as given (comma-separated); none: all
   int jobs = 1;                           ///< --jobs
   RunCheckFlags checks;                   ///< --max-rows, --max-steps, --strict, --json
   std::vector<std::string> command_line;  ///< argv, recorded in the report and summary.json

@@ -204,5 +204,28 @@ TEST(YamlConfigReaderTest, WhatIsNotARegularFileIsRefusedAtOnce) {
   std::filesystem::remove(fifo);
 }
 
+// The limits alone, for a file whose content is read another way (a sweep file, with lists):
+// lists pass, and every limit of a config file holds.
+TEST(YamlConfigReaderTest, CheckLimitsAloneAcceptsListsAndRefusesWhatACostlyFileHolds) {
+  EXPECT_NO_THROW(YamlConfigReader::CheckLimits("grid:\n  a: [1, 2]\nb: {lin: [1, 5]}\n", "s"));
+  auto refusal = [](const std::string& text) {
+    try {
+      YamlConfigReader::CheckLimits(text, "s.yaml");
+    } catch (const UsageError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_THAT(refusal("base: &b {x: *b}\n"), HasSubstr("s.yaml:1:"));
+  EXPECT_THAT(refusal("base: &b {x: *b}\n"), HasSubstr("alias cycle"));
+  EXPECT_THAT(refusal("base: {human: &h {k_h: *h}}\n"), HasSubstr("alias cycle"));
+  EXPECT_THAT(refusal("a: [&l [*l]]\n"), HasSubstr("alias cycle"));
+  EXPECT_THAT(refusal("a: 1\n---\nb: 2\n"), HasSubstr("s.yaml:2:1: a second YAML document"));
+  EXPECT_THAT(refusal("a: [1\n"), HasSubstr("YAML parse error"));
+  const std::filesystem::path file = std::filesystem::path(testing::TempDir()) / "lists.yaml";
+  std::ofstream(file) << "grid: {a: [1, 2]}\n";
+  EXPECT_EQ(YamlConfigReader::ReadText(file.string()), "grid: {a: [1, 2]}\n");
+}
+
 }  // namespace
 }  // namespace forcesync::config

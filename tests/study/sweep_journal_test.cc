@@ -84,6 +84,41 @@ TEST_F(SweepJournalTest, ATornLastLineAndACorruptedLineAreIgnoredAndAppendingCon
   EXPECT_EQ(rows[0].fields[1], "one");
 }
 
+TEST_F(SweepJournalTest, ALineMissingOnlyItsNewlineStaysTornWhenTheJournalIsReopened) {
+  const fs::path file = dir_ / "j.csv";
+  {
+    SweepJournal j(file, "abc", 3);
+    j.Append(Row(0, "zero"));
+    j.Append(Row(1, "one"));
+  }
+  std::string text = Read(file);
+  text.pop_back();  // only the final newline is missing: the checksum of the line still holds
+  { std::ofstream(file, std::ios::binary | std::ios::trunc) << text; }
+  {
+    SweepJournal j(file, "abc", 3);  // reopened on --resume: ends the line with a mark
+  }
+  JournalReadReport report;
+  const std::vector<SweepRow> rows = SweepJournal::ReadAll(dir_, "abc", 3, 10, &report);
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].index, 0);
+  EXPECT_EQ(report.torn_lines, 1);
+}
+
+TEST_F(SweepJournalTest, AnUnknownVerdictUnderAValidChecksumIsTornWhenTheColumnIsNamed) {
+  const fs::path file = dir_ / "j.csv";
+  {
+    SweepJournal j(file, "abc", 3);
+    j.Append(SweepRow{0, {"0", "converged", "x"}});
+    j.Append(SweepRow{1, {"1", "wobbly", "x"}});
+  }
+  EXPECT_EQ(SweepJournal::ReadAll(dir_, "abc", 3, 10).size(), 2u);  // no column named: both
+  JournalReadReport report;
+  const std::vector<SweepRow> rows = SweepJournal::ReadAll(dir_, "abc", 3, 10, &report, 1);
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].index, 0);
+  EXPECT_EQ(report.torn_lines, 1);
+}
+
 TEST_F(SweepJournalTest, OneWriterPerJournalAndOnePlanPerJournal) {
   const fs::path file = dir_ / "j.csv";
   SweepJournal j(file, "abc", 3);
