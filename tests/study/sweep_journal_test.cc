@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include "study/usage_error.h"
 #include "tests/support/test_directory.h"
@@ -23,6 +24,15 @@ class SweepJournalTest : public ::testing::Test {
   std::string Read(const fs::path& p) const {
     std::ifstream in(p, std::ios::binary);
     return std::string(std::istreambuf_iterator<char>(in), {});
+  }
+  /// The journals of dir_ hold run 0 and one torn line (row 1's).
+  void ExpectRowZeroAndOneTornLine(std::optional<size_t> verdict_column = std::nullopt) const {
+    JournalReadReport report;
+    const std::vector<SweepRow> rows =
+        SweepJournal::ReadAll(dir_, "abc", 3, 10, &report, verdict_column);
+    ASSERT_EQ(rows.size(), 1u);
+    EXPECT_EQ(rows[0].index, 0);
+    EXPECT_EQ(report.torn_lines, 1);
   }
   forcesync::test::TestDirectory scratch_{"sweep_journal_test"};
   fs::path dir_;
@@ -97,11 +107,7 @@ TEST_F(SweepJournalTest, ALineMissingOnlyItsNewlineStaysTornWhenTheJournalIsReop
   {
     SweepJournal j(file, "abc", 3);  // reopened on --resume: ends the line with a mark
   }
-  JournalReadReport report;
-  const std::vector<SweepRow> rows = SweepJournal::ReadAll(dir_, "abc", 3, 10, &report);
-  ASSERT_EQ(rows.size(), 1u);
-  EXPECT_EQ(rows[0].index, 0);
-  EXPECT_EQ(report.torn_lines, 1);
+  ExpectRowZeroAndOneTornLine();
 }
 
 TEST_F(SweepJournalTest, AnUnknownVerdictUnderAValidChecksumIsTornWhenTheColumnIsNamed) {
@@ -112,11 +118,7 @@ TEST_F(SweepJournalTest, AnUnknownVerdictUnderAValidChecksumIsTornWhenTheColumnI
     j.Append(SweepRow{1, {"1", "wobbly", "x"}});
   }
   EXPECT_EQ(SweepJournal::ReadAll(dir_, "abc", 3, 10).size(), 2u);  // no column named: both
-  JournalReadReport report;
-  const std::vector<SweepRow> rows = SweepJournal::ReadAll(dir_, "abc", 3, 10, &report, 1);
-  ASSERT_EQ(rows.size(), 1u);
-  EXPECT_EQ(rows[0].index, 0);
-  EXPECT_EQ(report.torn_lines, 1);
+  ExpectRowZeroAndOneTornLine(1);
 }
 
 TEST_F(SweepJournalTest, OneWriterPerJournalAndOnePlanPerJournal) {
