@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include "study/usage_error.h"
 #include "tests/support/test_directory.h"
@@ -23,6 +24,15 @@ class SweepJournalTest : public ::testing::Test {
   std::string Read(const fs::path& p) const {
     std::ifstream in(p, std::ios::binary);
     return std::string(std::istreambuf_iterator<char>(in), {});
+  }
+  /// The journals of dir_ hold run 0 and one torn line (row 1's).
+  void ExpectRowZeroAndOneTornLine(std::optional<size_t> verdict_column = std::nullopt) const {
+    JournalReadReport report;
+    const std::vector<SweepRow> rows =
+        SweepJournal::ReadAll(dir_, "abc", 3, 10, &report, verdict_column);
+    ASSERT_EQ(rows.size(), 1u);
+    EXPECT_EQ(rows[0].index, 0);
+    EXPECT_EQ(report.torn_lines, 1);
   }
   forcesync::test::TestDirectory scratch_{"sweep_journal_test"};
   fs::path dir_;
@@ -82,6 +92,33 @@ TEST_F(SweepJournalTest, ATornLastLineAndACorruptedLineAreIgnoredAndAppendingCon
   const std::vector<SweepRow> rows = SweepJournal::ReadAll(dir_, "abc", 3, 10);
   ASSERT_EQ(rows.size(), 1u);
   EXPECT_EQ(rows[0].fields[1], "one");
+}
+
+TEST_F(SweepJournalTest, ALineMissingOnlyItsNewlineStaysTornWhenTheJournalIsReopened) {
+  const fs::path file = dir_ / "j.csv";
+  {
+    SweepJournal j(file, "abc", 3);
+    j.Append(Row(0, "zero"));
+    j.Append(Row(1, "one"));
+  }
+  std::string text = Read(file);
+  text.pop_back();  // only the final newline is missing: the checksum of the line still holds
+  { std::ofstream(file, std::ios::binary | std::ios::trunc) << text; }
+  {
+    SweepJournal j(file, "abc", 3);  // reopened on --resume: ends the line with a mark
+  }
+  ExpectRowZeroAndOneTornLine();
+}
+
+TEST_F(SweepJournalTest, AnUnknownVerdictUnderAValidChecksumIsTornWhenTheColumnIsNamed) {
+  const fs::path file = dir_ / "j.csv";
+  {
+    SweepJournal j(file, "abc", 3);
+    j.Append(SweepRow{0, {"0", "converged", "x"}});
+    j.Append(SweepRow{1, {"1", "wobbly", "x"}});
+  }
+  EXPECT_EQ(SweepJournal::ReadAll(dir_, "abc", 3, 10).size(), 2u);  // no column named: both
+  ExpectRowZeroAndOneTornLine(1);
 }
 
 TEST_F(SweepJournalTest, OneWriterPerJournalAndOnePlanPerJournal) {
