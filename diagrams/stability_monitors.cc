@@ -350,6 +350,18 @@ systems::MonitorDecision StabilityMonitors::operator()(const systems::Context& c
                   : systems::MonitorDecision::Continue();
 }
 
+StabilityMonitors::Watch StabilityMonitors::Current() const {
+  Watch w;
+  if (law_ == Law::kNone || checks_.empty()) return w;
+  const analysis::DissipationCheck& check = checks_[CheckIndex(kCorrected, kLemma2)];
+  if (!check.started()) return w;
+  w.valid = true;
+  w.t = check.last_time();
+  w.v = check.last_value();
+  w.bound = check.initial_value() + check.supply_integral();
+  return w;
+}
+
 StabilityReport StabilityMonitors::Report() const {
   StabilityReport r;
   r.checked = true;

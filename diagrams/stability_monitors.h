@@ -89,6 +89,17 @@ class StabilityMonitors {
   /// What was found, after the run.
   StabilityReport Report() const;
 
+  /// The corrected reading's Lemma 2 check as it stands, for a live view of the run: V(t) at the
+  /// last tick seen and its bound V(t_0) + ∫ (−c f² + e f) dt, in V's unit (the interaction
+  /// space's energy). valid = false before the first tick or for a law without a theorem.
+  struct Watch {
+    bool valid = false;
+    double t = 0.0;
+    double v = 0.0;
+    double bound = 0.0;
+  };
+  Watch Current() const;
+
  private:
   enum class Law { kNone, kAdaptive, kLearning, kNetwork };
   struct Integrals {

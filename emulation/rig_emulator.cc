@@ -458,6 +458,7 @@ RigEmulatorOutcome RigEmulator::Run() {
       LogBoxChanges(now);
       LogCanChanges(now);
       LogWorld(now);
+      if (world_observer_ && physics_->started()) world_observer_(physics_->state());
       ++stats_.loop_passes;
       log_.Flush();
 

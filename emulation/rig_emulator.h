@@ -3,6 +3,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -129,6 +130,12 @@ class RigEmulator {
   /// Ends Run() soon (async-signal-safe: an atomic store and a write(2) to an eventfd).
   void RequestStop();
 
+  /// Called on Run()'s thread on every pass of its loop once the world has started, after the
+  /// physics was advanced to now: what a live view of the emulated world publishes
+  /// (study::ServeEmulatorLive). Must not block or allocate. Set it before Run().
+  using WorldObserver = std::function<void(const SimulatedWristPhysics::State& state)>;
+  void SetWorldObserver(WorldObserver observer) { world_observer_ = std::move(observer); }
+
   const RigEmulatorStats& stats() const { return stats_; }
   const RigEmulatorOptions& options() const { return options_; }
   const SimulatedWristPhysics& physics() const { return *physics_; }
@@ -171,6 +178,7 @@ class RigEmulator {
   bool last_channel_open_ = false;
   std::uint32_t last_bitrate_ = 0;
   RigEmulatorStats stats_;
+  WorldObserver world_observer_;
 };
 
 }  // namespace forcesync::emulation

@@ -3,4 +3,5 @@
 # summaries, the studies of `paper`, sweeps and Monte Carlo, linearisation, the hardware run.
 # apps/forcesync only parses arguments and prints; rigs/ registers the robots.
 forcesync_library(forcesync_study DEPS forcesync_diagrams forcesync_analysis forcesync_hardware_rig
-  forcesync_emulation forcesync_config nlohmann_json::nlohmann_json PRIVATE_DEPS yaml-cpp)
+  forcesync_emulation forcesync_config forcesync_live nlohmann_json::nlohmann_json
+  PRIVATE_DEPS yaml-cpp)

@@ -28,10 +28,39 @@ namespace fs = std::filesystem;
 using hardware::rig::RigRunOutcome;
 using hardware::rig::RigRunReport;
 
-// Records the loop's trajectory at its log period from the rig's ticks.
+// Records the loop's trajectory at its log period from the rig's ticks and, with --live, serves
+// the run live (the tuner on the loop's context, applied by the rig's executor at each tick).
 class LoggerObserver final : public hardware::rig::RigTickObserver {
  public:
-  LoggerObserver(systems::Logger* log, double period) : log_(log), period_(period) {}
+  LoggerObserver(systems::Logger* log, double period, const HardwarePlan& plan,
+                 const std::function<void(const std::string&)>& live_started)
+      : log_(log), period_(period), plan_(plan), live_started_(live_started) {}
+  void Prepare(systems::Context& loop, systems::EventExecutor& executor) override {
+    if (!plan_.live.tuned()) return;
+    live_ = std::make_unique<LiveRun>(plan_.live, &loop, period_,
+                                      "forcesync hardware --rig " + std::string(plan_.rig->name()));
+    if (live_->tuner() != nullptr) executor.SetParameterTuner(live_->tuner());
+    live_->AddTrajectoryChannels(log_, plan_.rig->roles());
+    live_->AddSupervisorChannel(kSupervisorPeriod);
+    live_->SetFinalTime(plan_.controller.config->EffectiveDuration());
+    live_->Start(live_started_);
+  }
+  void OnSupervisor(double time_s, const hardware::safety::SafetyFault& fault) override {
+    if (!live_) return;
+    const bool ok = fault.cause == hardware::safety::SafetyFaultCause::kNone;
+    live_->PublishSupervisor(time_s, ok ? 0 : 1, ok ? "running" : "fault",
+                             hardware::safety::SafetyFaultCauseName(fault.cause));
+  }
+  // After the run: its end on the supervisor's channel, the server stopped, what it recorded.
+  LiveOutcome FinishLive(const RigRunReport& report) {
+    if (!live_) return {};
+    const char* outcome = hardware::rig::RigRunOutcomeName(report.outcome);
+    live_->PublishSupervisor(report.controller_time_s,
+                             report.outcome == RigRunOutcome::kFault ? 1 : 2,
+                             report.outcome == RigRunOutcome::kFault ? "fault" : outcome,
+                             hardware::safety::SafetyFaultCauseName(report.fault.cause));
+    return live_->Finish();
+  }
   void Begin(const systems::Context& loop, long expected_ticks) override {
     log_->Bind(loop);
     const double T = log_->period();
@@ -50,9 +79,15 @@ class LoggerObserver final : public hardware::rig::RigTickObserver {
   }
 
  private:
+  // The supervisor's state while it is unchanged: at most every 10 ms of controller time.
+  static constexpr double kSupervisorPeriod = 0.01;
+
   systems::Logger* log_;
   double period_;
   long next_ = 0;
+  const HardwarePlan& plan_;
+  const std::function<void(const std::string&)>& live_started_;
+  std::unique_ptr<LiveRun> live_;
 };
 
 systems::SimulationStatus StatusOf(const RigRunReport& report, double time) {
@@ -112,7 +147,12 @@ HardwarePlan PlanHardwareRun(const RigDefinition& rig, const HardwareRequest& re
         "--config RIG.yaml is required: the rig file names the CAN bus, the drives, the sensor "
         "and the limits (examples/rigs/)");
   if (request.out.empty()) throw UsageError("--out DIR is required");
+  // Before anything else: a non-loopback address without its flag is refused before any socket.
+  if (request.live.tune && !request.live.serving())
+    throw UsageError("--live-tune needs --live [HOST:]PORT");
+  CheckLiveRequest(request.live);
   HardwarePlan plan;
+  plan.live = request.live;
   plan.rig = &rig;
   plan.out = request.out;
   plan.dry_run = request.dry_run;
@@ -182,7 +222,8 @@ diagrams::ClosedLoop BuildHardwareLoop(const HardwarePlan& plan) {
   return plan.rig->BuildLoopWith(*plan.controller.config, plan.setup->BuildWorld());
 }
 
-HardwareRunResult RunHardware(HardwarePlan& plan) {
+HardwareRunResult RunHardware(HardwarePlan& plan,
+                              const std::function<void(const std::string&)>& live_started) {
   const auto start = std::chrono::steady_clock::now();
   HardwareRunResult result;
   const diagrams::RigConfig& config = *plan.controller.config;
@@ -200,10 +241,21 @@ HardwareRunResult RunHardware(HardwarePlan& plan) {
   systems::Logger& log = *result.run.trajectory;
   plan.rig->AddTrajectoryColumns(loop, config, &log);
   plan.setup->AddTrajectoryColumns(loop, &log);
-  LoggerObserver observer(&log, plan.setup->period());
+  LoggerObserver observer(&log, plan.setup->period(), plan, live_started);
   hardware::realtime::StopRequest stop;
-  result.report = plan.setup->Run(loop, config, plan.reset_fault, &observer, &stop);
+  try {
+    result.report = plan.setup->Run(loop, config, plan.reset_fault, &observer, &stop);
+  } catch (const std::exception& e) {
+    // The live server could not listen (its port taken): the run ends before the drive is
+    // enabled (Prepare runs after the pre-flight check, before the enable).
+    plan.setup->Close();
+    result.report.outcome = RigRunOutcome::kError;
+    result.report.message = std::string("the run could not be carried out: ") + e.what();
+    result.run.status = StatusOf(result.report, 0.0);
+    return result;
+  }
   plan.setup->Close();
+  result.run.live = observer.FinishLive(result.report);
   result.run.status = StatusOf(result.report, result.report.controller_time_s);
   ComputeRunMetrics(*plan.rig, &result.run);  // the simulated run's metrics, one path
   result.wake_up_us = Microseconds(result.report.wake_up_ns);
@@ -346,6 +398,10 @@ std::vector<std::string> WriteHardwareRun(const HardwarePlan& plan,
     throw std::runtime_error(std::string("trajectory: ") + e.what());
   }
   files.push_back("trajectory.csv");
+  if (run.live.tuned) {
+    WriteParameterChangesCsv(run.live.changes, plan.out / "parameter_changes.csv");
+    files.push_back("parameter_changes.csv");
+  }
   {
     const fs::path path = plan.out / "latency.csv";
     std::ofstream out(path);

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -9,6 +10,7 @@
 
 #include "hardware/rig/joint_rig_report.h"
 #include "study/config_loader.h"
+#include "study/live_run.h"
 #include "study/rig_definition.h"
 #include "study/rig_hardware.h"
 #include "study/run_result.h"
@@ -27,6 +29,8 @@ struct HardwareRequest {
   bool reset_fault = false;       ///< a drive found in fault may be reset (an explicit act)
   bool plots = true;
   std::vector<std::string> command_line;
+  /// --live, --live-allow-non-loopback, --live-tune (tune; setting is refused without it).
+  LiveRequest live;
 };
 
 /// A request checked as a whole, before anything is opened: the controller's config (validated,
@@ -45,6 +49,7 @@ struct HardwarePlan {
   bool reset_fault = false;
   bool plots = true;
   std::vector<std::string> command_line;
+  LiveRequest live;  ///< checked (CheckLiveRequest)
 };
 
 /// Resolves and checks `request` for `rig` (precedence: defaults < the rig file < flags < --set).
@@ -72,8 +77,13 @@ diagrams::ClosedLoop BuildHardwareLoop(const HardwarePlan& plan);
 
 /// Opens the robot, builds the loop (BuildHardwareLoop) and runs it (HardwareSetup::Run), Ctrl-C
 /// being a controlled stop. A failure to open a device is an outcome (kError) with its message,
-/// not an exception.
-HardwareRunResult RunHardware(HardwarePlan& plan);
+/// not an exception. With plan.live serving: once the pre-flight check passed and the loop's
+/// context exists, a live server (study::LiveRun) with a parameter tuner applied at the control
+/// ticks (setting refused unless plan.live.tune), publishing the trajectory's rows, the
+/// supervisor's state after every control tick, and the progress; `live_started` is given its
+/// start message. The changes and the counters are in the result's run.live.
+HardwareRunResult RunHardware(HardwarePlan& plan,
+                              const std::function<void(const std::string&)>& live_started = {});
 
 /// `--dry-run`: opens the robot and runs the pre-flight check only; Ctrl-C (SIGINT, SIGTERM)
 /// ends it in the phase it came in (report.stop).

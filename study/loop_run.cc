@@ -106,8 +106,31 @@ RunResult RunLoop(const RigDefinition& rig, const diagrams::RigConfig& config,
     stability = std::make_unique<diagrams::StabilityMonitors>(*loop.diagram, loop.signals, *watch);
   }
   if (stability) stability->AttachTo(simulator, t_final);  // docs/stability_analysis.md
+  std::unique_ptr<LiveRun> live;
+  if (options.live != nullptr && options.live->tuned()) {
+    live = std::make_unique<LiveRun>(*options.live, &simulator.context(),
+                                     config.loop.controller_period,
+                                     "forcesync simulate --rig " + std::string(rig.name()));
+    if (live->tuner() != nullptr) simulator.SetParameterTuner(live->tuner());
+    live->AddTrajectoryChannels(result.trajectory.get(), rig.roles());
+    live->SetFinalTime(t_final);
+    const diagrams::StabilityMonitors* watched =
+        config.loop.monitors.lyapunov ? stability.get() : nullptr;
+    if (watched != nullptr) live->AddMonitorChannel(config.loop.controller_period);
+    if (live->serving())
+      simulator.AddMonitor([&live, watched](const systems::Context& context) {
+        if (watched != nullptr) {
+          const diagrams::StabilityMonitors::Watch w = watched->Current();
+          if (w.valid) live->PublishMonitor(w.t, w.v, w.bound);
+        }
+        live->Pace(context.time());
+        return systems::MonitorDecision::Continue();
+      });
+    live->Start(options.live_started);
+  }
   result.status = simulator.AdvanceTo(t_final);
   result.stats = simulator.stats();
+  if (live) result.live = live->Finish();
   if (stability) {
     diagrams::StabilityReport report = stability->Report();
     if (theorem1) result.theorem1 = Theorem1CheckOf(report);

@@ -3,8 +3,10 @@
 #include <atomic>
 #include <functional>
 #include <memory>
+#include <string>
 
 #include "diagrams/progress_callback.h"
+#include "study/live_run.h"
 #include "study/rig_definition.h"
 #include "study/run_result.h"
 
@@ -23,16 +25,23 @@ struct LoopRunOptions {
   /// their robot, a test's ideal drive): built from the config, with the rig's boundary (the
   /// controller's port names). Empty = RigDefinition::BuildWorld.
   std::function<std::unique_ptr<systems::Diagram>(const diagrams::RigConfig&)> world;
+  /// --live, --set-at (study::LiveRun; null: neither): a parameter tuner on the run's context and
+  /// a live server publishing the trajectory's rows, the monitors' V(t) and bound
+  /// (monitor.lyapunov) and the progress, the run paced at its speed.
+  const LiveRequest* live = nullptr;
+  /// Given the live server's start message (where it listens) once it listens.
+  std::function<void(const std::string&)> live_started;
 };
 
 /// One run of `rig`'s loop: builds it (RigDefinition::BuildLoop, or BuildLoopWith options.world),
 /// logs the rig's columns at
 /// log.period, attaches the Lyapunov monitors (monitor.lyapunov; diagrams/stability_monitors.h)
 /// and simulates it for config.EffectiveDuration() with the config's integrator, then computes the
-/// metrics (ComputeRunMetrics). A run that ends early (NaN, integrator failure, a block error, a
-/// stop request) still returns what was logged, with `status` saying why; the metrics then cover
-/// what exists. Throws what building the loop throws for a bad config (std::invalid_argument,
-/// systems::ParameterError, systems::DiagramError).
+/// metrics (ComputeRunMetrics); with options.live, served live as it runs (RunResult::live
+/// records the parameter changes and the server's counters). A run that ends early (NaN, integrator
+/// failure, a block error, a stop request) still returns what was logged, with `status` saying why;
+/// the metrics then cover what exists. Throws what building the loop throws for a bad config
+/// (std::invalid_argument, systems::ParameterError, systems::DiagramError).
 RunResult RunLoop(const RigDefinition& rig, const diagrams::RigConfig& config,
                   const LoopRunOptions& options = {});
 

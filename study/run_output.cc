@@ -182,6 +182,8 @@ nlohmann::json RunSummaryJson(const RigDefinition& rig, const RunResult& r, doub
                                   {"worst_pointwise_margin", t.worst_margin}};
   }
   AddStabilityJson(r.stability, &j);  // stability.lyapunov: every statement of §5
+  j["parameter_changes"] = ParameterChangesJson(r.live.changes);
+  if (r.live.counters) j["live"] = LiveCountersJson(r.live.address, *r.live.counters);
   return j;
 }
 

@@ -8,6 +8,7 @@
 #include "analysis/force_metrics.h"
 #include "diagrams/rig_config.h"
 #include "diagrams/stability_report.h"
+#include "study/live_run.h"
 #include "systems/simulation/logger.h"
 #include "systems/simulation/simulation_status.h"
 #include "systems/simulation/simulator_stats.h"
@@ -70,6 +71,9 @@ struct RunResult {
   Theorem1Check theorem1;
   /// Every statement of docs/equations.md §5 (monitor.lyapunov; diagrams/stability_monitors.h).
   diagrams::StabilityReport stability;
+  /// The parameter changes applied during the run (--set-at, a live client's) and the live
+  /// server's counters (--live): summary.json's parameter_changes and live, parameter_changes.csv.
+  LiveOutcome live;
 
   RunResult() = default;
   RunResult(RunResult&&) = default;

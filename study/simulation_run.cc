@@ -51,6 +51,15 @@ SimulationPlan PlanSimulation(const RigDefinition& rig, const SimulationRequest&
   plan.instabilities = checked.instabilities;
   for (const KnownInstability& k : plan.instabilities)
     plan.warnings.push_back(k.message + " (" + k.reference + ")");
+  CheckLiveRequest(request.live);
+  if (!request.live.set_at.empty()) {
+    const diagrams::RigConfig& config = *plan.resolved.config;
+    const diagrams::ClosedLoop loop = rig.BuildLoop(config);
+    std::unique_ptr<systems::Context> context = loop.diagram->CreateDefaultContext();
+    CheckSetAt(request.live.set_at, context.get(), config.loop.controller_period,
+               config.EffectiveDuration());
+  }
+  plan.live = request.live;
   plan.out = OutputDirectory::Prepare(request.out);
   plan.plots = request.plots;
   plan.command_line = request.command_line;
@@ -58,10 +67,13 @@ SimulationPlan PlanSimulation(const RigDefinition& rig, const SimulationRequest&
 }
 
 RunResult RunSimulation(const SimulationPlan& plan, const diagrams::ProgressCallback& progress,
-                        const std::atomic<bool>* stop) {
+                        const std::atomic<bool>* stop,
+                        const std::function<void(const std::string&)>& live_started) {
   LoopRunOptions options;
   options.progress = progress;
   options.stop = stop;
+  options.live = &plan.live;
+  options.live_started = live_started;
   return RunLoopCatching(*plan.rig, *plan.resolved.config, options);
 }
 
@@ -78,6 +90,14 @@ SimulationOutputs WriteSimulation(SimulationPlan& plan, const RunResult& result,
     }
   } else {
     o.trajectory_error = "nothing was logged";
+  }
+  if (result.live.tuned) {
+    try {
+      WriteParameterChangesCsv(result.live.changes, dir.path() / "parameter_changes.csv");
+      dir.Wrote("parameter_changes.csv");
+    } catch (const std::exception& e) {
+      if (o.trajectory_error.empty()) o.trajectory_error = e.what();
+    }
   }
   if (plan.plots && result.trajectory) {
     try {

@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -10,6 +11,7 @@
 #include "diagrams/progress_callback.h"
 #include "study/config_loader.h"
 #include "study/known_instabilities.h"
+#include "study/live_run.h"
 #include "study/output_directory.h"
 #include "study/rig_definition.h"
 #include "study/run_budget.h"
@@ -26,6 +28,7 @@ struct SimulationRequest {
   std::vector<std::string> command_line;  ///< recorded in summary.json
   ResourceLimits limits;                  ///< --max-rows, --max-steps
   bool strict = false;                    ///< --strict: an unused key is an error, not a warning
+  LiveRequest live;                       ///< --live, --set-at and the flags that go with them
 };
 
 /// A request checked as a whole, for any rig: the resolved config (validated, its cost estimated
@@ -40,6 +43,7 @@ struct SimulationPlan {
   OutputDirectory out;
   bool plots = true;
   std::vector<std::string> command_line;
+  LiveRequest live;  ///< checked: the address allowed, every --set-at known and in range
 };
 
 /// Checks a config of `rig` before it runs, in this order, so that a UsageError (naming the key,
@@ -57,13 +61,16 @@ CheckedRun CheckRun(const RigDefinition& rig, diagrams::RigConfig& config,
                     const std::map<std::string, std::string>& origin, const ResourceLimits& limits);
 
 /// Plans `simulate`: resolves the request over the rig's defaults (its YAML file first: size,
-/// kind, depth, aliases and duplicates), CheckRun, --strict, and last the output directory
+/// kind, depth, aliases and duplicates), CheckRun, --strict, the live part (CheckLiveRequest, and
+/// every --set-at against the loop's parameters: CheckSetAt), and last the output directory
 /// (OutputDirectory::Prepare).
 SimulationPlan PlanSimulation(const RigDefinition& rig, const SimulationRequest& request);
 
-/// RunLoopCatching of the plan's config: never throws; `stop` ends the run at the next tick.
+/// RunLoopCatching of the plan's config (with its live part): never throws; `stop` ends the run
+/// at the next tick; `live_started` is given the live server's start message.
 RunResult RunSimulation(const SimulationPlan& plan, const diagrams::ProgressCallback& progress = {},
-                        const std::atomic<bool>* stop = nullptr);
+                        const std::atomic<bool>* stop = nullptr,
+                        const std::function<void(const std::string&)>& live_started = {});
 
 /// What WriteSimulation wrote into the output directory.
 struct SimulationOutputs {
@@ -76,12 +83,13 @@ struct SimulationOutputs {
   bool complete() const { return trajectory_error.empty() && plot_error.empty(); }
 };
 
-/// Writes trajectory.csv, the PNG plots (if planned) and summary.json of a finished (or stopped)
-/// run, each atomically, then removes the previous run's stale files and commits summary.json
-/// last. summary.json is written whatever happened to the CSV or the plots: their failure is
-/// recorded in it ("trajectory": {"written", "error"}, "plots": {"requested", "written", "error"})
-/// and in the returned outputs. Throws std::runtime_error only if summary.json itself cannot be
-/// written.
+/// Writes trajectory.csv, parameter_changes.csv (a run with --live or --set-at: every change
+/// applied, "t,name,old,new"), the PNG plots (if planned) and summary.json of a finished (or
+/// stopped) run, each atomically, then removes the previous run's stale files and commits
+/// summary.json last. summary.json is written whatever happened to the CSV or the plots: their
+/// failure is recorded in it ("trajectory": {"written", "error"}, "plots": {"requested", "written",
+/// "error"}) and in the returned outputs. Throws std::runtime_error only if summary.json itself
+/// cannot be written.
 SimulationOutputs WriteSimulation(SimulationPlan& plan, const RunResult& result,
                                   double total_wall_time);
 

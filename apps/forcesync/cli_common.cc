@@ -27,6 +27,8 @@ void PrintError(std::string_view message) {
   std::cerr << "forcesync: error: " << OneLine(message) << std::endl;
 }
 
+void PrintLive(const std::string& message) { std::cerr << message << std::endl; }
+
 std::string RigFlagHelp() {
   std::string help = "The rig (default arm):";
   for (const std::string& name : study::RigRegistry::Global().Names())

@@ -19,6 +19,9 @@ std::string OneLine(std::string_view text);
 /// Prints "forcesync: error: <message>" (one line) on stderr.
 void PrintError(std::string_view message);
 
+/// Prints a live server's start message (where it listens) on stderr, even with --quiet.
+void PrintLive(const std::string& message);
+
 /// The help of --rig: every registered rig with its description, the arm the default.
 std::string RigFlagHelp();
 /// The help of --controller: impedance and every registered intention law.

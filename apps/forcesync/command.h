@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "study/live_run.h"
+
 namespace forcesync::cli {
 
 /// A subcommand of the forcesync tool: its CLI11 definition (flags bound to the options it owns)
@@ -34,6 +36,14 @@ struct RunCheckFlags {
 void AddRunCheckFlags(CLI::App* app, RunCheckFlags* flags);
 /// Prints each warning as one line "forcesync: warning: …" on stderr (even with --quiet).
 void PrintWarnings(const std::vector<std::string>& warnings);
+
+/// Which live flags a command has (docs/live.md): all take --live and --live-allow-non-loopback;
+/// simulate also --live-speed, --live-wait and --set-at (setting on); hardware --live-tune
+/// (setting off without it).
+enum class LiveFlagSet { kSimulate, kHardware, kEmulate };
+/// Adds the live flags of `which` to `app`, bound to `request` (whose tune and tune_off_reason it
+/// sets to the command's default).
+void AddLiveFlags(CLI::App* app, study::LiveRequest* request, LiveFlagSet which);
 
 /// Every command of the tool, added to `app` in the order `forcesync --help` lists them.
 std::vector<Command> AddCommands(CLI::App& app);

@@ -36,6 +36,41 @@ void AddCommonRunFlags(CLI::App* app, std::string* plant, std::string* integrato
   app->add_flag("-q,--quiet", *quiet, "No progress or information on stderr (errors still)");
 }
 
+void AddLiveFlags(CLI::App* app, study::LiveRequest* request, LiveFlagSet which) {
+  app->add_option("--live", request->address,
+                  "Serve the run live on [HOST:]PORT (Foxglove WebSocket and a page at "
+                  "http://HOST:PORT/; HOST default 127.0.0.1, PORT 0 = any free port; the start "
+                  "message on stderr says which; docs/live.md)")
+      ->type_name("[HOST:]PORT");
+  app->add_flag("--live-allow-non-loopback", request->allow_non_loopback,
+                "Allow --live on an address that is not loopback (the run's signals, and with "
+                "tuning its parameters, are then open to the network)");
+  if (which == LiveFlagSet::kSimulate) {
+    app->add_option("--live-speed", request->speed,
+                    "With --live: run time per wall time (default 1: real time; 0: as fast as "
+                    "possible)")
+        ->type_name("S");
+    app->add_option("--live-wait", request->wait_clients,
+                    "With --live: start the run once N clients are connected (at most 30 s)")
+        ->type_name("N");
+    app->add_option("--set-at", request->set_at,
+                    "Change a parameter during the run: T:NAME=VALUE, T the run time [s], NAME as "
+                    "the run lists it (controller/inner.K1; summary.json's parameter_changes); "
+                    "repeatable")
+        ->type_name("T:NAME=VALUE")
+        ->allow_extra_args(false);
+  }
+  if (which == LiveFlagSet::kHardware) {
+    request->tune = false;
+    request->tune_off_reason =
+        "setting parameters on hardware needs --live-tune (forcesync hardware --live ... "
+        "--live-tune); the parameters are listed and watched only";
+    app->add_flag("--live-tune", request->tune,
+                  "With --live: let a live client set the controller's parameters (at the next "
+                  "tick, bumpless, recorded); the safety limits are never parameters");
+  }
+}
+
 void AddRunCheckFlags(CLI::App* app, RunCheckFlags* flags) {
   app->add_option("--max-rows", flags->max_rows,
                   "Most trajectory rows the run may log (run.duration / log.period + 1; the log "

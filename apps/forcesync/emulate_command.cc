@@ -16,6 +16,7 @@
 #include "emulation/emulator_fault.h"
 #include "emulation/rig_emulator.h"
 #include "emulation/rig_emulator_config.h"
+#include "study/emulator_live.h"
 #include "study/rig_definition.h"
 #include "study/rig_emulation.h"
 #include "study/usage_error.h"
@@ -35,6 +36,7 @@ struct EmulateOptions {
   std::string duration;
   bool list_keys = false;
   bool quiet = false;
+  study::LiveRequest live;  ///< --live, --live-allow-non-loopback
 };
 
 emulation::RigEmulator* g_emulator = nullptr;
@@ -98,6 +100,7 @@ int RunEmulate(const EmulateOptions& o) {
                                 "': expected a number of seconds > 0");
       request.duration_s = d;
     }
+    study::CheckLiveRequest(o.live);
     if (!o.log_file.empty()) {
       log_file = std::fopen(o.log_file.c_str(), "w");
       if (!log_file)
@@ -125,6 +128,14 @@ int RunEmulate(const EmulateOptions& o) {
   } catch (const study::UsageError& e) {
     PrintError(std::string("emulate: ") + e.what());
     return kExitUsage;
+  }
+
+  std::unique_ptr<study::LiveRun> live;
+  try {
+    live = study::ServeEmulatorLive(o.live, *emulator, PrintLive);
+  } catch (const std::exception& e) {
+    PrintError(std::string("emulate: ") + e.what());
+    return kExitRunFailed;
   }
 
   // SIGINT/SIGTERM end the run cleanly; a closed log pipe must not kill the emulator.
@@ -163,6 +174,7 @@ int RunEmulate(const EmulateOptions& o) {
   sigaction(SIGINT, &old_int, nullptr);
   sigaction(SIGTERM, &old_term, nullptr);
   g_emulator = nullptr;
+  const study::LiveOutcome live_outcome = live->Finish();
   const emulation::RigEmulatorStats& s = emulator->stats();
   if (!outcome.ok()) {
     PrintError(std::string("emulate: ") + outcome.message);
@@ -182,6 +194,14 @@ int RunEmulate(const EmulateOptions& o) {
                  static_cast<unsigned long long>(s.drive.emcys_sent),
                  static_cast<unsigned long long>(s.netft.records_sent), s.world_time_s,
                  1e6 * s.world_drift_s);
+    if (live_outcome.counters)
+      std::fprintf(stderr,
+                   "forcesync: emulate: live: %lld messages published, %lld dropped in the "
+                   "queue, %lld sent to %lld client(s)\n",
+                   static_cast<long long>(live_outcome.counters->published),
+                   static_cast<long long>(live_outcome.counters->dropped_in_queue),
+                   static_cast<long long>(live_outcome.counters->sent),
+                   static_cast<long long>(live_outcome.counters->clients_total));
     std::fflush(stderr);
   }
   return kExitOk;
@@ -227,6 +247,7 @@ Command AddEmulateCommand(CLI::App& app) {
   e->add_option("--duration", o->duration,
                 "Stop after this many seconds (default: at SIGINT/SIGTERM)")
       ->type_name("S");
+  AddLiveFlags(e, &o->live, LiveFlagSet::kEmulate);
   e->add_flag("--list-keys", o->list_keys, "Print every config key with its default, and exit");
   e->add_flag("-q,--quiet", o->quiet, "No information lines on stderr (errors still)");
   e->footer(

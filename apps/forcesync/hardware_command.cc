@@ -45,6 +45,7 @@ Command AddHardwareCommand(CLI::App& app) {
                "Reset the drive if the pre-flight check finds it in fault (an explicit act: find "
                "the cause first)");
   hw->add_flag("--no-plots", o->no_plots, "Write no PNG plots (no gnuplot needed)");
+  AddLiveFlags(hw, &o->live, LiveFlagSet::kHardware);
   hw->add_flag("-q,--quiet", o->quiet, "No information on stderr (errors still)");
   hw->add_flag("--list-keys", o->list_keys, "Print every rig key with its default, and exit");
   hw->footer(
@@ -95,6 +96,7 @@ int RunHardware(const HardwareOptions& o) {
   request.reset_fault = o.reset_fault;
   request.plots = !o.no_plots;
   request.command_line = o.command_line;
+  request.live = o.live;
 
   study::HardwarePlan plan;
   try {
@@ -149,7 +151,7 @@ int RunHardware(const HardwareOptions& o) {
       1.0 / config.loop.controller_period, plan.setup->Describe().c_str()));
   study::HardwareRunResult result;
   try {
-    result = study::RunHardware(plan);
+    result = study::RunHardware(plan, PrintLive);
   } catch (const std::exception& e) {
     PrintError(std::string("hardware: the run could not be carried out: ") + e.what());
     return kExitRunFailed;

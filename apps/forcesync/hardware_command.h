@@ -19,6 +19,7 @@ struct HardwareOptions {
   bool no_plots = false;
   bool quiet = false;
   bool list_keys = false;
+  study::LiveRequest live;  ///< --live, --live-allow-non-loopback, --live-tune
   std::vector<std::string> command_line;
 };
 

@@ -42,6 +42,7 @@ Command AddSimulateCommand(CLI::App& app) {
                      "End the run at the first tick interval that breaks the corrected Lemma 2 "
                      "inequality (key monitor.stop; turns the monitors on)");
   simulate->add_flag("--no-plots", sim->no_plots, "Write no PNG plots (no gnuplot needed)");
+  AddLiveFlags(simulate, &sim->live, LiveFlagSet::kSimulate);
   simulate->add_flag("--list-keys", sim->list_keys,
                      "Print every config key with its default and meaning, and exit");
   simulate->footer(
@@ -82,6 +83,7 @@ study::SimulationRequest Request(const SimulateOptions& o) {
   request.limits.max_rows = o.checks.max_rows;
   request.limits.max_steps = o.checks.max_steps;
   request.strict = o.checks.strict;
+  request.live = o.live;
   return request;
 }
 
@@ -150,8 +152,11 @@ int RunSimulate(const SimulateOptions& o) {
       study::Printf("simulate: %s, %s, %g s, integrator %s", std::string(rig->name()).c_str(),
                     study::RunLabel(config).c_str(), config.EffectiveDuration(),
                     std::string(systems::IntegratorKindName(config.loop.integrator)).c_str()));
-  const study::RunResult result =
-      study::RunSimulation(plan, progress.Callback("simulate: "), stop.flag());
+  const study::RunResult result = study::RunSimulation(
+      plan, progress.Callback("simulate: "), stop.flag(), [&progress](const std::string& message) {
+        progress.EndLine();
+        PrintLive(message);
+      });
   progress.EndLine();
   study::SimulationOutputs outputs;
   try {
@@ -172,7 +177,8 @@ int RunSimulate(const SimulateOptions& o) {
       f.settles ? study::Printf("%.4g s", f.time_below).c_str() : "never", result.stats.wall_time,
       result.stats.wall_time > 0 ? config.EffectiveDuration() / result.stats.wall_time : 0.0));
   progress.Info("simulate: wrote " + plan.out.path().string() + "/{trajectory.csv,summary.json" +
-                (o.no_plots ? "" : ",*.png") + "}");
+                (result.live.tuned ? ",parameter_changes.csv" : "") + (o.no_plots ? "" : ",*.png") +
+                "}");
   return kExitOk;
 }
 

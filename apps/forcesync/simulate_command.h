@@ -20,6 +20,8 @@ struct SimulateOptions {
   std::string monitor;        ///< --monitor lyapunov (key monitor.lyapunov)
   bool monitor_stop = false;  ///< --monitor-stop (key monitor.stop; implies the monitors)
   RunCheckFlags checks;       ///< --max-rows, --max-steps, --strict, --json
+  study::LiveRequest
+      live;  ///< --live, --live-allow-non-loopback, --live-speed, --live-wait, --set-at
   std::vector<std::string> command_line;  ///< argv, recorded in summary.json
 };
 

@@ -1015,6 +1015,8 @@ TickResult JointRig::Tick(const TickTiming& timing) {
       break;
   }
   EndCycle();
+  if (phase_ == RigPhase::kControl && observer_ != nullptr)
+    observer_->OnSupervisor(tick_time_s_, supervisor_.fault());
   TickResult result;
   result.finished = true;
   if (supervisor_.tripped()) {
@@ -1095,7 +1097,10 @@ void JointRig::PrepareLoop() {
   executor_ = std::make_unique<systems::EventExecutor>(context_.get());
   control_ticks_ = static_cast<long>(std::llround(duration_s_ / config_.period_s)) + 1;
   record_ = std::make_unique<realtime::TickLatencyRecord>(control_ticks_ + 16);
-  if (observer_ != nullptr) observer_->Begin(*context_, control_ticks_);
+  if (observer_ != nullptr) {
+    observer_->Prepare(*context_, *executor_);
+    observer_->Begin(*context_, control_ticks_);
+  }
 }
 
 PreflightReport JointRig::Preflight(double start_angle_rad, bool reset_fault,

@@ -40,6 +40,13 @@ class RigTickObserver {
   /// Once, after the approach and the tare, right before the control loop's first tick (not
   /// called if the run ends before it); the first deadline is set after it returns.
   virtual void ControlLoopStarts() {}
+  /// Once, before Begin(), with the loop's context and the executor that will tick it: where a
+  /// systems::ParameterTuner is attached (EventExecutor::SetParameterTuner), so that its changes
+  /// apply at the control ticks' boundaries. Not on the tick's path.
+  virtual void Prepare(systems::Context& /*loop*/, systems::EventExecutor& /*executor*/) {}
+  /// After every control tick (after the command was sent): the controller's time [s] and the
+  /// supervisor's latch (cause kNone while it passes every check). Must not block or allocate.
+  virtual void OnSupervisor(double /*time_s*/, const safety::SafetyFault& /*fault*/) {}
 };
 
 /// One joint of a robot in the loop: an EPOS2 on a CANopen bus and an ATI Net F/T at the joint,

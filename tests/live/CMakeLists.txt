@@ -42,3 +42,20 @@ if(FORCESYNC_CHROMIUM)
 else()
   message(WARNING "live: chromium not found (apt-get install chromium): the page test is not run")
 endif()
+
+# The forcesync commands served live (tests/live/live_common.cjs): `simulate --live` paced at real
+# time, and `hardware --live --live-tune` against `emulate --live` (two 1 kHz loops for ≈ 11 s:
+# run alone).
+if(TARGET forcesync)
+  set(command_env ${node_env} "FORCESYNC=$<TARGET_FILE:forcesync>")
+  add_test(NAME live_simulate_client
+           COMMAND ${FORCESYNC_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/simulate_live_test.cjs
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(live_simulate_client PROPERTIES LABELS "live" TIMEOUT 120
+                       ENVIRONMENT "${command_env}")
+  add_test(NAME live_hardware_client
+           COMMAND ${FORCESYNC_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/hardware_live_test.cjs
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(live_hardware_client PROPERTIES LABELS "live" TIMEOUT 240
+                       RUN_SERIAL TRUE ENVIRONMENT "${command_env}")
+endif()
