@@ -5,6 +5,7 @@
 // (kept before the Boost headers: the include blocks are sorted one by one)
 #include <pthread.h>
 #include <sched.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -797,13 +798,22 @@ void FoxgloveServer::Start() {
   s.Accept();
   asio::post(s.ioc_, [impl = impl_.get()] { impl->Drain(); });
   s.running_.store(true);
-  s.thread_ = std::thread([impl = impl_.get()] {
-    // A thread inherits its creator's scheduling: started from a real-time (SCHED_FIFO) thread,
-    // the server would compete with the tick it must never delay. It always runs as an ordinary
-    // thread.
+  // A thread inherits its creator's scheduling and CPU pinning: started from a real-time thread
+  // (SCHED_FIFO, pinned to its core: hardware/realtime), the server would compete with the tick it
+  // must never delay, on the tick's own core. It always runs as an ordinary thread, and off the
+  // creator's cores when the creator is pinned to some of the machine's cores only.
+  cpu_set_t creator{}, others{};
+  CPU_ZERO(&others);
+  if (sched_getaffinity(0, sizeof creator, &creator) == 0) {
+    const long online = sysconf(_SC_NPROCESSORS_ONLN);
+    for (int cpu = 0; cpu < online && cpu < CPU_SETSIZE; ++cpu)
+      if (!CPU_ISSET(cpu, &creator)) CPU_SET(cpu, &others);
+  }
+  s.thread_ = std::thread([impl = impl_.get(), others] {
     sched_param normal{};
     normal.sched_priority = 0;
     pthread_setschedparam(pthread_self(), SCHED_OTHER, &normal);
+    if (CPU_COUNT(&others) > 0) pthread_setaffinity_np(pthread_self(), sizeof others, &others);
     impl->ioc_.run();
   });
 }

@@ -38,7 +38,9 @@ live::FoxgloveServerOptions CheckLiveRequest(const LiveRequest& request) {
     options.allow_non_loopback = request.allow_non_loopback;
     live::ValidateFoxgloveServerOptions(options);
   } catch (const std::invalid_argument& e) {
-    throw UsageError(std::string("--live ") + request.address + ": " + e.what());
+    const std::string what = e.what();
+    throw UsageError(what.rfind("--live", 0) == 0 ? what
+                                                  : "--live " + request.address + ": " + what);
   }
   return options;
 }

@@ -71,8 +71,8 @@ TEST_F(LiveFlags, ANonLoopbackAddressIsRefusedBeforeAnySocketWithoutItsFlag) {
 }
 
 TEST_F(LiveFlags, MalformedAddressesAndLiveOptionsAreRefused) {
-  ExpectRefused(Simulate({"--live", "host:port"}), "--live host:port");
-  ExpectRefused(Simulate({"--live", "70000"}), "--live 70000");
+  ExpectRefused(Simulate({"--live", "host:port"}), "--live 'host:port'");
+  ExpectRefused(Simulate({"--live", "70000"}), "--live '70000': expected [HOST:]PORT");
   ExpectRefused(Simulate({"--live-wait", "1"}), "--live-wait needs --live");
   ExpectRefused(Simulate({"--live", "127.0.0.1:0", "--live-wait", "99"}), "--live-wait 99");
   ExpectRefused(Simulate({"--live", "127.0.0.1:0", "--live-speed", "-1"}), "--live-speed -1");

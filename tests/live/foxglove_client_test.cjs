@@ -17,18 +17,13 @@ const path = require("path");
 const assert = require("assert");
 const WebSocket = require("ws");
 const { FoxgloveClient } = require("@foxglove/ws-protocol");
+const { readCsv, checkTrajectory } = require("./live_common.cjs");
 
 const program = process.env.LIVE_LOOP;
 assert(program, "LIVE_LOOP is not set");
 const dir = fs.mkdtempSync(path.join(os.tmpdir(), "live-client-"));
 const csvPath = path.join(dir, "trajectory.csv");
 const changesPath = path.join(dir, "changes.csv");
-
-function readCsv(file) {
-  const lines = fs.readFileSync(file, "utf8").trim().split("\n");
-  const header = lines[0].split(",");
-  return { header, lines: lines.slice(1), rows: lines.slice(1).map((l) => l.split(",").map(Number)) };
-}
 
 function startRun() {
   const child = spawn(program, ["--live", "0", "--duration", "3", "--speed", "1",
@@ -109,20 +104,7 @@ async function main() {
 
   // Every received trajectory value equals the CSV row at the same time.
   const csv = readCsv(csvPath);
-  const byTime = new Map(csv.rows.map((r) => [r[0], r]));
-  for (const topic of ["/trajectory/position", "/trajectory/command", "/trajectory/error"]) {
-    const messages = received.get(topic) || [];
-    assert(messages.length > 0.8 * csv.rows.length,
-      `${topic}: ${messages.length} messages for ${csv.rows.length} rows`);
-    for (const m of messages) {
-      const row = byTime.get(m.t);
-      assert(row, `${topic}: no CSV row at t = ${m.t}`);
-      for (const [name, value] of Object.entries(m)) {
-        if (name === "t") continue;
-        assert.strictEqual(value, row[csv.header.indexOf(name)], `${topic} ${name} at t = ${m.t}`);
-      }
-    }
-  }
+  checkTrajectory({ channels, received }, csv, 0.8);
   for (const topic of ["/monitor/lyapunov", "/supervisor/state", "/run/progress"])
     assert((received.get(topic) || []).length > 0, `nothing on ${topic}`);
   assert.strictEqual(received.get("/supervisor/state")[0].state, "running");

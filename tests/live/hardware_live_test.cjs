@@ -16,7 +16,8 @@ const fs = require("fs");
 const os = require("os");
 const path = require("path");
 const assert = require("assert");
-const { start, connect, readCsv, checkTrajectory, readChanges } = require("./live_common.cjs");
+const { start, connect, readCsv, checkTrajectory, setGainAt, readChanges } =
+  require("./live_common.cjs");
 
 const dir = fs.mkdtempSync(path.join(os.tmpdir(), "live-hardware-"));
 const rigFile = path.join(process.env.FORCESYNC_SOURCE_DIR, "examples/rigs/emulated_wrist.yaml");
@@ -37,7 +38,8 @@ async function startEmulator(name) {
   return e;
 }
 
-async function runHardware(name, tune, onTime) {
+// One hardware run against a fresh emulator, a client on each; `arm(client)` before the run.
+async function runHardware(name, tune, arm) {
   const emulator = await startEmulator(name);
   const world = connect(emulator.livePort);
   const out = path.join(dir, name);
@@ -45,7 +47,7 @@ async function runHardware(name, tune, onTime) {
     "--controller", "adaptive", "--duration", "3", "--no-plots", "--quiet", "--out", out,
     "--live", "127.0.0.1:0", ...(tune ? ["--live-tune"] : []), ...emulator.endpoints]);
   const c = connect(await hw.port);
-  c.onTime = (t) => onTime(c, t);
+  arm(c);
   const code = await hw.exited;
   await Promise.race([c.closed, new Promise((r) => setTimeout(r, 2000))]);
   c.client.close();
@@ -58,17 +60,11 @@ async function runHardware(name, tune, onTime) {
 
 async function main() {
   // 1. --live-tune: a change during the control loop, one refused.
-  let requestTime = null, listed = null;
-  const tuned = await runHardware("tuned", true, (c, t) => {
-    if (requestTime !== null || t < 1.0) return;
-    requestTime = t;
-    listed = JSON.parse(c.serverInfo.metadata.parameters);
-    const p = listed.find((q) => q.name === gain);
-    assert(p, `${gain} listed: ${listed.map((q) => q.name).join(", ")}`);
-    c.client.setParameters([{ name: gain, value: p.default * 1.5 }], "set-gain");
-    c.client.setParameters([{ name: gain, value: -1 }], "out-of-range");
-  });
+  let request = null;
+  const tuned = await runHardware("tuned", true, (c) => { request = setGainAt(c, gain, 1.0); });
   const { c, world, out } = tuned;
+  assert(request.time !== null, "the parameter was never set");
+  const requestTime = request.time, listed = request.listed, p = request.parameter;
   assert.strictEqual(c.serverInfo.metadata.tuning, "on");
   assert(!listed.some((p) => p.name.startsWith("world/")), "the robot's world has no parameters");
   const csv = readCsv(path.join(out, "trajectory.csv"));
@@ -79,7 +75,6 @@ async function main() {
   assert((c.received.get("/run/progress") || []).length > 0, "progress");
   const changes = readChanges(path.join(out, "parameter_changes.csv"));
   assert.strictEqual(changes.length, 1, JSON.stringify(changes));
-  const p = listed.find((q) => q.name === gain);
   assert.strictEqual(changes[0].name, gain);
   assert.strictEqual(changes[0].old, p.default);
   assert.strictEqual(changes[0].new, p.default * 1.5);
@@ -99,10 +94,12 @@ async function main() {
 
   // 2. without --live-tune: listed, refused with a status naming the flag, nothing changed.
   let asked = false;
-  const watched = await runHardware("watched", false, (c2, t) => {
-    if (asked || t < 0.5) return;
-    asked = true;
-    c2.client.setParameters([{ name: gain, value: 30 }], "refused");
+  const watched = await runHardware("watched", false, (c2) => {
+    c2.onTime = (t) => {
+      if (asked || t < 0.5) return;
+      asked = true;
+      c2.client.setParameters([{ name: gain, value: 30 }], "refused");
+    };
   });
   assert(asked, "the parameter was never set");
   assert.strictEqual(watched.c.serverInfo.metadata.tuning, "off");

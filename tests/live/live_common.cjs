@@ -10,11 +10,11 @@ const WebSocket = require("ws");
 const { FoxgloveClient } = require("@foxglove/ws-protocol");
 
 const forcesync = process.env.FORCESYNC;
-assert(forcesync, "FORCESYNC is not set");
 
 // Runs `forcesync args…`; `port` resolves with the live port of its start message on stderr
 // ("live: serving http://127.0.0.1:PORT/ …"), `stdout` collects stdout, `exited` resolves at exit.
 function start(args, { echo = false } = {}) {
+  assert(forcesync, "FORCESYNC is not set");
   const child = spawn(forcesync, args, { stdio: ["ignore", "pipe", "pipe"] });
   const run = { child, out: "", err: "" };
   child.stdout.on("data", (chunk) => { run.out += chunk; });
@@ -99,6 +99,23 @@ function checkTrajectory(c, csv, fraction) {
   return { topics, checked };
 }
 
+// Once the run's time passes t0: asks for parameter `name` = 1.5 × its default (id "set-gain")
+// and = −1 (out of range, id "out-of-range"). Returns {time: the run's time of the request,
+// listed: the serverInfo's parameter list, parameter: name's entry}.
+function setGainAt(c, name, t0) {
+  const request = { time: null, listed: null, parameter: null };
+  c.onTime = (t) => {
+    if (request.time !== null || t < t0) return;
+    request.time = t;
+    request.listed = JSON.parse(c.serverInfo.metadata.parameters);
+    request.parameter = request.listed.find((q) => q.name === name);
+    assert(request.parameter, `${name} listed: ${request.listed.map((q) => q.name).join(", ")}`);
+    c.client.setParameters([{ name, value: request.parameter.default * 1.5 }], "set-gain");
+    c.client.setParameters([{ name, value: -1 }], "out-of-range");
+  };
+  return request;
+}
+
 // The changes of parameter_changes.csv: [{t, text (t as written), name, old, new}].
 function readChanges(file) {
   return fs.readFileSync(file, "utf8").trim().split("\n").slice(1).filter((l) => l).map((l) => {
@@ -107,4 +124,4 @@ function readChanges(file) {
   });
 }
 
-module.exports = { forcesync, start, connect, readCsv, checkTrajectory, readChanges };
+module.exports = { forcesync, start, connect, readCsv, checkTrajectory, setGainAt, readChanges };

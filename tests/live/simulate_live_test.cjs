@@ -17,7 +17,7 @@ const fs = require("fs");
 const os = require("os");
 const path = require("path");
 const assert = require("assert");
-const { forcesync, start, connect, readCsv, checkTrajectory, readChanges } =
+const { forcesync, start, connect, readCsv, checkTrajectory, setGainAt, readChanges } =
   require("./live_common.cjs");
 
 const dir = fs.mkdtempSync(path.join(os.tmpdir(), "live-simulate-"));
@@ -31,17 +31,7 @@ async function main() {
   const run = start([...common, "--live", "127.0.0.1:0", "--live-wait", "1", "--out", out]);
   const port = await run.port;
   const c = connect(port);
-  let requestTime = null;
-  let listed = null;
-  c.onTime = (t) => {
-    if (requestTime !== null || t < 1.0) return;
-    requestTime = t;
-    listed = JSON.parse(c.serverInfo.metadata.parameters);
-    const p = listed.find((q) => q.name === gain);
-    assert(p, `${gain} listed: ${listed.map((q) => q.name).join(", ")}`);
-    c.client.setParameters([{ name: gain, value: p.default * 1.5 }], "set-gain");
-    c.client.setParameters([{ name: gain, value: -1 }], "out-of-range");
-  };
+  const request = setGainAt(c, gain, 1.0);
   const code = await run.exited;
   await Promise.race([c.closed, new Promise((r) => setTimeout(r, 2000))]);
   c.client.close();
@@ -59,8 +49,9 @@ async function main() {
   assert(c.timeMessages > 10 && c.time >= 2.9, "time messages with the run's time");
 
   // The change: at a tick after the request, recorded in both places, in the trajectory.
-  assert(requestTime !== null, "the parameter was never set");
-  const p = listed.find((q) => q.name === gain);
+  assert(request.time !== null, "the parameter was never set");
+  const requestTime = request.time;
+  const p = request.parameter;
   const changes = readChanges(path.join(out, "parameter_changes.csv"));
   assert.strictEqual(changes.length, 1, "one change recorded: " + JSON.stringify(changes));
   const ch = changes[0];
