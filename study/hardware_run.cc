@@ -148,11 +148,15 @@ HardwarePlan PlanHardwareRun(const RigDefinition& rig, const HardwareRequest& re
         "and the limits (examples/rigs/)");
   if (request.out.empty()) throw UsageError("--out DIR is required");
   // Before anything else: a non-loopback address without its flag is refused before any socket.
-  if (request.live.tune && !request.live.serving())
+  if (request.live_tune && !request.live.serving())
     throw UsageError("--live-tune needs --live [HOST:]PORT");
   CheckLiveRequest(request.live);
   HardwarePlan plan;
   plan.live = request.live;
+  plan.live.tune = request.live_tune;
+  plan.live.tune_off_reason =
+      "setting parameters on hardware needs --live-tune (forcesync hardware --live ... "
+      "--live-tune); the parameters are listed and watched only";
   plan.rig = &rig;
   plan.out = request.out;
   plan.dry_run = request.dry_run;

@@ -29,8 +29,10 @@ struct HardwareRequest {
   bool reset_fault = false;       ///< a drive found in fault may be reset (an explicit act)
   bool plots = true;
   std::vector<std::string> command_line;
-  /// --live, --live-allow-non-loopback, --live-tune (tune; setting is refused without it).
+  /// --live, --live-allow-non-loopback (its `tune` is not read: live_tune decides).
   LiveRequest live;
+  /// --live-tune: a live client may set the controller's parameters (refused without it).
+  bool live_tune = false;
 };
 
 /// A request checked as a whole, before anything is opened: the controller's config (validated,

@@ -41,9 +41,10 @@ void PrintWarnings(const std::vector<std::string>& warnings);
 /// simulate also --live-speed, --live-wait and --set-at (setting on); hardware --live-tune
 /// (setting off without it).
 enum class LiveFlagSet { kSimulate, kHardware, kEmulate };
-/// Adds the live flags of `which` to `app`, bound to `request` (whose tune and tune_off_reason it
-/// sets to the command's default).
-void AddLiveFlags(CLI::App* app, study::LiveRequest* request, LiveFlagSet which);
+/// Adds the live flags of `which` to `app`, bound to `request` (and --live-tune of kHardware to
+/// `tune`).
+void AddLiveFlags(CLI::App* app, study::LiveRequest* request, LiveFlagSet which,
+                  bool* tune = nullptr);
 
 /// Every command of the tool, added to `app` in the order `forcesync --help` lists them.
 std::vector<Command> AddCommands(CLI::App& app);

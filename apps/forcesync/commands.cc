@@ -36,7 +36,7 @@ void AddCommonRunFlags(CLI::App* app, std::string* plant, std::string* integrato
   app->add_flag("-q,--quiet", *quiet, "No progress or information on stderr (errors still)");
 }
 
-void AddLiveFlags(CLI::App* app, study::LiveRequest* request, LiveFlagSet which) {
+void AddLiveFlags(CLI::App* app, study::LiveRequest* request, LiveFlagSet which, bool* tune) {
   app->add_option("--live", request->address,
                   "Serve the run live on [HOST:]PORT (Foxglove WebSocket and a page at "
                   "http://HOST:PORT/; HOST default 127.0.0.1, PORT 0 = any free port; the start "
@@ -60,12 +60,8 @@ void AddLiveFlags(CLI::App* app, study::LiveRequest* request, LiveFlagSet which)
         ->type_name("T:NAME=VALUE")
         ->allow_extra_args(false);
   }
-  if (which == LiveFlagSet::kHardware) {
-    request->tune = false;
-    request->tune_off_reason =
-        "setting parameters on hardware needs --live-tune (forcesync hardware --live ... "
-        "--live-tune); the parameters are listed and watched only";
-    app->add_flag("--live-tune", request->tune,
+  if (which == LiveFlagSet::kHardware && tune != nullptr) {
+    app->add_flag("--live-tune", *tune,
                   "With --live: let a live client set the controller's parameters (at the next "
                   "tick, bumpless, recorded); the safety limits are never parameters");
   }

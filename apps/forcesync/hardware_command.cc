@@ -45,7 +45,7 @@ Command AddHardwareCommand(CLI::App& app) {
                "Reset the drive if the pre-flight check finds it in fault (an explicit act: find "
                "the cause first)");
   hw->add_flag("--no-plots", o->no_plots, "Write no PNG plots (no gnuplot needed)");
-  AddLiveFlags(hw, &o->live, LiveFlagSet::kHardware);
+  AddLiveFlags(hw, &o->live, LiveFlagSet::kHardware, &o->live_tune);
   hw->add_flag("-q,--quiet", o->quiet, "No information on stderr (errors still)");
   hw->add_flag("--list-keys", o->list_keys, "Print every rig key with its default, and exit");
   hw->footer(
@@ -97,6 +97,7 @@ int RunHardware(const HardwareOptions& o) {
   request.plots = !o.no_plots;
   request.command_line = o.command_line;
   request.live = o.live;
+  request.live_tune = o.live_tune;
 
   study::HardwarePlan plan;
   try {

@@ -19,7 +19,8 @@ struct HardwareOptions {
   bool no_plots = false;
   bool quiet = false;
   bool list_keys = false;
-  study::LiveRequest live;  ///< --live, --live-allow-non-loopback, --live-tune
+  study::LiveRequest live;  ///< --live, --live-allow-non-loopback
+  bool live_tune = false;   ///< --live-tune
   std::vector<std::string> command_line;
 };
 

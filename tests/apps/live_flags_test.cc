@@ -94,25 +94,33 @@ TEST_F(LiveFlags, SetAtIsRefusedForAnUnknownNameAValueOutOfRangeOrABadTime) {
                 "expected T:NAME=VALUE");
 }
 
-TEST_F(LiveFlags, SetAtChangesAParameterAtItsTimeAndRecordsIt) {
-  const fs::path out = dir_ / "set_at";
-  const test::ProcessOutcome o = test::RunToEnd(
-      FORCESYNC_BINARY,
-      Simulate({"--set-at", "0.5:controller/impedance_filter.c_d=1.2", "--out", out.string()}),
-      dir_);
-  ASSERT_EQ(o.status, 0) << o.err;
-  const nlohmann::json summary = test::ReadJsonFile(out / "summary.json");
-  ASSERT_EQ(summary["parameter_changes"].size(), 1u) << summary["parameter_changes"];
-  const nlohmann::json& change = summary["parameter_changes"][0];
-  EXPECT_EQ(change["t"], 0.5);
-  EXPECT_EQ(change["name"], "controller/impedance_filter.c_d");
-  EXPECT_EQ(change["new"], 1.2);
-  EXPECT_FALSE(summary.contains("live")) << "no live counters without --live";
-  EXPECT_EQ(
-      test::ReadWholeFile(out / "parameter_changes.csv"),
-      "t,name,old,new\n0.5,controller/impedance_filter.c_d," + change["old"].dump() + ",1.2\n");
-  const auto files = summary["files"].get<std::vector<std::string>>();
-  EXPECT_NE(std::find(files.begin(), files.end(), "parameter_changes.csv"), files.end());
+// On every rig: the impedance filter's c_d is a parameter of both controllers.
+TEST_F(LiveFlags, SetAtChangesAParameterAtItsTimeAndRecordsItOnEveryRig) {
+  for (const std::string rig : {"arm", "wrist"}) {
+    SCOPED_TRACE(rig);
+    const fs::path out = dir_ / ("set_at_" + rig);
+    const test::ProcessOutcome o = test::RunToEnd(
+        FORCESYNC_BINARY,
+        {"simulate", "--rig", rig, "--duration", "1", "--no-plots", "--quiet", "--set-at",
+         "0.5:controller/impedance_filter.c_d=1.2", "--out", out.string()},
+        dir_);
+    ASSERT_EQ(o.status, 0) << o.err;
+    const nlohmann::json summary = test::ReadJsonFile(out / "summary.json");
+    ASSERT_EQ(summary["parameter_changes"].size(), 1u) << summary["parameter_changes"];
+    const nlohmann::json& change = summary["parameter_changes"][0];
+    EXPECT_EQ(change["t"], 0.5);
+    EXPECT_EQ(change["name"], "controller/impedance_filter.c_d");
+    EXPECT_EQ(change["new"], 1.2);
+    EXPECT_NE(change["old"], 1.2);
+    EXPECT_FALSE(summary.contains("live")) << "no live counters without --live";
+    const std::string csv = test::ReadWholeFile(out / "parameter_changes.csv");
+    const std::string head = "t,name,old,new\n0.5,controller/impedance_filter.c_d,";
+    ASSERT_EQ(csv.rfind(head, 0), 0u) << csv;
+    ASSERT_EQ(csv.substr(csv.size() - 5), ",1.2\n") << csv;
+    EXPECT_EQ(std::stod(csv.substr(head.size())), change["old"].get<double>()) << csv;
+    const auto files = summary["files"].get<std::vector<std::string>>();
+    EXPECT_NE(std::find(files.begin(), files.end(), "parameter_changes.csv"), files.end());
+  }
 }
 
 }  // namespace
