@@ -16,7 +16,7 @@ const fs = require("fs");
 const os = require("os");
 const path = require("path");
 const assert = require("assert");
-const { start, connect, readCsv, checkTrajectory, setGainAt, readChanges } =
+const { start, connect, readCsv, checkTrajectory, setGainAt, readChanges, assertContinuousAcross } =
   require("./live_common.cjs");
 
 const dir = fs.mkdtempSync(path.join(os.tmpdir(), "live-hardware-"));
@@ -87,6 +87,9 @@ async function main() {
   assert(c.parameterReplies.some((r) => r.id === "set-gain" && r.parameters[0].value === changes[0].new));
   assert(c.statuses.some((s) => s.level === 2 && s.message.includes(gain) && /out of range/.test(s.message)),
     JSON.stringify(c.statuses));
+  // The drive's setpoint is continuous across the change on the robot too (the measured angle's
+  // one-count dither moves it every tick, hence the wider window and factor than simulate's).
+  assertContinuousAcross(csv, "setpoint", changes[0].t, 50, 3);
   const w = world.received.get("/world/state") || [];
   assert(w.length > 1000, `${w.length} world states from the emulator`);
   assert(w.every((m) => typeof m.theta === "number" && typeof m.tau === "number"));

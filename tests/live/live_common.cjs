@@ -124,4 +124,21 @@ function readChanges(file) {
   });
 }
 
-module.exports = { forcesync, start, connect, readCsv, checkTrajectory, setGainAt, readChanges };
+// The command `column` of a trajectory is continuous across a change applied at t: its largest
+// tick-to-tick step over the `window` rows from t is at most `factor` times the largest over the
+// `window` rows before (a ramped change moves it by 1/100 of its effect per tick).
+function assertContinuousAcross(csv, column, t, window, factor) {
+  const iu = csv.header.indexOf(column);
+  assert(iu > 0, `no column ${column}`);
+  const first = csv.rows.findIndex((r) => r[0] >= t);
+  assert(first > window && first + window < csv.rows.length, `t = ${t} too close to an end`);
+  const du = (r) => Math.abs(csv.rows[r][iu] - csv.rows[r - 1][iu]);
+  let before = 0, across = 0;
+  for (let r = first - window; r < first; ++r) before = Math.max(before, du(r));
+  for (let r = first; r < first + window; ++r) across = Math.max(across, du(r));
+  assert(across <= factor * before + 1e-12,
+    `${column} is continuous across the change at ${t}: |Δ| ${across} after, ${before} before`);
+}
+
+module.exports = { forcesync, start, connect, readCsv, checkTrajectory, setGainAt, readChanges,
+  assertContinuousAcross };

@@ -17,8 +17,8 @@ const fs = require("fs");
 const os = require("os");
 const path = require("path");
 const assert = require("assert");
-const { forcesync, start, connect, readCsv, checkTrajectory, setGainAt, readChanges } =
-  require("./live_common.cjs");
+const { forcesync, start, connect, readCsv, checkTrajectory, setGainAt, readChanges,
+  assertContinuousAcross } = require("./live_common.cjs");
 
 const dir = fs.mkdtempSync(path.join(os.tmpdir(), "live-simulate-"));
 // The wrist's reference shaper's ω [rad/s]: ramped (θ̈_r = ω²(θ_d − θ_r) − 2ω θ̇_r reads it).
@@ -73,15 +73,7 @@ async function main() {
     JSON.stringify(c.statuses));
 
   // The command (the drive's setpoint) is continuous across the change: a ramp over 0.1 s.
-  const iu = csv.header.indexOf("setpoint");
-  assert(iu > 0, "setpoint column");
-  const first = csv.rows.findIndex((r) => r[0] >= ch.t);
-  const du = (r) => Math.abs(csv.rows[r][iu] - csv.rows[r - 1][iu]);
-  let before = 0, across = 0;
-  for (let r = first - 20; r < first; ++r) before = Math.max(before, du(r));
-  for (let r = first; r < first + 20; ++r) across = Math.max(across, du(r));
-  assert(across <= 2 * before + 1e-12,
-    `the setpoint is continuous across the change: |Δ| ${across} after, ${before} before`);
+  assertContinuousAcross(csv, "setpoint", ch.t, 20, 2);
 
   // The same change scheduled in advance reproduces the run bit for bit.
   const replay = path.join(dir, "replay");
