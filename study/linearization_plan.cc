@@ -71,6 +71,7 @@ LinearizationPlan PlanLinearization(const RigDefinition& rig, const Linearizatio
     search.low = *request.from;
     search.high = *request.to;
     search.log = !request.linear;
+    search.own_operating_point = request.own_point;
     search.relative_tolerance = request.tolerance;
     if (!resolved.config->KeyInEffect(search.key)) {
       const std::vector<std::string> unused =
@@ -88,6 +89,10 @@ LinearizationPlan PlanLinearization(const RigDefinition& rig, const Linearizatio
     throw UsageError(std::string(request.from ? "--from" : "--to") +
                      " without --boundary KEY: the bracket is of a key's values (--boundary KEY "
                      "--from LO --to HI)");
+  } else if (request.own_point) {
+    throw UsageError(
+        "--own-point without --boundary KEY: it says where the search's linearisations are "
+        "taken (--boundary KEY --from LO --to HI --own-point)");
   }
   CheckLinearizable(rig, *resolved.config, plan.options);
   plan.config = std::move(resolved.config);

@@ -26,8 +26,9 @@ struct LinearizationRequest {
   std::optional<std::string> boundary;
   std::optional<double> from, to;
   double tolerance = 1e-3;
-  bool linear = false;    ///< bisect linearly (default: geometrically)
-  ResourceLimits limits;  ///< --max-rows, --max-steps: the run to the operating point's cost
+  bool linear = false;     ///< bisect linearly (default: geometrically)
+  bool own_point = false;  ///< each value about its own operating point (--own-point)
+  ResourceLimits limits;   ///< --max-rows, --max-steps: the run to the operating point's cost
   std::filesystem::path out;
 };
 

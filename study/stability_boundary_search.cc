@@ -21,6 +21,17 @@ std::unique_ptr<diagrams::RigConfig> ConfigAt(const diagrams::RigConfig& base,
   return c;
 }
 
+/// `config` about its own operating point, or about `fallback` if its run fails on the way there.
+LoopLinearization LinearizeLoopOrAt(const RigDefinition& rig, const diagrams::RigConfig& config,
+                                    const LinearizationOptions& options,
+                                    const Eigen::VectorXd& fallback) {
+  try {
+    return LinearizeLoop(rig, config, options);
+  } catch (const std::runtime_error&) {
+    return LinearizeLoop(rig, config, options, &fallback);
+  }
+}
+
 }  // namespace
 
 void CheckBoundarySearch(const RigDefinition& rig, const diagrams::RigConfig& base,
@@ -62,7 +73,9 @@ BoundarySearchResult FindStabilityBoundary(const RigDefinition& rig,
   const LoopLinearization reference = LinearizeLoop(rig, base, linearization);
   auto evaluate = [&](double value) {
     const std::unique_ptr<diagrams::RigConfig> c = config_at(value);
-    LoopLinearization l = LinearizeLoop(rig, *c, linearization, &reference.map.x0);
+    LoopLinearization l = search.own_operating_point
+                              ? LinearizeLoopOrAt(rig, *c, linearization, reference.map.x0)
+                              : LinearizeLoop(rig, *c, linearization, &reference.map.x0);
     if (!l.at_fixed_point) {
       try {
         l = LinearizeLoop(rig, *c, linearization);  // the value's own operating point
@@ -93,6 +106,13 @@ BoundarySearchResult FindStabilityBoundary(const RigDefinition& rig,
   result.stable_value = lo.stable ? lo.value : hi.value;
   result.unstable_value = lo.stable ? hi.value : lo.value;
   result.boundary = search.log ? std::sqrt(lo.value * hi.value) : 0.5 * (lo.value + hi.value);
+  // Near |λ| = 1 a loop that has not settled is no evidence of a boundary: its slow modes are
+  // the settling's.
+  if (!lo.at_fixed_point || !hi.at_fixed_point)
+    result.note =
+        "the final bracket's linearisations are not at a fixed point of the map (the run had "
+        "not settled there): the crossing may be the slow settling's, not an instability; "
+        "lengthen --settle, or check it with a sweep";
   return result;
 }
 

@@ -18,6 +18,16 @@ struct BoundarySearchOptions {
   /// Stop when high/low − 1 (log) or (high − low)/|high| (linear) is below this.
   double relative_tolerance = 1e-3;
   int max_iterations = 80;
+  /// Linearise each value about the operating point its own run reaches (`linearize
+  /// --own-point`), not about the base config's. The default (false) asks how far the base's
+  /// operating point is from instability, and lets an unstable value be linearised where its run
+  /// would not settle; it assumes the point does not depend on the key. That fails where the loop
+  /// has a set of equilibria along which its stability varies: with a boundary layer
+  /// (robust.boundary_layer) the rest position's gain on f at rest is (k̂1 |x| + k̂2 |ẋ|)/φ, and
+  /// where k̂1, k̂2 end depends on the gains (docs/stability_analysis.md, "Linearisation
+  /// against the sweep"). A value whose run does not reach an operating point is linearised
+  /// about the base's.
+  bool own_operating_point = false;
 };
 
 /// One linearisation of the search.

@@ -21,7 +21,7 @@ struct LinearizeOptions {
   std::vector<std::string> sets;
   double settle = 0.0, from = 0.0, to = 0.0, tolerance = 1e-3;
   int max_states = 400, modes = 8;
-  bool linear = false, matrix = false, quiet = false;
+  bool linear = false, own_point = false, matrix = false, quiet = false;
   RunCheckFlags checks;
   /// Whether --boundary, --from, --to were given (an empty --boundary is refused, not ignored).
   CLI::Option *boundary_given = nullptr, *from_given = nullptr, *to_given = nullptr;
@@ -48,6 +48,7 @@ int Run(const LinearizeOptions& o, const std::vector<std::string>& command_line)
     if (o.to_given->count() > 0) request.to = o.to;
     request.tolerance = o.tolerance;
     request.linear = o.linear;
+    request.own_point = o.own_point;
     request.limits.max_rows = o.checks.max_rows;
     request.limits.max_steps = o.checks.max_steps;
     request.out = o.out;
@@ -98,6 +99,7 @@ int Run(const LinearizeOptions& o, const std::vector<std::string>& command_line)
       else
         PrintWarnings({study::Printf("linearize: no stability boundary of %s lies in [%g, %g]: %s",
                                      search.key.c_str(), search.low, search.high, b.note.c_str())});
+      if (b.found && !b.note.empty()) PrintWarnings({"linearize: " + b.note});
       out["boundary"] = study::BoundarySearchJson(b);
     }
     out["command_line"] = command_line;
@@ -146,6 +148,9 @@ Command AddLinearizeCommand(CLI::App& app) {
   cmd->add_option("--tolerance", o->tolerance, "Relative width of the final bracket (1e-3)")
       ->type_name("TOL");
   cmd->add_flag("--linear", o->linear, "Bisect linearly (default: geometrically)");
+  cmd->add_flag("--own-point", o->own_point,
+                "Linearise each value about the operating point its own run reaches (default: "
+                "about the base config's; docs/stability_analysis.md)");
   cmd->add_flag("--matrix", o->matrix, "Also write the Jacobian and state names to the JSON");
   AddResourceLimitFlags(cmd, &o->checks);
   c.run = [o](const std::vector<std::string>& command_line) { return Run(*o, command_line); };

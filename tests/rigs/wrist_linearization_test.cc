@@ -17,6 +17,7 @@
 #include "study/stability_boundary_search.h"
 #include "study/stability_map.h"
 #include "study/sweep_directory.h"
+#include "study/loop_run.h"
 #include "study/sweep_study.h"
 #include "study/usage_error.h"
 #include "tests/support/test_directory.h"
@@ -59,6 +60,35 @@ TEST(WristLinearizationTest, TheTimingModelsDelaysAreStateAndAVaryingLatencyIsRe
               std::string::npos)
         << e.what();
   }
+}
+
+// With a boundary layer the equilibria form a set along which the stability varies (the rest
+// position's gain on τ at rest is (k̂1 |θ| + k̂2 |θ̇|)/φ, and where k̂ ends depends on γ): about the
+// base run's point the per-tick adaptive law has a γ boundary (0.239), about each γ's own point
+// none in [0.05, 2] — what 60 s runs show (docs/stability_analysis.md).
+TEST(WristLinearizationTest, WithABoundaryLayerOnlyEachGammasOwnPointPredictsWhatItsRunDoes) {
+  diagrams::WristConfig c;
+  c.loop.law = "adaptive";
+  c.loop.law_options.gamma_reading = control::GammaReading::kPerTick;
+  c.loop.law_options.c_h_law = control::CHatLaw::kCorrected;
+  c.loop.law_options.boundary_layer = 0.05;
+  study::BoundarySearchOptions search;
+  search.key = "adaptive.gamma";
+  search.low = 0.05;
+  search.high = 2.0;
+  search.relative_tolerance = 0.01;
+  const study::BoundarySearchResult base = study::FindStabilityBoundary(kWrist, c, {}, search);
+  ASSERT_TRUE(base.found) << base.note;
+  EXPECT_NEAR(base.boundary, 0.239, 0.01);
+  search.own_operating_point = true;
+  const study::BoundarySearchResult own = study::FindStabilityBoundary(kWrist, c, {}, search);
+  EXPECT_FALSE(own.found);
+  EXPECT_NE(own.note.find("stable at both ends"), std::string::npos) << own.note;
+  // And a run above the base-point boundary settles: |τ| at the end of 12 s far below 1e-9 N m.
+  c.loop.laws.SetNumber("adaptive.gamma", 0.5);
+  const study::RunResult r = study::RunLoop(kWrist, c);
+  ASSERT_TRUE(r.status.ok()) << r.status.message;
+  EXPECT_LT(r.force.final_abs, 1e-9);
 }
 
 TEST(WristLinearizationTest, ThePredictedCdBoundaryAgreesWithTheSweepWithinTenPercent) {
