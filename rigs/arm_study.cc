@@ -61,11 +61,7 @@ std::vector<study::StudyCase> ArmStudy::Cases(const diagrams::RigConfig&) const 
 }
 
 std::vector<BoundCheck> ArmStudy::Bounds(const study::Study& study) const {
-  std::vector<BoundCheck> checks;
-  auto add = [&](std::string name, std::string bound, std::vector<const StudyRun*> runs,
-                 const std::function<void(BoundCheck&)>& judge) {
-    checks.push_back(study::JudgeOverRuns(std::move(name), std::move(bound), runs, judge));
-  };
+  study::BoundCollector<StudyRun> add;
   const StudyRun* p_imp = study.RunFor("point-to-point-impedance");
   const StudyRun* p_ada = study.RunFor("point-to-point-adaptive");
   const StudyRun* q_imp = study.RunFor("periodic-impedance");
@@ -159,7 +155,7 @@ std::vector<BoundCheck> ArmStudy::Bounds(const study::Study& study) const {
                      " N = " + ReportNumber(100 * ratio, "%.1f") + " %";
         c.pass = ratio <= 0.40;
       });
-  return checks;
+  return std::move(add.checks);
 }
 
 std::vector<study::StudyFigure> ArmStudy::Figures(const study::Study& study) const {

@@ -136,11 +136,7 @@ std::vector<study::StudyCase> WristStudy::Cases(const diagrams::RigConfig& base)
 }
 
 std::vector<BoundCheck> WristStudy::Bounds(const study::Study& study) const {
-  std::vector<BoundCheck> checks;
-  auto add = [&](std::string name, std::string bound, std::vector<const StudyRun*> runs,
-                 const std::function<void(BoundCheck&)>& judge) {
-    checks.push_back(study::JudgeOverRuns(std::move(name), std::move(bound), runs, judge));
-  };
+  study::BoundCollector<StudyRun> add;
   const StudyRun* p_imp = study.RunFor("point-to-point-impedance");
   const StudyRun* p_ada = study.RunFor("point-to-point-adaptive");
   const StudyRun* p_ada10 = study.RunFor("point-to-point-adaptive-10x");
@@ -327,7 +323,7 @@ std::vector<BoundCheck> WristStudy::Bounds(const study::Study& study) const {
           c.pass = reached && late <= peak && xh_max < 1.0;
         });
   }
-  return checks;
+  return std::move(add.checks);
 }
 
 std::vector<study::StudyFigure> WristStudy::Figures(const study::Study& study) const {

@@ -58,4 +58,15 @@ BoundCheck JudgeOverRuns(std::string name, std::string bound, const std::vector<
   return c;
 }
 
+/// A study's bounds as they are judged: `add(name, bound, runs, judge)` appends JudgeOverRuns of
+/// them to `checks`.
+template <class Run>
+struct BoundCollector {
+  std::vector<BoundCheck> checks;
+  void operator()(std::string name, std::string bound, const std::vector<const Run*>& runs,
+                  const std::function<void(BoundCheck&)>& judge) {
+    checks.push_back(JudgeOverRuns(std::move(name), std::move(bound), runs, judge));
+  }
+};
+
 }  // namespace forcesync::study
