@@ -41,6 +41,27 @@ std::string Num(double v) {
   return buffer;
 }
 
+// The tics of an axis: a mark at every cell's centre, a label (3 significant digits) at no more
+// than kMaxTicLabels of them, evenly spaced, the first and the last always — a 49-value axis
+// labelled at every value is unreadable.
+constexpr size_t kMaxTicLabels = 10;
+std::string Tics(const std::vector<double>& centres) {
+  const size_t n = centres.size();
+  const size_t every = (n + kMaxTicLabels - 1) / kMaxTicLabels;
+  std::string s;
+  for (size_t i = 0; i < n; ++i) {
+    char label[32];
+    const double a = std::abs(centres[i]);
+    std::snprintf(label, sizeof label, a >= 1e3 && a < 1e6 ? "%.0f" : "%.3g", centres[i]);
+    // The last always; a regular one not crowding it.
+    const bool labelled =
+        every <= 1 || i + 1 == n || (i % every == 0 && n - 1 - i >= (every + 1) / 2);
+    s += (i ? ", " : "") + (labelled ? "\"" + std::string(label) + "\" " : std::string("\"\" ")) +
+         Num(centres[i]) + (labelled ? "" : " 1");
+  }
+  return s;
+}
+
 void CheckAxis(const char* which, const std::vector<double>& c, bool log) {
   if (c.empty())
     throw std::invalid_argument(std::string(kWhat) + ": the " + which + " axis has no centres");
@@ -203,11 +224,8 @@ std::string GnuplotHeatMap::ScriptText(const std::string& data_file,
   if (y_log_) s << "set logscale y\n";
   s << "set xrange [" << Num(ex.front()) << ":" << Num(ex.back()) << "]\n";
   s << "set yrange [" << Num(ey.front()) << ":" << Num(ey.back()) << "]\n";
-  s << "set xtics (";
-  for (size_t i = 0; i < x_.size(); ++i) s << (i ? ", " : "") << Num(x_[i]);
-  s << ")\nset ytics (";
-  for (size_t i = 0; i < y_.size(); ++i) s << (i ? ", " : "") << Num(y_[i]);
-  s << ")\nset key outside right top\nset tics out nomirror\n";
+  s << "set xtics (" << Tics(x_) << ")\nset ytics (" << Tics(y_)
+    << ")\nset key outside right top\nset tics out nomirror\n";
   s << "plot " << Quote(data_file)
     << " index 0 using 1:2:3:4:5:6:7 with boxxyerror fs solid 1.0 border lc rgb '#ffffff' "
        "lc rgb variable notitle";

@@ -5,7 +5,10 @@
 
 #include "study/rig_definition.h"
 #include "study/run_output.h"
+#include "study/sweep_row.h"
 #include "study/usage_error.h"
+#include "systems/framework/diagram.h"
+#include "systems/framework/leaf_system.h"
 #include "systems/simulation/simulator.h"
 
 namespace forcesync::study {
@@ -18,6 +21,43 @@ long WholeTicks(double span, double dt, const std::string& what) {
     throw UsageError(
         what + Printf(" (%g s) is not a whole number of controller periods (%g s)", span, dt));
   return k;
+}
+
+void CollectPeriods(const systems::System& s, std::vector<double>* periods) {
+  if (const auto* d = dynamic_cast<const systems::Diagram*>(&s)) {
+    for (int i = 0; i < d->num_subsystems(); ++i) CollectPeriods(d->subsystem(i), periods);
+  } else if (const auto* leaf = dynamic_cast<const systems::LeafSystem*>(&s)) {
+    for (const auto& u : leaf->periodic_updates()) periods->push_back(u.period);
+  }
+}
+
+constexpr long kMaxSpanTicks = 1000;
+
+/// The fewest controller ticks after which every sampled block of the loop (the world's drive
+/// regulators too) is back at the same phase: the map over them is the same map at every tick. A
+/// controller period of 0.5 ms against a 1 ms drive cycle alternates between two one-tick maps,
+/// whose product over 2 ticks is the loop's.
+long CommonTicks(const systems::Diagram& diagram, double dt) {
+  std::vector<double> periods;
+  CollectPeriods(diagram, &periods);
+  for (long n = 1; n <= kMaxSpanTicks; ++n) {
+    bool whole = true;
+    for (double p : periods) {
+      const double k = n * dt / p;
+      if (std::abs(k - std::round(k)) > 1e-9 * std::max(1.0, k)) {
+        whole = false;
+        break;
+      }
+    }
+    if (whole) return n;
+  }
+  std::string list;
+  for (double p : periods) list += (list.empty() ? "" : ", ") + NumberText(p);
+  throw UsageError(
+      Printf("the loop's sampled blocks (periods %s s) do not come back to the same "
+             "phase within %ld controller periods of %g s: its tick map is not "
+             "periodic; choose periods that are whole multiples of each other",
+             list.c_str(), kMaxSpanTicks, dt));
 }
 
 // Newton estimate of the distance to a fixed point: (J − I) δ = −r, least squares with the
@@ -108,9 +148,6 @@ Prepared Prepare(const RigDefinition& rig, const diagrams::RigConfig& given,
     out.span = config.IntentionPeriod();
     out.ticks =
         WholeTicks(out.span, dt, "the intention's period, " + config.IntentionPeriodSource());
-  } else {
-    out.span = dt;
-    out.ticks = 1;
   }
   const double settle = options.settle_time > 0 ? options.settle_time : config.EffectiveDuration();
   out.t0 = out.kind == OperatingPointKind::kPeriodicOrbit
@@ -118,6 +155,16 @@ Prepared Prepare(const RigDefinition& rig, const diagrams::RigConfig& given,
                : std::round(settle / dt) * dt;
 
   p.loop = rig.BuildLoop(config);
+  if (out.kind == OperatingPointKind::kEquilibrium) {
+    out.ticks = CommonTicks(*p.loop.diagram, dt);
+    out.span = static_cast<double>(out.ticks) * dt;
+  } else if (const long n = CommonTicks(*p.loop.diagram, dt); out.ticks % n != 0) {
+    throw UsageError(
+        Printf("the intention's period (%g s, %ld ticks) is not a whole number of "
+               "the loop's common sampling span (%ld ticks): the monodromy map "
+               "would not be periodic",
+               out.span, out.ticks, n));
+  }
   p.sim.integrator = l.integrator;
   p.sim.settings = l.settings;
   const int n = systems::Simulator(*p.loop.diagram, p.sim).context().num_dynamic_states();

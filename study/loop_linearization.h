@@ -52,7 +52,9 @@ struct LoopLinearization {
   std::unique_ptr<diagrams::RigConfig> config;  ///< as linearised (the integrator forced to rk4)
   OperatingPointKind kind = OperatingPointKind::kEquilibrium;
   double t0 = 0.0;    ///< [s] the operating point's time (a tick, its events pending)
-  double span = 0.0;  ///< [s] one tick, or one period
+  double span = 0.0;  ///< [s] the fewest ticks after which every sampled block is at the same
+                      ///< phase again (1 tick when the world's periods divide the controller's), or
+                      ///< one period of the intention
   long ticks = 1;     ///< controller ticks in the span
   analysis::TickMapLinearization map;
   analysis::ModalAnalysis modes;

@@ -25,8 +25,12 @@ struct BoundarySearchOptions {
   /// has a set of equilibria along which its stability varies: with a boundary layer
   /// (robust.boundary_layer) the rest position's gain on f at rest is (k̂1 |x| + k̂2 |ẋ|)/φ, and
   /// where k̂1, k̂2 end depends on the gains (docs/stability_analysis.md, "Linearisation
-  /// against the sweep"). A value whose run does not reach an operating point is linearised
-  /// about the base's.
+  /// against the sweep"). A value whose own run does not reach a fixed point (it diverged, or
+  /// ended in a limit cycle or at the drive's current limit, where a linearisation sees a zero
+  /// gain and calls it stable) is linearised about the operating point of the bracket's stable
+  /// end instead — a continuation along the branch of equilibria, which at f = 0 is a fixed
+  /// point for every value of a gain — so that the search finds where that branch loses
+  /// stability, not where the runs from the scenario's start stop reaching it.
   bool own_operating_point = false;
 };
 
@@ -36,6 +40,11 @@ struct BoundaryStep {
   double transversal_radius = 0.0;
   bool stable = false;
   bool at_fixed_point = false;
+  /// The operating point it was linearised about: "base" (the base config's), "own" (its own
+  /// run's end) or "continuation" (the bracket's stable end's, its own run not at a fixed point).
+  std::string about;
+  /// For "continuation": the value whose run's end it was linearised about.
+  double about_value = 0.0;
 };
 
 /// The predicted edge of stability along one parameter: where the transversal spectral radius of

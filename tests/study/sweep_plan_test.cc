@@ -142,7 +142,9 @@ TEST(SweepPlanTest, TheExampleSweepFilesPlanTheirRuns) {
       {"adaptive_k2_boundary.yaml", 16},
       {"human_monte_carlo.yaml", 200},
       {"learning_stability_map.yaml", 32},
-      {"learning_stability_map_robust.yaml", 32}};
+      {"learning_stability_map_robust.yaml", 32},
+      {"wrist_gamma_period_continuous.yaml", 55 * 3 * 2},
+      {"wrist_gamma_period_per-tick.yaml", 49 * 3 * 2}};
   for (const auto& [file, runs] : files) {
     SCOPED_TRACE(file);
     const SweepPlan plan = SweepPlan::Make(ReadSweepSpec(dir + file));
