@@ -156,7 +156,7 @@ SimulationComparison CompareWithSimulation(const fs::path& hardware_dir,
                                            const fs::path& simulation_dir,
                                            const fs::path& emulator_log, double angle_resolution,
                                            double torque_resolution, double averaging_window_s,
-                                           double loop_gain) {
+                                           double loop_gain, bool timing_modelled) {
   auto check = [](double v, const char* name) {
     if (!std::isfinite(v) || v < 0)
       throw std::invalid_argument(std::string(name) + " = " + std::to_string(v) +
@@ -199,6 +199,7 @@ SimulationComparison CompareWithSimulation(const fs::path& hardware_dir,
                              " s is not the simulation's " + std::to_string(period_sim) +
                              " s: compare runs of the same configuration");
   c.timing.period_s = period_sim;
+  c.timing.modelled = timing_modelled;
   const long n = static_cast<long>(std::min(hw.t.size(), sim.t.size()));
   c.ticks_compared = n;
   c.hardware_duration_s = hw.t.back();
@@ -221,12 +222,14 @@ std::string SimulationComparison::Describe() const {
       "%.3g N m at %.3f s (tolerance %.3g N m = %.3g x (max|taudot| %.3g N m/s x delta + 1 "
       "count)); delta %.2f ms = "
       "period %.2f + sample age %.2f + command latency %.2f + emulator stall %.2f + start "
-      "offset %.2f ms: %s",
+      "offset %.2f ms%s: %s",
       ticks_compared, hardware_duration_s, simulated_duration_s, window_ticks, angle.max_error,
       angle.at_s, angle.tolerance, loop_gain, angle.max_rate, torque.max_error, torque.at_s,
       torque.tolerance, loop_gain, torque.max_rate, 1e3 * timing.Total(), 1e3 * timing.period_s,
       1e3 * timing.max_sample_age_s, 1e3 * timing.max_command_latency_s,
-      1e3 * timing.emulator_stall_s, 1e3 * timing.start_offset_s, pass() ? "agree" : "DISAGREE");
+      1e3 * timing.emulator_stall_s, 1e3 * timing.start_offset_s,
+      timing.modelled ? " (the period and the latency within it modelled: not in delta)" : "",
+      pass() ? "agree" : "DISAGREE");
   return text;
 }
 
@@ -247,7 +250,8 @@ nlohmann::json SimulationComparison::ToJson() const {
             {"max_sample_age", timing.max_sample_age_s},
             {"max_command_latency", timing.max_command_latency_s},
             {"emulator_stall", timing.emulator_stall_s},
-            {"start_offset", timing.start_offset_s}}},
+            {"start_offset", timing.start_offset_s},
+            {"modelled", timing.modelled}}},
           {"theta", signal(angle)},
           {"tau", signal(torque)},
           {"pass", pass()}};

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <algorithm>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -26,9 +27,18 @@ struct HardwareTimingDifferences {
   double max_command_latency_s = 0.0;
   double emulator_stall_s = 0.0;
   double start_offset_s = 0.0;
-  /// δ, the bound on how far any signal of the loop is shifted in time: their sum.
+  /// The simulation ran with the hardware run's own timing (`timing.angle_delay=1`,
+  /// `timing.from=` its latency.csv): the one-tick age of the angle and each tick's command
+  /// latency are in the model, so they leave δ — but for the part of a latency beyond the tick
+  /// (a missed deadline), which the model clamps to the tick (primitives::CommandLatency).
+  bool modelled = false;
+  /// δ, the bound on how far any signal of the loop is shifted in time: the sum of the parts,
+  /// less those the simulation models.
   double Total() const {
-    return period_s + max_sample_age_s + max_command_latency_s + emulator_stall_s + start_offset_s;
+    const double command =
+        modelled ? std::max(0.0, max_command_latency_s - period_s) : max_command_latency_s;
+    return (modelled ? 0.0 : period_s) + max_sample_age_s + command + emulator_stall_s +
+           start_offset_s;
   }
 };
 
@@ -95,13 +105,16 @@ struct SimulationComparison {
 /// empty, is `forcesync emulate`'s JSON-lines log (its "stop" and world "start" lines).
 /// `angle_resolution` [rad] and `torque_resolution` [N m] are one count of each measurement;
 /// `averaging_window_s` ≥ 0 (0 or less than a period: sample by sample); `loop_gain` G ≥ 1 (2,
-/// or the learning law's 2(1 + γ k_h)/(γ k_h)). Throws std::runtime_error naming the file and
+/// or the learning law's 2(1 + γ k_h)/(γ k_h)). `timing_modelled`: the simulation ran with the
+/// hardware run's timing (HardwareTimingDifferences::modelled; δ without the parts it models).
+/// Throws std::runtime_error naming the file and
 /// what is wrong (missing, no such column, a different period), std::invalid_argument for a
 /// negative or non-finite window or resolution, or a gain below 1.
 SimulationComparison CompareWithSimulation(const std::filesystem::path& hardware_dir,
                                            const std::filesystem::path& simulation_dir,
                                            const std::filesystem::path& emulator_log,
                                            double angle_resolution, double torque_resolution,
-                                           double averaging_window_s, double loop_gain);
+                                           double averaging_window_s, double loop_gain,
+                                           bool timing_modelled = false);
 
 }  // namespace forcesync::study

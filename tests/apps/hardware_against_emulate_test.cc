@@ -142,20 +142,29 @@ class HardwareAgainstEmulate : public ::testing::Test {
            " deadlines missed in a row, drive feedback " +
            std::to_string(static_cast<int>(std::lround(1e3 * feedback_age))) + " ms old";
   }
-  void RunCaseAndCompare(const std::string& transport, const std::string& scenario,
-                         const std::string& controller) {
-    const fs::path sim = dir_ / "sim";
-    fs::create_directories(sim);
-    const test::ProcessOutcome s =
-        test::RunToEnd(FORCESYNC_BINARY,
-                       {"simulate", "--rig", "wrist", "--scenario", scenario, "--controller",
-                        controller, "--no-plots", "--out", (sim / "out").string()},
-                       sim);
+  // A simulation of the case (`extra`: more simulate arguments) into `dir`/out.
+  static void Simulate(const fs::path& dir, const std::string& scenario,
+                       const std::string& controller, std::vector<std::string> extra = {}) {
+    fs::create_directories(dir);
+    std::vector<std::string> args{
+        "simulate",     "--rig",    "wrist",      "--scenario", scenario,
+        "--controller", controller, "--no-plots", "--out",      (dir / "out").string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const test::ProcessOutcome s = test::RunToEnd(FORCESYNC_BINARY, args, dir);
     ASSERT_EQ(s.status, 0) << s.err;
-    struct Judged {
-      study::SimulationComparison comparison;
-      json hardware;
-    };
+  }
+
+  struct Judged {
+    study::SimulationComparison comparison;
+    json hardware;
+    fs::path run;  ///< the attempt's directory: hw/ (the hardware run), emulate.jsonl
+    fs::path emulator_log;
+  };
+
+  // The hardware run of a case compared with `sim`/out (see below for the attempts); the
+  // comparison is printed and recorded, not yet judged.
+  std::optional<Judged> RunCase(const std::string& transport, const std::string& scenario,
+                                const std::string& controller, const fs::path& sim) {
     std::optional<Judged> best;
     for (int attempt = 1; attempt <= kRuns; ++attempt) {
       const fs::path run = dir_ / ("attempt" + std::to_string(attempt));
@@ -163,7 +172,8 @@ class HardwareAgainstEmulate : public ::testing::Test {
       const test::ProcessOutcome h = test::RunToEnd(
           FORCESYNC_BINARY, HardwareArgs(run / "hw", scenario, controller, e.endpoints), run);
       EXPECT_EQ(e.process->Stop(SIGTERM), 0) << e.process->Stderr();
-      ASSERT_TRUE(fs::exists(run / "hw/summary.json")) << h.err;
+      EXPECT_TRUE(fs::exists(run / "hw/summary.json")) << h.err;
+      if (!fs::exists(run / "hw/summary.json")) return best;
       const json summary = ReadJsonFile(run / "hw/summary.json");
       const json& hw = summary["hardware"];
       if (h.status != 0) {
@@ -174,7 +184,8 @@ class HardwareAgainstEmulate : public ::testing::Test {
         std::cout << "[ attempt  ] " << attempt << ": " << transport << " " << scenario
                   << " ended in " << hw["outcome"] << " (" << cause << "): " << hw["message"]
                   << (stall.empty() ? "" : " after a stall of the host (" + stall + ")") << "\n";
-        ASSERT_TRUE(timing || !stall.empty()) << h.err;
+        EXPECT_TRUE(timing || !stall.empty()) << h.err;
+        if (!(timing || !stall.empty())) return best;
         continue;
       }
       EXPECT_EQ(hw["outcome"], "completed") << hw["message"];
@@ -182,11 +193,15 @@ class HardwareAgainstEmulate : public ::testing::Test {
           study::CompareWithSimulation(run / "hw", sim / "out", e.process->log_path(), kAngleCount,
                                        kTorqueCount, kWindow, LoopGain(controller));
       std::cout << "[ attempt  ] " << attempt << ": delta " << 1e3 * c.timing.Total() << " ms\n";
-      if (!best || c.timing.Total() < best->comparison.timing.Total()) best = Judged{c, hw};
+      if (!best || c.timing.Total() < best->comparison.timing.Total())
+        best = Judged{c, hw, run, e.process->log_path()};
       if (c.timing.Total() <= kTightDelta || scenario == "periodic") break;
     }
-    ASSERT_TRUE(best) << "every run ended in a timing fault or after a stall of the host: the "
-                         "host is too loaded to judge";
+    if (!best) {
+      ADD_FAILURE() << "every run ended in a timing fault or after a stall of the host: the "
+                       "host is too loaded to judge";
+      return best;
+    }
     const study::SimulationComparison& c = best->comparison;
     const json& l = best->hardware["latency"];
     if (c.timing.Total() > kTightDelta)
@@ -205,7 +220,18 @@ class HardwareAgainstEmulate : public ::testing::Test {
     ::testing::Test::RecordProperty(key + "_wake_up_p99_us", l["wake_up"]["p99"].dump());
     ::testing::Test::RecordProperty(key + "_miss_rate", l["miss_rate"].dump());
     EXPECT_EQ(c.ticks_compared, l["ticks"].get<long>());
-    EXPECT_TRUE(c.pass()) << c.Describe();
+    return best;
+  }
+
+  // One case at full length against a fresh emulator, then judged against simulate of the same
+  // configuration.
+  void RunCaseAndCompare(const std::string& transport, const std::string& scenario,
+                         const std::string& controller) {
+    const fs::path sim = dir_ / "sim";
+    Simulate(sim, scenario, controller);
+    const std::optional<Judged> best = RunCase(transport, scenario, controller, sim);
+    ASSERT_TRUE(best);
+    EXPECT_TRUE(best->comparison.pass()) << best->comparison.Describe();
   }
 
   forcesync::test::TestDirectory scratch_{"forcesync_hw_emulate"};
@@ -239,6 +265,44 @@ TEST_F(HardwareAgainstEmulate, SlowCannelloniArbitraryNn) {
 // itself: EMCY 0x8130 (CAN life guard / heartbeat error) and the 402 fault, in the emulator's
 // log. Resumed, the run finds the drive in fault, ends in a fault with its cause, exit status
 // non-zero, its trajectory so far kept.
+// The robot's timing in the model (issue 16): the simulation of the same case run with the
+// hardware run's own timing — the angle a tick old (timing.angle_delay=1) and each tick's command
+// latency from its latency.csv (timing.from) — agrees with the hardware run within the tolerance
+// of the timing it does not model (δ without the period and the latencies within the tick:
+// HardwareTimingDifferences::modelled), and closer in θ than the simulation without it.
+TEST_F(HardwareAgainstEmulate, SlowCannelloniTheRunsOwnTimingInTheModelTightensTheComparison) {
+  const fs::path sim = dir_ / "sim";
+  Simulate(sim, "point-to-point", "adaptive");
+  const std::optional<Judged> best = RunCase("cannelloni", "point-to-point", "adaptive", sim);
+  ASSERT_TRUE(best);
+  const study::SimulationComparison& plain = best->comparison;
+  EXPECT_TRUE(plain.pass()) << plain.Describe();
+  const fs::path timed = dir_ / "timed";
+  Simulate(timed, "point-to-point", "adaptive",
+           {"--set", "timing.angle_delay=1", "--set",
+            "timing.from=" + (best->run / "hw/latency.csv").string()});
+  const study::SimulationComparison model =
+      study::CompareWithSimulation(best->run / "hw", timed / "out", best->emulator_log, kAngleCount,
+                                   kTorqueCount, kWindow, LoopGain("adaptive"), true);
+  std::cout << "[ figures  ] with the run's timing in the model: " << model.Describe() << "\n";
+  std::printf(
+      "[ figures  ] delta %.2f -> %.2f ms (x%.2f tighter); max |dtheta| %.3g -> %.3g rad "
+      "(x%.2f), tolerance %.3g -> %.3g rad; max |dtau| %.3g -> %.3g N m (x%.2f), tolerance "
+      "%.3g -> %.3g N m\n",
+      1e3 * plain.timing.Total(), 1e3 * model.timing.Total(),
+      plain.timing.Total() / model.timing.Total(), plain.angle.max_error, model.angle.max_error,
+      plain.angle.max_error / model.angle.max_error, plain.angle.tolerance, model.angle.tolerance,
+      plain.torque.max_error, model.torque.max_error,
+      plain.torque.max_error / model.torque.max_error, plain.torque.tolerance,
+      model.torque.tolerance);
+  ::testing::Test::RecordProperty("modelled_delta_ms", std::to_string(1e3 * model.timing.Total()));
+  ::testing::Test::RecordProperty("modelled_max_dtheta", std::to_string(model.angle.max_error));
+  ::testing::Test::RecordProperty("modelled_max_dtau", std::to_string(model.torque.max_error));
+  EXPECT_LT(model.timing.Total(), plain.timing.Total());
+  EXPECT_TRUE(model.pass()) << model.Describe();
+  EXPECT_LT(model.angle.max_error, plain.angle.max_error);
+}
+
 TEST_F(HardwareAgainstEmulate, TheDriveFaultsByItselfWhenOurHeartbeatStops) {
   const fs::path run = dir_ / "run";
   Emulated e = StartEmulator(run, "slcan", "point-to-point");

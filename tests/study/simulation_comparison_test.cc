@@ -88,6 +88,26 @@ TEST_F(SimulationComparisonTest, TheTimingDifferencesAddUpFromTheSummary) {
   EXPECT_TRUE(c.pass()) << c.Describe();
 }
 
+// With the run's timing in the simulation (timing.angle_delay=1, timing.from=latency.csv) the
+// period and each latency up to a tick leave δ; a latency beyond the tick (a missed deadline)
+// stays in it by its excess, since the model clamps it to the tick.
+TEST_F(SimulationComparisonTest, TheModelledTimingLeavesDeltaButALatencyBeyondTheTick) {
+  WriteSummary();  // sample age 3 ms, command latency 1 ms = the period
+  WriteTrajectory(dir_ / "hw", 2001, kPeriod, Angle, Torque);
+  const SimulationComparison modelled = CompareWithSimulation(
+      dir_ / "hw", dir_ / "sim", {}, kAngleCount, kTorqueCount, 0.0, 2.0, true);
+  EXPECT_TRUE(modelled.timing.modelled);
+  EXPECT_NEAR(modelled.timing.Total(), 0.003, 1e-15);
+  EXPECT_NEAR(modelled.angle.tolerance, 2 * (modelled.angle.max_rate * 0.003 + kAngleCount), 1e-15);
+  EXPECT_NE(modelled.Describe().find("modelled"), std::string::npos) << modelled.Describe();
+  EXPECT_EQ(modelled.ToJson()["timing"]["modelled"], true);
+  WriteSummary(0.003, 0.002, 3500.0);  // a tick 2.5 ms late
+  EXPECT_NEAR(CompareWithSimulation(dir_ / "hw", dir_ / "sim", {}, kAngleCount, kTorqueCount, 0.0,
+                                    2.0, true)
+                  .timing.Total(),
+              0.003 + 0.0025, 1e-15);
+}
+
 TEST_F(SimulationComparisonTest, AHardwareRunLateByLessThanDeltaAgrees) {
   WriteSummary();
   const double late = 0.004;  // < δ = 5 ms
