@@ -29,7 +29,7 @@ canopen::PdoMappedObject SetpointObject(Epos2Mode mode) {
 
 Epos2PdoLayout::Epos2PdoLayout(std::uint8_t node_id, Epos2Mode mode,
                                std::uint8_t status_every_n_syncs)
-    : status_every_n_syncs_(status_every_n_syncs) {
+    : node_id_(node_id), status_every_n_syncs_(status_every_n_syncs) {
   if (!canopen::IsValidNodeId(node_id))
     throw std::invalid_argument("Epos2PdoLayout: node id " + std::to_string(node_id) +
                                 " is not allowed; it must be in 1 .. 127");
@@ -87,6 +87,21 @@ std::vector<canopen::PeriodicFrame> Epos2PdoLayout::BusFrames(
     f.push_back({"master heartbeat", 1, 1000.0 / master_hb.count(), false});
   if (drive_hb.count() > 0) f.push_back({"drive heartbeat", 1, 1000.0 / drive_hb.count(), false});
   return f;
+}
+
+std::vector<canopen::PeriodicFrame> BusFramesOfJoints(const std::vector<Epos2PdoLayout>& joints,
+                                                      double rate,
+                                                      std::chrono::milliseconds master_hb,
+                                                      std::chrono::milliseconds drive_hb) {
+  std::vector<canopen::PeriodicFrame> all;
+  for (std::size_t j = 0; j < joints.size(); ++j)
+    for (canopen::PeriodicFrame f : joints[j].BusFrames(rate, master_hb, drive_hb)) {
+      const bool shared = f.name == "SYNC" || f.name == "master heartbeat";
+      if (shared && j > 0) continue;
+      if (!shared) f.name = "node " + std::to_string(joints[j].node_id()) + " " + f.name;
+      all.push_back(std::move(f));
+    }
+  return all;
 }
 
 }  // namespace forcesync::hardware::epos2

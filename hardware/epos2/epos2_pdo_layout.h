@@ -33,6 +33,7 @@ class Epos2PdoLayout {
   const canopen::PdoConfiguration& status_tpdo() const { return pdos_[5]; }
   /// All eight PDO configurations in start-up order: RPDO1..4, TPDO1..4.
   const std::vector<canopen::PdoConfiguration>& all() const { return pdos_; }
+  std::uint8_t node_id() const { return node_id_; }
 
   /// The frames one joint puts on the bus at `control_rate_hz` (one SYNC per cycle, counted per
   /// joint; divide its share by the joints sharing it), with the master's and the drive's
@@ -43,8 +44,19 @@ class Epos2PdoLayout {
 
  private:
   std::vector<canopen::PdoConfiguration> pdos_;
+  std::uint8_t node_id_;
   std::uint8_t status_every_n_syncs_;
 };
+
+/// The frames of several joints on one bus, each with its layout, at `control_rate_hz`: one SYNC
+/// and one master heartbeat for all of them (the master's), each joint's PDOs and drive
+/// heartbeat (its name prefixed "node N "). What CanBusLoad() takes to check a multi-joint rig's
+/// bus (docs/hardware_canopen.md, "PDO layout": two arm joints in current mode with the
+/// statusword every 2nd SYNC load a 1 Mbit/s bus 58.6 % at 1 kHz, worst-case stuffing).
+std::vector<canopen::PeriodicFrame> BusFramesOfJoints(
+    const std::vector<Epos2PdoLayout>& joints, double control_rate_hz,
+    std::chrono::milliseconds master_heartbeat_period,
+    std::chrono::milliseconds drive_heartbeat_period);
 
 /// The setpoint object of `mode` and its type.
 canopen::PdoMappedObject SetpointObject(Epos2Mode mode);

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "hardware/epos2/epos2_startup_sequence.h"
 
 namespace forcesync::hardware::epos2 {
@@ -82,6 +84,39 @@ TEST(Epos2PdoLayout, BusLoadPerJointAtOneKilohertz) {
   }
   EXPECT_NEAR(per_joint, (55.0 / 3 + 95 + 135 + 95.0 / 4 + 3.25 / 3 + 6.5) / 1000, 1e-12);
   EXPECT_LT(per_joint, 0.30);  // 27.97 %: three joints fit on one 1 Mbit/s bus
+}
+
+// The arm on one bus (issue 17): two joints in current mode (RPDO1 INT16 mA: 2 bytes, 75 bits),
+// one SYNC (55) and one master heartbeat (65 bits every 20 ms) for both, each joint's TPDO1
+// (135), TPDO2 (95) and drive heartbeat (65 bits every 10 ms). With the statusword every SYNC the
+// bus is 68.1 % loaded at 1 kHz — over the 60 % a rig leaves for retries and SDO traffic; every
+// 2nd SYNC it is 58.6 %, the layout the arm uses; in position mode (RPDO1 4 bytes) every 2nd
+// SYNC is 62.6 %, and every 4th 57.9 %.
+TEST(Epos2PdoLayout, TwoArmJointsInCurrentModeLoadTheBusAtMostSixtyPercent) {
+  auto load = [](Epos2Mode mode, std::uint8_t every) {
+    const std::vector<Epos2PdoLayout> joints = {Epos2PdoLayout(1, mode, every),
+                                                Epos2PdoLayout(2, mode, every)};
+    const auto frames = BusFramesOfJoints(joints, 1000, milliseconds(20), milliseconds(10));
+    int syncs = 0, master_heartbeats = 0, node2 = 0;
+    for (const auto& f : frames) {
+      syncs += f.name == "SYNC";
+      master_heartbeats += f.name == "master heartbeat";
+      node2 += f.name.rfind("node 2 ", 0) == 0;
+    }
+    EXPECT_EQ(syncs, 1);
+    EXPECT_EQ(master_heartbeats, 1);
+    EXPECT_EQ(node2, 4);  // RPDO1, TPDO1, TPDO2, its heartbeat
+    return canopen::CanBusLoad(frames, 1e6);
+  };
+  const double shared = 55 + 65 * 50 / 1000.0;  // bits per ms
+  EXPECT_NEAR(load(Epos2Mode::kCurrent, 1), (shared + 2 * (75 + 135 + 95 + 6.5)) / 1000, 1e-12);
+  EXPECT_GT(load(Epos2Mode::kCurrent, 1), 0.60);
+  const double arm = load(Epos2Mode::kCurrent, 2);
+  EXPECT_NEAR(arm, (shared + 2 * (75 + 135 + 95 / 2.0 + 6.5)) / 1000, 1e-12);  // 58.6 %
+  EXPECT_LE(arm, 0.60);
+  EXPECT_GT(load(Epos2Mode::kPosition, 2), 0.60);
+  EXPECT_LE(load(Epos2Mode::kPosition, 4), 0.60);
+  std::printf("two joints, current mode, statusword every 2nd SYNC: bus load %.1f %%\n", 100 * arm);
 }
 
 }  // namespace
