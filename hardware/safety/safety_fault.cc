@@ -1,5 +1,8 @@
 #include "hardware/safety/safety_fault.h"
 
+#include <cmath>
+#include <cstdio>
+
 namespace forcesync::hardware::safety {
 
 const char* SafetyFaultCauseName(SafetyFaultCause cause) {
@@ -32,6 +35,8 @@ const char* SafetyFaultCauseName(SafetyFaultCause cause) {
       return "external-torque";
     case SafetyFaultCause::kContactForce:
       return "contact-force";
+    case SafetyFaultCause::kWorkspace:
+      return "workspace";
     case SafetyFaultCause::kSetpointLimit:
       return "setpoint-limit";
     case SafetyFaultCause::kSetpointRate:
@@ -79,6 +84,8 @@ const char* SafetyFaultCauseMeaning(SafetyFaultCause cause) {
       return "the external torque about the joint axis is above its limit";
     case SafetyFaultCause::kContactForce:
       return "the force the sensor measures is above the contact force limit";
+    case SafetyFaultCause::kWorkspace:
+      return "the arm's hand left the region it may move in (or would, a tick later)";
     case SafetyFaultCause::kSetpointLimit:
       return "the controller commanded an angle, velocity or current outside the limits";
     case SafetyFaultCause::kSetpointRate:
@@ -90,6 +97,22 @@ const char* SafetyFaultCauseMeaning(SafetyFaultCause cause) {
       return "the loop could not carry out a tick (a block failed or the bus refused a frame)";
   }
   return "?";
+}
+
+void RecordFault(SafetyFault* fault, SafetyFaultCause cause, long tick, double time_s, double value,
+                 double limit, const char* format, std::va_list args) {
+  fault->cause = cause;
+  fault->tick = tick;
+  fault->time_s = time_s;
+  fault->value = value;
+  fault->limit = limit;
+  std::vsnprintf(fault->message, sizeof fault->message, format, args);
+}
+
+const NamedValue* FirstNonFinite(std::span<const NamedValue> values) {
+  for (const NamedValue& v : values)
+    if (!std::isfinite(v.value)) return &v;
+  return nullptr;
 }
 
 }  // namespace forcesync::hardware::safety

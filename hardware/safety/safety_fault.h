@@ -1,6 +1,8 @@
 #pragma once
 
+#include <cstdarg>
 #include <cstdint>
+#include <span>
 
 namespace forcesync::hardware::safety {
 
@@ -22,6 +24,7 @@ enum class SafetyFaultCause : std::uint8_t {
   kMotorCurrent,        ///< |i| above its limit
   kExternalTorque,      ///< |τ| about the joint axis above its limit
   kContactForce,        ///< |F| at the sensor above its limit
+  kWorkspace,           ///< an arm's hand, or where it would be a tick on, outside its region
   kSetpointLimit,       ///< the command itself outside the limits (angle, velocity or current)
   kSetpointRate,        ///< the command changed faster than setpoint_rate
   kDeadlineMisses,      ///< deadline_misses consecutive deadlines passed without a tick
@@ -38,11 +41,25 @@ const char* SafetyFaultCauseMeaning(SafetyFaultCause cause);
 /// tick allocates nothing.
 struct SafetyFault {
   SafetyFaultCause cause = SafetyFaultCause::kNone;
-  long tick = -1;        ///< the tick of detection
-  double time_s = 0.0;   ///< its time [s] from the start of the run
-  double value = 0.0;    ///< what breached (unit of the limit)
+  long tick = -1;       ///< the tick of detection
+  double time_s = 0.0;  ///< its time [s] from the start of the run
+  double value = 0.0;   ///< what breached (unit of the limit)
   double limit = 0.0;
   char message[320] = {};
 };
+
+/// Fills `fault` with the cause, the tick and time of detection, the value that breached, its
+/// limit and the sentence `format` (printf, truncated to the message's size): what a supervisor
+/// records on a breach. Allocates nothing.
+void RecordFault(SafetyFault* fault, SafetyFaultCause cause, long tick, double time_s, double value,
+                 double limit, const char* format, std::va_list args);
+
+/// A value a supervisor requires finite, with its name for the fault's sentence.
+struct NamedValue {
+  const char* name;
+  double value;
+};
+/// The first of `values` that is NaN or infinite, or null.
+const NamedValue* FirstNonFinite(std::span<const NamedValue> values);
 
 }  // namespace forcesync::hardware::safety

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "hardware/safety/limit_problems.h"
+
 namespace forcesync::hardware::safety {
 
 const char* SetpointKindName(SetpointKind kind) {
@@ -46,26 +48,6 @@ double SafetyLimits::EffectiveExternalTorque() const {
   return contact_force_n * contact_lever_arm_m;
 }
 
-namespace {
-
-std::string Number(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.6g", v);
-  return buffer;
-}
-
-// A limit that must be finite and > 0; missing (NaN) is its own sentence.
-void Positive(std::vector<std::string>* out, const std::string& name, double v, const char* unit) {
-  if (std::isnan(v)) {
-    out->push_back(name + " is missing: the supervisor needs it [" + unit + ", > 0]");
-  } else if (!std::isfinite(v) || v <= 0) {
-    out->push_back(name + " = " + Number(v) + " is not allowed: it must be finite and > 0 [" +
-                   unit + "]");
-  }
-}
-
-}  // namespace
-
 std::vector<std::string> Problems(const SafetyLimits& l, const std::string& prefix) {
   std::vector<std::string> out;
   const std::string p = prefix;
@@ -73,26 +55,26 @@ std::vector<std::string> Problems(const SafetyLimits& l, const std::string& pref
     if (std::isnan(v))
       out.push_back(p + name + " is missing: the supervisor needs the joint's angle limits [rad]");
     else if (!std::isfinite(v))
-      out.push_back(p + name + " = " + Number(v) + " is not allowed: it must be finite [rad]");
+      out.push_back(p + name + " = " + LimitText(v) + " is not allowed: it must be finite [rad]");
   };
   finite_angle("angle_min", l.angle_min_rad);
   finite_angle("angle_max", l.angle_max_rad);
   if (std::isfinite(l.angle_min_rad) && std::isfinite(l.angle_max_rad) &&
       !(l.angle_min_rad < l.angle_max_rad))
-    out.push_back(p + "angle_min = " + Number(l.angle_min_rad) + " rad is not below " + p +
-                  "angle_max = " + Number(l.angle_max_rad) + " rad; it must be");
-  Positive(&out, p + "velocity", l.velocity_rad_s, "rad/s");
-  Positive(&out, p + "braking_deceleration", l.braking_deceleration_rad_s2, "rad/s^2");
-  Positive(&out, p + "current", l.current_a, "A");
-  Positive(&out, p + "contact_force", l.contact_force_n, "N");
-  Positive(&out, p + "contact_lever_arm", l.contact_lever_arm_m, "m");
-  if (!std::isnan(l.external_torque_nm)) Positive(&out, p + "external_torque", l.external_torque_nm, "N m");
-  Positive(&out, p + "setpoint_rate", l.setpoint_rate, "setpoint unit per second");
-  Positive(&out, p + "sensor_age", l.sensor_age_s, "s");
-  Positive(&out, p + "drive_feedback_age", l.drive_feedback_age_s, "s");
-  if (l.deadline_misses < 1)
-    out.push_back(p + "deadline_misses = " + std::to_string(l.deadline_misses) +
-                  " is not allowed: it must be a whole number >= 1");
+    out.push_back(p + "angle_min = " + LimitText(l.angle_min_rad) + " rad is not below " + p +
+                  "angle_max = " + LimitText(l.angle_max_rad) + " rad; it must be");
+  AddPositiveLimitProblem(&out, p + "velocity", l.velocity_rad_s, "rad/s");
+  AddPositiveLimitProblem(&out, p + "braking_deceleration", l.braking_deceleration_rad_s2,
+                          "rad/s^2");
+  AddPositiveLimitProblem(&out, p + "current", l.current_a, "A");
+  AddPositiveLimitProblem(&out, p + "contact_force", l.contact_force_n, "N");
+  AddPositiveLimitProblem(&out, p + "contact_lever_arm", l.contact_lever_arm_m, "m");
+  if (!std::isnan(l.external_torque_nm))
+    AddPositiveLimitProblem(&out, p + "external_torque", l.external_torque_nm, "N m");
+  AddPositiveLimitProblem(&out, p + "setpoint_rate", l.setpoint_rate, "setpoint unit per second");
+  AddPositiveLimitProblem(&out, p + "sensor_age", l.sensor_age_s, "s");
+  AddPositiveLimitProblem(&out, p + "drive_feedback_age", l.drive_feedback_age_s, "s");
+  AddAtLeastOneProblem(&out, p + "deadline_misses", l.deadline_misses);
   return out;
 }
 

@@ -34,8 +34,8 @@ const char* SetpointRateUnit(SetpointKind kind);
 struct SafetyLimits {
   static constexpr double kNotSet = std::numeric_limits<double>::quiet_NaN();
 
-  double angle_min_rad = kNotSet;  ///< lowest joint angle [rad]; < angle_max_rad
-  double angle_max_rad = kNotSet;  ///< highest joint angle [rad]
+  double angle_min_rad = kNotSet;   ///< lowest joint angle [rad]; < angle_max_rad
+  double angle_max_rad = kNotSet;   ///< highest joint angle [rad]
   double velocity_rad_s = kNotSet;  ///< |θ̇| limit [rad/s] > 0
   /// The deceleration the joint brakes with after a quick stop [rad/s²] > 0 (the drive's quick
   /// stop deceleration 0x6085, joint side): with the angle limits it sets the braking distance.

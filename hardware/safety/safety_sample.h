@@ -28,7 +28,7 @@ struct SafetySample {
   double contact_force_n = 0.0;     ///< |F| at the sensor, tared
   double sensor_age_s = 0.0;        ///< age of the newest force/torque record
   SensorCondition sensor_condition = SensorCondition::kOk;
-  std::uint32_t sensor_status = 0;  ///< its status word, for the fault message
+  std::uint32_t sensor_status = 0;    ///< its status word, for the fault message
   double drive_feedback_age_s = 0.0;  ///< age of the newest position/velocity TPDO
 
   bool drive_operation_enabled = true;

@@ -32,14 +32,9 @@ double SafetySupervisor::BrakingDistance(double velocity_rad_s, double feedback_
 
 bool SafetySupervisor::Breach(const SafetySample& s, SafetyFaultCause cause, double value,
                               double limit, const char* format, ...) {
-  fault_.cause = cause;
-  fault_.tick = s.tick;
-  fault_.time_s = s.time_s;
-  fault_.value = value;
-  fault_.limit = limit;
   va_list args;
   va_start(args, format);
-  std::vsnprintf(fault_.message, sizeof fault_.message, format, args);
+  RecordFault(&fault_, cause, s.tick, s.time_s, value, limit, format, args);
   va_end(args);
   return false;
 }
@@ -67,21 +62,17 @@ bool SafetySupervisor::Check(const SafetySample& s) {
   const SafetyLimits& l = limits_;
 
   // 1. Every value finite.
-  const struct {
-    const char* name;
-    double value;
-  } values[] = {{"the command (drive setpoint)", s.setpoint},
-                {"the joint angle", s.angle_rad},
-                {"the joint velocity", s.velocity_rad_s},
-                {"the motor current", s.current_a},
-                {"the external torque", s.external_torque_nm},
-                {"the contact force", s.contact_force_n},
-                {"the sensor's age", s.sensor_age_s},
-                {"the drive feedback's age", s.drive_feedback_age_s}};
-  for (const auto& v : values)
-    if (!std::isfinite(v.value))
-      return Breach(s, SafetyFaultCause::kNonFinite, v.value, 0.0, "%s is %s at t = %.4f s", v.name,
-                    std::isnan(v.value) ? "NaN" : "infinite", s.time_s);
+  const NamedValue values[] = {{"the command (drive setpoint)", s.setpoint},
+                               {"the joint angle", s.angle_rad},
+                               {"the joint velocity", s.velocity_rad_s},
+                               {"the motor current", s.current_a},
+                               {"the external torque", s.external_torque_nm},
+                               {"the contact force", s.contact_force_n},
+                               {"the sensor's age", s.sensor_age_s},
+                               {"the drive feedback's age", s.drive_feedback_age_s}};
+  if (const NamedValue* v = FirstNonFinite(values))
+    return Breach(s, SafetyFaultCause::kNonFinite, v->value, 0.0, "%s is %s at t = %.4f s", v->name,
+                  std::isnan(v->value) ? "NaN" : "infinite", s.time_s);
 
   // 2. The drive.
   if (s.drive_emcy_count > 0)
