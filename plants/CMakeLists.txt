@@ -1,1 +1,2 @@
-forcesync_library(forcesync_plants DEPS forcesync_framework forcesync_primitives PRIVATE_DEPS forcesync_simbody)
+forcesync_library(forcesync_plants DEPS forcesync_framework forcesync_primitives PRIVATE_DEPS forcesync_simbody
+  forcesync_config)

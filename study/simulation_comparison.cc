@@ -10,6 +10,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "config/csv_rows.h"
+
 namespace forcesync::study {
 
 namespace fs = std::filesystem;
@@ -22,15 +24,21 @@ struct Series {
 };
 
 Series ReadSeries(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) throw std::runtime_error(file.string() + ": cannot be read");
-  std::string line;
-  if (!std::getline(in, line)) throw std::runtime_error(file.string() + ": empty");
-  std::vector<std::string> names;
-  {
-    std::istringstream header(line);
-    for (std::string name; std::getline(header, name, ',');) names.push_back(name);
+  std::optional<config::CsvRows> rows;
+  try {
+    rows.emplace(file);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(file.string() + ": cannot be read (" + e.what() + ")");
   }
+  auto next = [&] {
+    try {
+      return rows->Next();
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(file.string() + ": " + e.what());
+    }
+  };
+  if (!next()) throw std::runtime_error(file.string() + ": empty");
+  const std::vector<std::string> names(rows->fields().begin(), rows->fields().end());
   auto column = [&](const char* name) {
     const auto it = std::find(names.begin(), names.end(), name);
     if (it == names.end())
@@ -40,22 +48,18 @@ Series ReadSeries(const fs::path& file) {
   const std::size_t ct = column("t"), cth = column("theta"), ctau = column("tau");
   Series s;
   std::vector<double> row;
-  for (long number = 2; std::getline(in, line); ++number) {
-    row.clear();
-    const char* p = line.c_str();
-    for (;;) {
-      char* end = nullptr;
-      row.push_back(std::strtod(p, &end));
-      if (end == p)
-        throw std::runtime_error(file.string() + ":" + std::to_string(number) +
-                                 ": not a number in column " + std::to_string(row.size()));
-      if (*end != ',') break;
-      p = end + 1;
-    }
-    if (row.size() != names.size())
-      throw std::runtime_error(file.string() + ":" + std::to_string(number) + ": " +
-                               std::to_string(row.size()) + " values for " +
+  while (next()) {
+    const std::string where = file.string() + ":" + std::to_string(rows->line()) + ": ";
+    const std::vector<std::string_view>& f = rows->fields();
+    if (f.size() != names.size())
+      throw std::runtime_error(where + std::to_string(f.size()) + " values for " +
                                std::to_string(names.size()) + " columns");
+    row.clear();
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      const std::optional<double> v = config::AnyNumberIn(f[i]);
+      if (!v) throw std::runtime_error(where + "not a number in column " + std::to_string(i + 1));
+      row.push_back(*v);
+    }
     s.t.push_back(row[ct]);
     s.theta.push_back(row[cth]);
     s.tau.push_back(row[ctau]);

@@ -1,1 +1,1 @@
-forcesync_test(config_tests DEPS forcesync_config)
+forcesync_test(config_tests DEPS forcesync_config forcesync_test_directory)
