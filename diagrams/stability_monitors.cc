@@ -13,6 +13,7 @@
 #include "diagrams/intention_source.h"
 #include "diagrams/rig_config.h"
 #include "systems/framework/context.h"
+#include "systems/framework/diagram_builder.h"
 #include "systems/framework/flat_system.h"
 #include "systems/simulation/simulator.h"
 
@@ -48,10 +49,9 @@ StabilityMonitors::StabilityMonitors(const systems::Diagram& diagram, LoopSignal
       dt_(config.loop.controller_period),
       gamma_(0.0),
       k_h_(config.loop.human.k_h) {
-  if (!signals_.force.valid() || !signals_.position.valid() || !signals_.command.valid() ||
-      !signals_.intention.valid())
+  if (!signals_.force.valid() || !signals_.position.valid() || !signals_.command.valid())
     throw std::invalid_argument(
-        "StabilityMonitors: the force, position, command and intention signals are required");
+        "StabilityMonitors: the force, position and command signals are required");
   // The c_h law is a reading, not a variant: the report names the variants besides it.
   {
     std::unique_ptr<RigConfig> paper_sign = config.Clone();
@@ -67,7 +67,18 @@ StabilityMonitors::StabilityMonitors(const systems::Diagram& diagram, LoopSignal
   force_ = analysis::PortReader<double>(signals_.force);
   position_ = ScalarSignalReader(signals_.position);
   command_ = analysis::PortReader<double>(signals_.command);
-  intention_ = analysis::PortReader<double>(signals_.intention);
+  if (signals_.intention.valid()) {
+    intention_ = analysis::PortReader<double>(signals_.intention);
+  } else {
+    // The robot: no intention port. x_h(t) is the model's, the config's scenario at the loop's
+    // time (the same source the simulated world is built with).
+    systems::DiagramBuilder builder("model_intention");
+    builder.ExportOutput(AddIntentionSource(builder, config.Intention()), "x_h");
+    intention_model_ = builder.Build();
+    intention_model_context_ = intention_model_->CreateDefaultContext();
+    intention_model_reader_ =
+        analysis::PortReader<double>(intention_model_->GetOutputPort<double>("x_h"));
+  }
   const HumanSettings& h = config.loop.human;
   xi_[kPaper] = Eigen::Vector3d(h.c_h / k_h_, h.k1 / k_h_, h.k2 / k_h_);
   xi_[kCorrected] = Eigen::Vector3d(h.c_h / k_h_, -h.k1 / k_h_, -h.k2 / k_h_);
@@ -102,6 +113,10 @@ StabilityMonitors::StabilityMonitors(const systems::Diagram& diagram, LoopSignal
           not_checked_ =
               "Theorem 3 needs an RbfEstimator's weights and the sampled f, x, xdot; the "
               "estimator is another block";
+        } else if (intention_model_) {
+          not_checked_ =
+              "Theorem 3's ideal weights w* are fitted over a first pass of the same run, which a "
+              "run on the robot cannot repeat";
         } else {
           law_ = Law::kNetwork;
           weights_port_ = network_->get_weights_output();
@@ -229,13 +244,20 @@ void StabilityMonitors::AttachTo(systems::Simulator& simulator, double t_final) 
   simulator.AddMonitor([this](const systems::Context& c) { return (*this)(c); });
 }
 
+double StabilityMonitors::Intention(const systems::Context& context) {
+  if (!intention_model_) return intention_.Read(context);
+  intention_model_context_->SetTime(context.time());
+  intention_model_context_->EvalOutputs();
+  return intention_model_reader_.Read(*intention_model_context_);
+}
+
 double StabilityMonitors::Lyapunov(const systems::Context& context, int reading) {
   const control::IntentionEstimate& e = estimate_.Read(context);
   const Eigen::Vector3d xi_hat(e.c_h_hat, e.k1_hat, e.k2_hat);
   const double u = (xi_hat - xi_[reading]).squaredNorm();
   switch (law_) {
     case Law::kAdaptive: {
-      const double dx = e.x_h_hat - intention_.Read(context);
+      const double dx = e.x_h_hat - Intention(context);
       return (dx * dx + u) / (2.0 * rate_gamma_);
     }
     case Law::kLearning:
@@ -284,14 +306,14 @@ void StabilityMonitors::Tick(const systems::Context& context, long k) {
       const double law_value = learning_ != nullptr
                                    ? context.discrete_state()[memory_begin_ + k % memory_length_]
                                    : estimate_.Read(context).x_h_hat;
-      const double x_tilde = law_value - intention_.Read(context);
+      const double x_tilde = law_value - Intention(context);
       window_->Push(x_tilde * x_tilde);
     }
     if (law_ == Law::kNetwork) {
       const int p = BasisValues(context, basis_.data());
       double fitted = 0.0;
       for (int i = 0; i < p; ++i) fitted += ideal_weights_[i] * basis_[i];
-      const double r = intention_.Read(context) - fitted;
+      const double r = Intention(context) - fitted;
       residual_max_ = std::max(residual_max_, std::abs(r));
       residual_sq_ += r * r;
       ++residual_n_;
@@ -303,6 +325,11 @@ void StabilityMonitors::Tick(const systems::Context& context, long k) {
     tail_time_ += t - t_before;
   }
   e_max_ = std::max(e_max_, std::abs(position_.Read(context) - command_.Read(context)));
+  if (estimate_.valid()) {
+    estimate_final_ = estimate_.Read(context);
+    if (!have_estimate_) estimate_initial_ = estimate_final_;
+    have_estimate_ = true;
+  }
   if (k % kStateScanTicks == 0) {
     const Eigen::VectorXd& xc = context.continuous_state();
     const Eigen::VectorXd& xd = context.discrete_state();
@@ -374,8 +401,18 @@ StabilityReport StabilityMonitors::Report() const {
   r.c_h_law = c_h_law_;
   r.gamma_reading = gamma_reading_;
   r.robust_variants = robust_variants_;
-  r.signals = signals_.held_signals ? "sampled" : "continuous";
+  r.signals = signals_.held_signals ? "sampled" : (intention_model_ ? "ticks" : "continuous");
   r.not_checked = not_checked_;
+  if (intention_model_) {
+    r.measured_basis = "measured";
+    r.model_basis = "model";
+    r.basis_note =
+        "on the robot the interaction torque is measured and the intention is unknown: f, e = x - "
+        "x_d, their integrals, e -> 0, f -> 0, the states and the estimates are as measured; V, "
+        "its inequalities and the L2 budget use the model's intention x_h(t) and human "
+        "parameters (c_h, k1, k2, k_h of the config), so they hold for the robot only as far as "
+        "the model describes its human";
+  }
   switch (law_) {
     case Law::kAdaptive:
       r.theorem = "Theorem 1";
@@ -476,6 +513,10 @@ StabilityReport StabilityMonitors::Report() const {
       r.max_state_name = names[max_state_index_];
   }
   r.fit = fit_;
+  if (have_estimate_)
+    for (const auto& [to, e] : {std::pair{&r.estimate_initial, &estimate_initial_},
+                                std::pair{&r.estimate_final, &estimate_final_}})
+      *to = {e->x_h_hat, e->c_h_hat, e->k1_hat, e->k2_hat};
   if (fit_.fitted && residual_n_ > 0) {
     r.fit.residual_max = residual_max_;
     r.fit.residual_rms = std::sqrt(residual_sq_ / static_cast<double>(residual_n_));

@@ -59,8 +59,15 @@ struct ClosedLoop;
 /// each tick's events, from the held estimate (the pre-update θ̂_k), so that the interval
 /// [t_k, t_{k+1}] pairs the update made from the tick-k samples with ∫_{t_k}^{t_{k+1}} f² dt.
 ///
-/// Use: construct, AttachTo(simulator) before the run, Report() after it. The monitor call
-/// allocates nothing; it must outlive the simulator's run. One simulator at a time.
+/// On the robot the world has no intention port (LoopSignals::intention invalid) and the human's
+/// true parameters are unknown: f is then the measured torque, and x_h(t) and θ are the model's
+/// (the config's intention and human.*, what `simulate` would use), evaluated at the loop's time.
+/// The report labels each statement's basis (StabilityReport::measured_basis, model_basis).
+/// Theorem 3 is not checked there: its ideal weights need a first pass of the same run.
+///
+/// Use: construct, AttachTo(simulator) before the run, Report() after it; or, for a loop ticked
+/// by hand (the idealised loop, the robot's), Start(), operator() after every tick, Report(). The
+/// monitor call allocates nothing; it must outlive the run. One run at a time.
 class StabilityMonitors {
  public:
   /// Throws std::invalid_argument if a port the law needs is missing.
@@ -109,6 +116,8 @@ class StabilityMonitors {
   Integrals Sample(const systems::Context& context);
   void Tick(const systems::Context& context, long k);
   double Lyapunov(const systems::Context& context, int reading);
+  /// x_h at the context's time: the world's intention port, or on the robot the model's.
+  double Intention(const systems::Context& context);
   int BasisValues(const systems::Context& context, double* s);
 
   const systems::Diagram* diagram_;
@@ -140,6 +149,13 @@ class StabilityMonitors {
   ScalarSignalReader position_;
   analysis::PortReader<control::IntentionEstimate> estimate_;
   analysis::PortReader<Eigen::VectorXd> weights_;
+  // The model's intention (the config's scenario) where the world has none: a diagram of the
+  // intention source alone, evaluated at the loop's time.
+  std::unique_ptr<systems::Diagram> intention_model_;
+  std::unique_ptr<systems::Context> intention_model_context_;
+  analysis::PortReader<double> intention_model_reader_;
+  bool have_estimate_ = false;
+  control::IntentionEstimate estimate_initial_, estimate_final_;
 
   // [reading][form]: reading 0 = paper, 1 = corrected; form 0 = plain, 1 = Lemma 2.
   std::vector<analysis::DissipationCheck> checks_;

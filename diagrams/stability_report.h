@@ -70,10 +70,22 @@ struct StabilityReport {
   std::string c_h_law;            ///< the ĉ_h law that ran: "paper" | "corrected"
   std::string gamma_reading;      ///< how γ was read: "continuous" | "per-tick"
   bool robust_variants = false;   ///< a robust variant was on (the plain proofs do not apply)
-  std::string signals;            ///< "continuous" (true f, tip x) | "sampled" (the idealised loop)
-  std::string not_checked;        ///< why no Lyapunov function was watched (e.g. impedance), or ""
-  double tick = kNaN;             ///< controller period [s]
-  long ticks = 0;                 ///< ticks seen
+  /// "continuous" (true f, tip x) | "sampled" (the idealised loop) | "ticks" (the robot: the
+  /// measurements at each control tick, the integrals by the trapezoid rule between them)
+  std::string signals;
+  /// Where the statements' quantities come from (docs/stability_analysis.md, "On the robot: what
+  /// V can be evaluated from"). In a simulation both are "simulation" (the simulated world's true
+  /// f, x_h and human parameters). On the robot (a world without an intention port) `measured` is
+  /// "measured": f is the sensor's torque, x, x_d and θ̂ as the loop had them (∫f², ∫e f, ∫e²,
+  /// e → 0, f → 0, every state bounded, θ̂'s evolution), and `model` is "model": V, its
+  /// inequalities and the L2 budget need x_h and θ = (c_h, k1, k2, k_h), which are taken from the
+  /// config's human model (human.*, the scenario's intention: what `simulate` would use).
+  std::string measured_basis = "simulation";
+  std::string model_basis = "simulation";
+  std::string basis_note;   ///< one sentence saying so on the robot ("" in a simulation)
+  std::string not_checked;  ///< why no Lyapunov function was watched (e.g. impedance), or ""
+  double tick = kNaN;       ///< controller period [s]
+  long ticks = 0;           ///< ticks seen
   std::vector<Inequality> inequalities;  ///< paper plain, paper Lemma 2, corrected plain, Lemma 2
   std::vector<L2Budget> l2_budgets;      ///< paper, corrected
 
@@ -98,6 +110,9 @@ struct StabilityReport {
   bool f_converges = false;
 
   NetworkFit fit;
+
+  /// θ̂ = [x̂_h, ĉ_h, k̂1, k̂2] at the first and at the last tick seen (empty without an estimator).
+  std::vector<double> estimate_initial, estimate_final;
 
   bool stopped = false;     ///< monitor.stop stopped the run
   std::string stop_reason;  ///< the broken interval, its time and values

@@ -15,10 +15,13 @@
 #include "control/intention_law_registry.h"
 #include "diagrams/arm_config.h"
 #include "diagrams/perfect_tracking_loop.h"
+#include "diagrams/wrist_config.h"
 #include "rigs/arm_rig.h"
+#include "rigs/wrist_rig.h"
 #include "study/loop_run.h"
 #include "systems/framework/diagram_builder.h"
 #include "systems/primitives/gain.h"
+#include "systems/simulation/simulator.h"
 
 namespace forcesync::diagrams {
 namespace {
@@ -147,6 +150,68 @@ TEST(StabilityMonitorsTest, TheIdealisedLoopRefusesAnAdaptingHuman) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("human.adaptation_rate"), std::string::npos) << e.what();
   }
+}
+
+// On the robot the world has no intention port: the monitors take x_h(t) from the config's
+// scenario and θ from human.* (the model) and say so. Where the model is the world (the wrist's
+// simulated world, its intention port hidden from the second set of monitors), the model-based
+// V is the true one: both sets of monitors, on the same run, report the same statements.
+TEST(StabilityMonitorsTest, WithoutAnIntentionPortVIsTheModelsAndLabelledSo) {
+  const rigs::WristRig wrist;
+  WristConfig c;
+  c.loop.law = "adaptive";
+  c.loop.monitors.lyapunov = true;
+  c.loop.duration = 4.0;
+  const ClosedLoop loop = wrist.BuildLoop(c);
+  LoopSignals robot = loop.signals;
+  robot.intention = {};  // as the robot's world: no x_h
+  StabilityMonitors simulated(*loop.diagram, loop.signals, c);
+  StabilityMonitors on_robot(*loop.diagram, robot, c);
+  systems::SimulatorConfig sim_config;
+  sim_config.integrator = c.loop.integrator;
+  sim_config.settings = c.loop.settings;
+  systems::Simulator simulator(*loop.diagram, sim_config);
+  simulated.AttachTo(simulator, 4.0);
+  on_robot.AttachTo(simulator, 4.0);
+  ASSERT_TRUE(simulator.AdvanceTo(4.0).ok());
+  const StabilityReport a = simulated.Report(), b = on_robot.Report();
+  EXPECT_EQ(a.model_basis, "simulation");
+  EXPECT_EQ(a.measured_basis, "simulation");
+  EXPECT_TRUE(a.basis_note.empty());
+  EXPECT_EQ(b.model_basis, "model");
+  EXPECT_EQ(b.measured_basis, "measured");
+  EXPECT_NE(b.basis_note.find("model's intention"), std::string::npos) << b.basis_note;
+  EXPECT_EQ(b.theorem, "Theorem 1");
+  ASSERT_EQ(a.inequalities.size(), b.inequalities.size());
+  for (size_t i = 0; i < a.inequalities.size(); ++i) {
+    SCOPED_TRACE(a.inequalities[i].name);
+    EXPECT_GT(b.inequalities[i].intervals, 0);
+    EXPECT_EQ(a.inequalities[i].intervals, b.inequalities[i].intervals);
+    EXPECT_EQ(a.inequalities[i].violations, b.inequalities[i].violations);
+    EXPECT_NEAR(a.inequalities[i].v_final, b.inequalities[i].v_final,
+                1e-12 * std::abs(a.inequalities[i].v_final));
+  }
+  EXPECT_EQ(a.e_l2_squared, b.e_l2_squared);
+  EXPECT_TRUE(b.states_bounded);
+  ASSERT_EQ(b.estimate_final.size(), 4u);
+  EXPECT_NE(b.estimate_final[0], 0.0);  // x̂_h moved towards the intention
+  EXPECT_EQ(b.estimate_initial, a.estimate_initial);
+}
+
+// Theorem 3's ideal weights need a first pass of the same run: not on the robot.
+TEST(StabilityMonitorsTest, WithoutAnIntentionPortTheorem3IsNotChecked) {
+  const rigs::WristRig wrist;
+  WristConfig c;
+  c.loop.law = "nn";
+  c.loop.monitors.lyapunov = true;
+  const ClosedLoop loop = wrist.BuildLoop(c);
+  LoopSignals robot = loop.signals;
+  robot.intention = {};
+  StabilityMonitors on_robot(*loop.diagram, robot, c);
+  EXPECT_FALSE(on_robot.NeedsFirstPass());
+  const StabilityReport r = on_robot.Report();
+  EXPECT_TRUE(r.theorem.empty());
+  EXPECT_NE(r.not_checked.find("first pass"), std::string::npos) << r.not_checked;
 }
 
 }  // namespace
