@@ -76,6 +76,40 @@ std::unique_ptr<study::HardwareSetup> WristHardware::NewSetup() const {
   return std::make_unique<JointRigSetup>();
 }
 
+std::vector<std::string> WristHardware::SetModelTiming(diagrams::RigConfig* config,
+                                                       std::optional<double> command_latency,
+                                                       const std::string& flag) const {
+  diagrams::WristConfig& c = diagrams::AsWrist(*config);
+  std::vector<std::string> notes;
+  if (c.timing.jitter > 0) {
+    notes.push_back(study::Printf("timing.jitter = %g s", c.timing.jitter) +
+                    " left out: the prediction is of the constant timing (drive.latency)");
+    c.timing.jitter = 0;
+  }
+  if (!c.timing.from.empty()) {
+    notes.push_back("timing.from = " + c.timing.from +
+                    " left out: the prediction is of the constant timing (drive.latency)");
+    c.timing.from.clear();
+  }
+  if (command_latency) {
+    const double period = c.motion_regulator.period;
+    if (!(*command_latency >= 0 && *command_latency < period))
+      throw study::UsageError(
+          flag +
+          study::Printf(": the measured command latency %g s is not in [0, drive.period = %g) s, "
+                        "the latencies the constant timing model holds",
+                        *command_latency, period));
+    c.motion_regulator.offset = *command_latency;
+    notes.push_back(
+        study::Printf("drive.latency = %g s, the measured command latency", *command_latency));
+  }
+  return notes;
+}
+
+std::vector<study::MarginKey> WristHardware::MarginKeys(const diagrams::RigConfig& config) const {
+  return {{"drive.latency", 0.0, 0.999 * diagrams::AsWrist(config).motion_regulator.period, false}};
+}
+
 bool WristHardware::IsWorldKey(std::string_view key) const {
   for (const char* prefix : {"human.", "joint.", "motor.", "sensor.", "integrator"})
     if (key.rfind(prefix, 0) == 0) return true;

@@ -13,6 +13,14 @@ class WristHardware final : public study::RigHardware {
   std::unique_ptr<study::HardwareSetup> NewSetup() const override;
   /// human.*, joint.*, motor.*, sensor.*, integrator.*, and drive.* but drive.mode.
   bool IsWorldKey(std::string_view key) const override;
+  /// timing.jitter and timing.from are left out (the constant part, drive.latency and
+  /// timing.angle_delay, stays); a measured latency becomes drive.latency, which must be below
+  /// drive.period (the drive takes the command at its next cycle).
+  std::vector<std::string> SetModelTiming(diagrams::RigConfig* config,
+                                          std::optional<double> command_latency,
+                                          const std::string& flag) const override;
+  /// drive.latency over [0, 0.999 drive.period], linearly.
+  std::vector<study::MarginKey> MarginKeys(const diagrams::RigConfig& config) const override;
 };
 
 }  // namespace forcesync::rigs

@@ -2,6 +2,7 @@
 
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -13,6 +14,7 @@
 #include "hardware/realtime/stop_request.h"
 #include "hardware/rig/joint_rig.h"
 #include "hardware/rig/joint_rig_report.h"
+#include "study/usage_error.h"
 #include "systems/simulation/logger.h"
 
 namespace forcesync::study {
@@ -65,6 +67,15 @@ class HardwareSetup {
   virtual void Close() = 0;
 };
 
+/// One parameter the predicted stability margin of a hardware run sweeps (study::StabilityMargin):
+/// a numeric controller key and the bracket [low, high] its boundary is searched in, around the
+/// configured value, bisected in log(value) (positive keys) or linearly.
+struct MarginKey {
+  std::string key;
+  double low = 0.0, high = 0.0;
+  bool log = true;
+};
+
 /// A rig's robot (RigDefinition::hardware()).
 class RigHardware {
  public:
@@ -75,6 +86,24 @@ class RigHardware {
   /// model, the integrator): the robot has its own, so a rig file that sets them is told (the
   /// same file can serve the emulator), not refused.
   virtual bool IsWorldKey(std::string_view key) const = 0;
+
+  /// The robot's timing in the rig's simulated model, for the predicted stability margin: makes
+  /// `config`'s timing constant (a linearisation needs one tick map: a varying latency is left
+  /// out) and, given a measured command latency [s], puts it in. Returns what it changed, one
+  /// sentence each. Throws UsageError naming `flag` for a latency the model cannot hold. The
+  /// default has no timing model: nothing to change, and a measured latency is refused.
+  virtual std::vector<std::string> SetModelTiming(diagrams::RigConfig* /*config*/,
+                                                  std::optional<double> command_latency,
+                                                  const std::string& flag) const {
+    if (command_latency)
+      throw UsageError(flag + ": this rig's simulated model has no command latency to set");
+    return {};
+  }
+  /// The rig's own keys the predicted margin sweeps, besides the law's gain and controller.period
+  /// (its timing, its documented boundaries), with their brackets at `config`. Default: none.
+  virtual std::vector<MarginKey> MarginKeys(const diagrams::RigConfig& /*config*/) const {
+    return {};
+  }
 };
 
 }  // namespace forcesync::study
