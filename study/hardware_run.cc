@@ -12,6 +12,7 @@
 #include "analysis/gnuplot_plot.h"
 #include "analysis/json_summary.h"
 #include "analysis/write_plots.h"
+#include "diagrams/stability_monitors.h"
 #include "hardware/realtime/stop_request.h"
 #include "hardware/rig/joint_rig.h"
 #include "hardware/safety/safety_fault.h"
@@ -33,8 +34,9 @@ using hardware::rig::RigRunReport;
 class LoggerObserver final : public hardware::rig::RigTickObserver {
  public:
   LoggerObserver(systems::Logger* log, double period, const HardwarePlan& plan,
-                 const std::function<void(const std::string&)>& live_started)
-      : log_(log), period_(period), plan_(plan), live_started_(live_started) {}
+                 const std::function<void(const std::string&)>& live_started,
+                 diagrams::StabilityMonitors* monitors)
+      : log_(log), period_(period), plan_(plan), live_started_(live_started), monitors_(monitors) {}
   void Prepare(systems::Context& loop, systems::EventExecutor& executor) override {
     if (!plan_.live.tuned()) return;
     live_ = std::make_unique<LiveRun>(plan_.live, &loop, period_,
@@ -63,12 +65,15 @@ class LoggerObserver final : public hardware::rig::RigTickObserver {
   }
   void Begin(const systems::Context& loop, long expected_ticks) override {
     log_->Bind(loop);
+    if (monitors_ != nullptr)
+      monitors_->Start(loop.time(), loop.time() + static_cast<double>(expected_ticks) * period_);
     const double T = log_->period();
     log_->Reserve(static_cast<int>(std::ceil(static_cast<double>(expected_ticks) * period_ / T)) +
                   2);
     next_ = 0;
   }
   void OnTick(const systems::Context& loop) override {
+    if (monitors_ != nullptr) (*monitors_)(loop);  // never stops the robot: it reports
     const double t = loop.time();
     const double due = static_cast<double>(next_) * log_->period();
     if (t + 1e-9 < due) return;
@@ -87,6 +92,7 @@ class LoggerObserver final : public hardware::rig::RigTickObserver {
   long next_ = 0;
   const HardwarePlan& plan_;
   const std::function<void(const std::string&)>& live_started_;
+  diagrams::StabilityMonitors* monitors_;
   std::unique_ptr<LiveRun> live_;
 };
 
@@ -203,6 +209,14 @@ HardwarePlan PlanHardwareRun(const RigDefinition& rig, const HardwareRequest& re
   }
   plan.controller.warnings = origins.warnings;
   ValidateConfig(c, plan.controller.origin);
+  if (c.loop.monitors.stop)
+    throw UsageError(config::WithOrigins(
+        "monitor.stop = true is not allowed on hardware: the monitors evaluate V against the "
+        "model's human (the robot's is unknown), so they watch and report; the safety "
+        "supervisor stops the robot",
+        plan.controller.origin));
+  if (!request.latency_from.empty())
+    plan.latency = ReadMeasuredLatency(request.latency_from, "--latency-from");
   const std::vector<std::string> problems = setup.Problems(c);
   if (!problems.empty()) {
     std::string text = request.config_file + ": the rig is not ready: ";
@@ -222,6 +236,10 @@ HardwarePlan PlanHardwareRun(const RigDefinition& rig, const HardwareRequest& re
       text += (i ? "; " : "") + config::WithOrigins(unreachable[i], plan.setup_origin);
     throw UsageError(text);
   }
+  // The prediction needs only the config: made here, so that a refusal comes before anything is
+  // opened.
+  plan.margin = PredictStabilityMargin(rig, c, plan.latency ? &*plan.latency : nullptr);
+  plan.allow_unstable = request.allow_unstable;
   plan.dir = OutputDirectory::Prepare(plan.out);
   return plan;
 }
@@ -253,7 +271,10 @@ HardwareRunResult RunHardware(HardwarePlan& plan,
   systems::Logger& log = *result.run.trajectory;
   plan.rig->AddTrajectoryColumns(loop, config, &log);
   plan.setup->AddTrajectoryColumns(loop, &log);
-  LoggerObserver observer(&log, plan.setup->period(), plan, live_started);
+  // On the robot the world has no intention: the monitors take x_h and θ from the model.
+  std::unique_ptr<diagrams::StabilityMonitors> monitors =
+      diagrams::MakeStabilityMonitors(loop, config);
+  LoggerObserver observer(&log, plan.setup->period(), plan, live_started, monitors.get());
   hardware::realtime::StopRequest stop;
   try {
     result.report = plan.setup->Run(loop, config, plan.reset_fault, &observer, &stop);
@@ -268,6 +289,7 @@ HardwareRunResult RunHardware(HardwarePlan& plan,
   }
   plan.setup->Close();
   result.run.live = observer.FinishLive(result.report);
+  if (monitors) result.run.stability = monitors->Report();
   result.run.status = StatusOf(result.report, result.report.controller_time_s);
   ComputeRunMetrics(*plan.rig, &result.run);  // the simulated run's metrics, one path
   result.wake_up_us = Microseconds(result.report.wake_up_ns);
@@ -397,6 +419,8 @@ void WritePreflight(const HardwarePlan& plan, const hardware::rig::PreflightRepo
   j["preflight"] = PreflightJson(report);
   j["rig"] = std::string(plan.rig->name());
   j["robot"] = plan.setup->KeysJson();
+  j["stability_margin"] = StabilityMarginJson(plan.margin);
+  j["allow_unstable"] = plan.allow_unstable;
   OutputDirectory dir = plan.dir;
   dir.Wrote("preflight.json");
   j["files"] = dir.written();
@@ -456,6 +480,8 @@ std::vector<std::string> WriteHardwareRun(const HardwarePlan& plan,
   summary["hardware"] = HardwareReportJson(result.report);
   summary["hardware"]["rig"] = plan.setup->KeysJson();
   summary["hardware"]["unused_world_keys"] = plan.unused_world_keys;
+  summary["hardware"]["stability_margin"] = StabilityMarginJson(plan.margin);
+  summary["hardware"]["allow_unstable"] = plan.allow_unstable;
   for (const std::string& p : plots) files.push_back(p);
   files.push_back("summary.json");
   summary["plots"] = plots;

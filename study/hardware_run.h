@@ -5,6 +5,7 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,7 @@
 #include "study/rig_definition.h"
 #include "study/rig_hardware.h"
 #include "study/run_result.h"
+#include "study/stability_margin.h"
 
 namespace forcesync::study {
 
@@ -34,6 +36,11 @@ struct HardwareRequest {
   LiveRequest live;
   /// --live-tune: a live client may set the controller's parameters (refused without it).
   bool live_tune = false;
+  /// --latency-from FILE|DIR: the predicted margin at the p99 command latency of a previous
+  /// run's latency.csv instead of the rig file's timing ("" = the rig file's).
+  std::string latency_from;
+  /// --allow-unstable: run (or pass the dry run) although the prediction says unstable.
+  bool allow_unstable = false;
 };
 
 /// A request checked as a whole, before anything is opened: the controller's config (validated,
@@ -56,13 +63,22 @@ struct HardwarePlan {
   bool plots = true;
   std::vector<std::string> command_line;
   LiveRequest live;  ///< checked (CheckLiveRequest)
+  /// The predicted stability margin of the configured loop (PredictStabilityMargin), computed
+  /// while planning, before anything is opened: Refused() says whether the run must not start.
+  StabilityMargin margin;
+  std::optional<MeasuredLatency> latency;  ///< --latency-from, read
+  bool allow_unstable = false;
+  /// Predicted unstable and not allowed (--allow-unstable): exit 3, margin.Refusal() says why.
+  bool Refused() const { return margin.Refuses() && !allow_unstable; }
 };
 
 /// Resolves and checks `request` for `rig` (precedence: defaults < the rig file < flags < --set).
 /// Every problem is a UsageError with one sentence naming the key, the value, what is allowed and
 /// where it was set: a rig without a robot, a missing file, an unknown key, a missing or wrong
-/// limit, an address this machine cannot reach. Nothing is opened or sent; the output directory
-/// is created last.
+/// limit, an address this machine cannot reach, monitor.stop (the monitors watch the robot, the
+/// safety supervisor stops it), a latency file that cannot be read. Then the stability margin is
+/// predicted (plan.margin; a few seconds of simulation). Nothing is opened or sent; the output
+/// directory is created last.
 HardwarePlan PlanHardwareRun(const RigDefinition& rig, const HardwareRequest& request);
 
 /// The outcome of a hardware run: the run in the shape of a simulated one (its trajectory and
@@ -82,12 +98,14 @@ struct HardwareRunResult {
 diagrams::ClosedLoop BuildHardwareLoop(const HardwarePlan& plan);
 
 /// Opens the robot, builds the loop (BuildHardwareLoop) and runs it (HardwareSetup::Run), Ctrl-C
-/// being a controlled stop. A failure to open a device is an outcome (kError) with its message,
-/// not an exception. With plan.live serving: once the pre-flight check passed and the loop's
-/// context exists, a live server (study::LiveRun) with a parameter tuner applied at the control
-/// ticks (setting refused unless plan.live.tune), publishing the trajectory's rows, the
-/// supervisor's state after every control tick, and the progress; `live_started` is given its
-/// start message. The changes and the counters are in the result's run.live.
+/// being a controlled stop. With monitor.lyapunov, the stability monitors run on the loop's ticks
+/// (diagrams::StabilityMonitors by hand: f measured, x_h and θ the model's; run.stability). A
+/// failure to open a device is an outcome (kError) with its message, not an exception. With
+/// plan.live serving: once the pre-flight check passed and the loop's context exists, a live server
+/// (study::LiveRun) with a parameter tuner applied at the control ticks (setting refused unless
+/// plan.live.tune), publishing the trajectory's rows, the supervisor's state after every control
+/// tick, and the progress; `live_started` is given its start message. The changes and the counters
+/// are in the result's run.live.
 HardwareRunResult RunHardware(HardwarePlan& plan,
                               const std::function<void(const std::string&)>& live_started = {});
 
@@ -100,8 +118,8 @@ hardware::rig::PreflightReport DryRunHardware(HardwarePlan& plan, std::string* e
 /// run's stale files removed); returns the file names. Throws std::runtime_error naming the file.
 std::vector<std::string> WriteHardwareRun(const HardwarePlan& plan,
                                           const HardwareRunResult& result);
-/// DIR/preflight.json of a dry run, through the same rule (a previous run's trajectory and
-/// summary removed and listed in its `removed_stale_files`).
+/// DIR/preflight.json of a dry run (with the predicted stability margin), through the same rule (a
+/// previous run's trajectory and summary removed and listed in its `removed_stale_files`).
 void WritePreflight(const HardwarePlan& plan, const hardware::rig::PreflightReport& report,
                     const std::string& error);
 

@@ -36,6 +36,9 @@ struct RunCheckFlags {
 void AddResourceLimitFlags(CLI::App* app, RunCheckFlags* flags);
 /// Adds --max-rows, --max-steps, --strict and --json to `app`, bound to `flags`.
 void AddRunCheckFlags(CLI::App* app, RunCheckFlags* flags);
+/// Adds --monitor lyapunov (the key monitor.lyapunov) to `app`, bound to `monitor`; `help` says
+/// what the monitors watch on the command's run.
+void AddMonitorFlag(CLI::App* app, std::string* monitor, const std::string& help);
 /// Prints each warning as one line "forcesync: warning: …" on stderr (even with --quiet).
 void PrintWarnings(const std::vector<std::string>& warnings);
 

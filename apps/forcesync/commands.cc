@@ -88,6 +88,12 @@ void AddRunCheckFlags(CLI::App* app, RunCheckFlags* flags) {
   app->add_flag("--json", flags->json, "Print the summary's status and metrics as JSON on stdout");
 }
 
+void AddMonitorFlag(CLI::App* app, std::string* monitor, const std::string& help) {
+  app->add_option("--monitor", *monitor, help + " (key monitor.lyapunov)")
+      ->type_name("lyapunov")
+      ->check(CLI::IsMember({"lyapunov"}));
+}
+
 void PrintWarnings(const std::vector<std::string>& warnings) {
   for (const std::string& w : warnings) std::cerr << "forcesync: warning: " << OneLine(w) << '\n';
   std::cerr.flush();

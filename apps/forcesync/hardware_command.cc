@@ -9,6 +9,7 @@
 #include "study/hardware_run.h"
 #include "study/rig_definition.h"
 #include "study/run_output.h"
+#include "study/stability_json.h"
 
 namespace forcesync::cli {
 
@@ -40,7 +41,18 @@ Command AddHardwareCommand(CLI::App& app) {
       ->type_name("DIR");
   hw->add_flag("--dry-run", o->dry_run,
                "Run the pre-flight check only (drive found and configured, sensor streaming, "
-               "limits set, joint inside its limits); enables nothing; writes DIR/preflight.json");
+               "limits set, joint inside its limits) and print the predicted stability margin; "
+               "enables nothing; writes DIR/preflight.json");
+  AddMonitorFlag(hw, &o->monitor,
+                 "lyapunov: watch Theorems 1-3 and Lemma 2 on the run's ticks, f measured, V "
+                 "against the model's human");
+  hw->add_option("--latency-from", o->latency_from,
+                 "Predict the stability margin at the p99 command latency of a previous run's "
+                 "latency.csv (or its output directory) instead of the rig file's timing")
+      ->type_name("FILE|DIR");
+  hw->add_flag("--allow-unstable", o->allow_unstable,
+               "Run (or pass the dry run) although the linearised loop is predicted unstable "
+               "(otherwise exit 3 before anything is opened)");
   hw->add_flag("--reset-fault", o->reset_fault,
                "Reset the drive if the pre-flight check finds it in fault (an explicit act: find "
                "the cause first)");
@@ -51,7 +63,8 @@ Command AddHardwareCommand(CLI::App& app) {
   hw->footer(
       "Exit status: 0 completed (or the dry run passed), 1 the run failed or its results could "
       "not be written, 2 usage error (nothing opened or sent on the bus), 3 pre-flight check "
-      "failed, 4 safety fault (quick stop sent), 130 stopped by Ctrl-C (controlled stop). "
+      "failed or the configuration is predicted unstable (without --allow-unstable), 4 safety "
+      "fault (quick stop sent), 130 stopped by Ctrl-C (controlled stop). "
       "Precedence: defaults < --config < --scenario/--controller/--duration < --set.");
   c.run = [o](const std::vector<std::string>& command_line) {
     o->command_line = command_line;
@@ -90,6 +103,9 @@ int RunHardware(const HardwareOptions& o) {
   if (!o.controller.empty())
     request.flags.push_back({"--controller", "run.controller", o.controller});
   if (!o.duration.empty()) request.flags.push_back({"--duration", "run.duration", o.duration});
+  if (!o.monitor.empty()) request.flags.push_back({"--monitor", "monitor.lyapunov", "true"});
+  request.latency_from = o.latency_from;
+  request.allow_unstable = o.allow_unstable;
   request.sets = o.sets;
   request.out = o.out;
   request.dry_run = o.dry_run;
@@ -114,6 +130,11 @@ int RunHardware(const HardwareOptions& o) {
   for (const std::string& key : plan.unused_world_keys)
     progress.Info("hardware: note: " + key +
                   " describes the simulated world; the robot does not use it");
+  for (const std::string& line : study::StabilityMarginLines(plan.margin))
+    progress.Info("hardware: " + line);
+  const std::string refusal = plan.margin.Refuses() ? plan.margin.Refusal() : "";
+  if (plan.margin.Refuses() && plan.allow_unstable)
+    progress.Info("hardware: --allow-unstable: going on although " + refusal);
 
   if (plan.dry_run) {
     progress.Info("hardware: dry run: pre-flight check of the " + plan.setup->Describe());
@@ -141,11 +162,22 @@ int RunHardware(const HardwareOptions& o) {
       PrintError("hardware: pre-flight check failed: " + report.FirstFailure());
       return kExitPreflightFailed;
     }
+    if (plan.Refused()) {
+      PrintError("hardware: pre-flight check passed, but " + refusal +
+                 "; --allow-unstable runs it anyway; wrote " + plan.out.string() +
+                 "/preflight.json");
+      return kExitPreflightFailed;
+    }
     progress.Info("hardware: pre-flight check passed; wrote " + plan.out.string() +
                   "/preflight.json");
     return kExitOk;
   }
 
+  if (plan.Refused()) {
+    PrintError("hardware: refused before anything was opened: " + refusal +
+               "; --allow-unstable runs it anyway");
+    return kExitPreflightFailed;
+  }
   progress.Info(study::Printf(
       "hardware: %s, %s, %g s at %g Hz; %s; Ctrl-C stops (ramp to hold, disable)",
       std::string(rig->name()).c_str(), study::RunLabel(config).c_str(), config.EffectiveDuration(),
@@ -166,6 +198,8 @@ int RunHardware(const HardwareOptions& o) {
     PrintError(std::string("hardware: writing the results failed: ") + e.what());
     return kExitRunFailed;
   }
+  for (const std::string& line : study::StabilityLines(result.run.stability))
+    progress.Info("hardware: " + line);
   const auto& l = r.latency;
   if (l.ticks > 0)
     progress.Info(study::Printf(

@@ -33,11 +33,7 @@ Command AddSimulateCommand(CLI::App& app) {
   AddCommonRunFlags(simulate, &sim->plant, &sim->integrator, &sim->config_file, &sim->sets,
                     &sim->out, &sim->quiet);
   AddRunCheckFlags(simulate, &sim->checks);
-  simulate
-      ->add_option("--monitor", sim->monitor,
-                   "lyapunov: watch Theorems 1-3 and Lemma 2 along the run (key monitor.lyapunov)")
-      ->type_name("lyapunov")
-      ->check(CLI::IsMember({"lyapunov"}));
+  AddMonitorFlag(simulate, &sim->monitor, "lyapunov: watch Theorems 1-3 and Lemma 2 along the run");
   simulate->add_flag("--monitor-stop", sim->monitor_stop,
                      "End the run at the first tick interval that breaks the corrected Lemma 2 "
                      "inequality (key monitor.stop; turns the monitors on)");

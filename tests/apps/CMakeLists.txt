@@ -15,7 +15,7 @@ if(TARGET forcesync)
   # separate property arguments. "cli" comes from the directory property instead.
   set_property(DIRECTORY APPEND PROPERTY LABELS cli)
   gtest_discover_tests(apps_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
-    TEST_FILTER "-*Slow*:HardwareAgainstEmulate.*:HardwareStop.*"
+    TEST_FILTER "-*Slow*:HardwareAgainstEmulate.*:HardwareStop.*:HardwareCommandWithEmulate.*"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
     PROPERTIES LABELS unit TIMEOUT 120)
   gtest_discover_tests(apps_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
@@ -28,6 +28,12 @@ if(TARGET forcesync)
     TEST_FILTER "HardwareStop.*"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
     PROPERTIES LABELS unit TIMEOUT 120 RUN_SERIAL TRUE)
+  # `forcesync hardware` against `forcesync emulate` for a few seconds (the monitors, the dry
+  # run's margin): 1 kHz deadlines against the wall clock, so each runs alone.
+  gtest_discover_tests(apps_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+    TEST_FILTER "HardwareCommandWithEmulate.*"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+    PROPERTIES LABELS unit TIMEOUT 180 RUN_SERIAL TRUE)
   # `forcesync hardware` against `forcesync emulate` at 1 kHz for each case's full length (≈ 15,
   # 80 and 15 s per transport) and the heartbeat test: two processes keeping deadlines against
   # the wall clock, so each runs alone.

@@ -4,7 +4,10 @@
 // the shipped examples/rigs/emulated_wrist.yaml with the endpoints set by --set, as a user of the
 // rig emulator does. Also: a malformed rig file is refused with one line and exit status 2
 // before anything is sent on the CAN bus, and the controller a hardware run ticks is the one
-// `simulate --rig wrist` ticks.
+// `simulate --rig wrist` ticks. Against `forcesync emulate` (a real emulator process): the
+// stability monitors on the run's ticks (`--monitor lyapunov`, V against the model's human) and
+// the predicted stability margin of a dry run, which refuses a configuration predicted unstable
+// (exit 3) unless --allow-unstable.
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -203,6 +206,39 @@ INSTANTIATE_TEST_SUITE_P(
                    "netft.address = 255.255.255.255 is not allowed: the broadcast address"}),
     [](const auto& info) { return std::string(info.param.name); });
 
+// A latency file for the predicted margin that cannot be read is refused before any socket.
+TEST_F(HardwareCommand, ABadLatencyFileIsRefusedWithStatus2BeforeAnySocket) {
+  const fs::path bad = dir_ / "latency.csv";
+  std::ofstream(bad) << "tick,wake_up_us,compute_us\n0,1,2\n";
+  for (const fs::path& file : {dir_ / "no_such_latency.csv", bad}) {
+    SCOPED_TRACE(file.string());
+    const test::ProcessOutcome o = test::RunToEndWithoutSockets(
+        FORCESYNC_BINARY,
+        {"hardware", "--config", rig_file_.string(), "--dry-run", "--out", (dir_ / "out").string(),
+         "--set", "can.uri=cannelloni:127.0.0.1:20000", "--latency-from", file.string()},
+        dir_);
+    EXPECT_NE(o.status, 1000 + SIGSYS) << "a socket was made before the refusal";
+    EXPECT_EQ(o.status, 2) << o.err;
+    EXPECT_EQ(CountLines(o.err), 1) << o.err;
+    EXPECT_NE(o.err.find("--latency-from"), std::string::npos) << o.err;
+    EXPECT_NE(o.err.find(file.string()), std::string::npos) << o.err;
+    EXPECT_FALSE(fs::exists(dir_ / "out")) << "nothing is half-written";
+  }
+}
+
+TEST_F(HardwareCommand, MonitorStopIsRefusedOnHardware) {
+  const test::ProcessOutcome o = test::RunToEndWithoutSockets(
+      FORCESYNC_BINARY,
+      {"hardware", "--config", rig_file_.string(), "--out", (dir_ / "out").string(), "--set",
+       "can.uri=cannelloni:127.0.0.1:20000", "--monitor", "lyapunov", "--set", "monitor.stop=true"},
+      dir_);
+  EXPECT_EQ(o.status, 2) << o.err;
+  EXPECT_EQ(CountLines(o.err), 1) << o.err;
+  EXPECT_NE(o.err.find("monitor.stop = true is not allowed on hardware"), std::string::npos)
+      << o.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
 TEST_F(HardwareCommand, AMissingUsbCanAdapterIsOneLineAndStatus2) {
   const Outcome o =
       Run({"hardware", "--config", rig_file_.string(), "--out", (dir_ / "out").string(),
@@ -332,6 +368,176 @@ TEST_F(HardwareCommandOnLoopback, ARunWritesTheTrajectoryTheSummaryAndTheLatenci
             << l["missed_deadlines"] << " (rate " << l["miss_rate"]
             << "); privileges refused: " << hw["privileges"]["refused"] << "\n";
   EXPECT_NE(o.err.find("wake-up jitter p50"), std::string::npos) << o.err;
+}
+
+// A run predicted unstable is refused before anything is opened: nothing on the CAN bus.
+TEST_F(HardwareCommandOnLoopback, ARunPredictedUnstableIsRefusedBeforeAnythingIsOpened) {
+  UdpListener can_bus;
+  const Outcome o =
+      Run({"hardware", "--config", rig_file_.string(), "--controller", "adaptive", "--duration",
+           "2", "--no-plots", "--out", (dir_ / "run").string(), "--set",
+           "can.uri=cannelloni:127.0.0.1:" + std::to_string(can_bus.port()), "--set",
+           "netft.port=" + std::to_string(box_->port()), "--set", "adaptive.gamma=1e9"});
+  EXPECT_EQ(o.status, 3) << o.err;
+  EXPECT_NE(o.err.find("refused before anything was opened: the configuration is predicted "
+                       "unstable"),
+            std::string::npos)
+      << o.err;
+  EXPECT_NE(o.err.find("adaptive.gamma = 1e+09 is above its predicted boundary"), std::string::npos)
+      << o.err;
+  EXPECT_EQ(can_bus.Pending(), 0) << "a frame went out on the CAN bus";
+  EXPECT_FALSE(fs::exists(dir_ / "run/summary.json"));
+}
+
+// ----------------------------------------------------------------- against forcesync emulate
+
+/// `forcesync emulate --rig wrist` (a real process) on cannelloni and UDP loopback.
+class HardwareCommandWithEmulate : public HardwareCommand {
+ protected:
+  void StartEmulator() {
+    master_port_ = forcesync::test::FreeUdpPort();
+    const fs::path dir = dir_ / ("emulator" + std::to_string(++emulators_));
+    fs::create_directories(dir);
+    emulator_ = std::make_unique<test::EmulateProcess>(
+        FORCESYNC_BINARY, dir,
+        std::vector<std::string>{
+            "--rig", "wrist", "--can",
+            "cannelloni:127.0.0.1:" + std::to_string(master_port_) + "?local=0", "--netft",
+            "127.0.0.1:0", "--log", (dir / "emulate.jsonl").string(), "--set",
+            "run.scenario=point-to-point", "--duration", "120"});
+    ASSERT_TRUE(emulator_->WaitReady()) << emulator_->Stderr();
+  }
+  std::vector<std::string> Args(std::vector<std::string> args) const {
+    args.insert(args.begin(), {"hardware", "--config", rig_file_.string()});
+    for (const std::string& a :
+         {std::string("--set"),
+          "can.uri=cannelloni:" + emulator_->cannelloni() +
+              "?local=" + std::to_string(master_port_) + "&batch=on",
+          std::string("--set"), "netft.port=" + std::to_string(emulator_->netft_port())})
+      args.push_back(a);
+    return args;
+  }
+
+  int master_port_ = 0, emulators_ = 0;
+  std::unique_ptr<test::EmulateProcess> emulator_;
+};
+
+TEST_F(HardwareCommandWithEmulate, MonitorLyapunovWritesTheMonitorsWithTheirBasis) {
+  // A burst of the shared host's load may end a run in a timing fault: once more, then judged.
+  nlohmann::json summary;
+  Outcome o;
+  for (int attempt = 1; attempt <= 2; ++attempt) {
+    StartEmulator();
+    o = Run(Args({"--controller", "adaptive", "--duration", "4", "--monitor", "lyapunov",
+                  "--no-plots", "--out", (dir_ / ("run" + std::to_string(attempt))).string(),
+                  "--set", "limits.deadline_misses=100000"}));
+    emulator_->Stop(SIGTERM);
+    const fs::path file = dir_ / ("run" + std::to_string(attempt)) / "summary.json";
+    ASSERT_TRUE(fs::exists(file)) << o.err;
+    summary = nlohmann::json::parse(ReadWholeFile(file));
+    if (o.status == 0) break;
+    std::cout << "[ attempt  ] " << attempt << " ended with " << o.status << ": "
+              << summary["hardware"]["message"] << "\n";
+  }
+  ASSERT_EQ(o.status, 0) << o.err;
+  ASSERT_TRUE(summary["stability"].contains("lyapunov")) << summary["stability"].dump(1);
+  const nlohmann::json& l = summary["stability"]["lyapunov"];
+  EXPECT_EQ(l["theorem"], "Theorem 1");
+  EXPECT_EQ(l["measured_basis"], "measured");
+  EXPECT_EQ(l["model_basis"], "model");
+  EXPECT_EQ(l["signals"], "ticks");
+  EXPECT_NE(l["basis_note"].get<std::string>().find("model's intention"), std::string::npos);
+  EXPECT_EQ(l["ticks"].get<long>(), 4001);
+  ASSERT_EQ(l["inequalities"].size(), 4u);
+  for (const auto& in : l["inequalities"]) {
+    EXPECT_EQ(in["basis"], "model") << in["name"];
+    EXPECT_GT(in["intervals"].get<long>(), 1000) << in["name"];  // judged from t = 2 s
+    EXPECT_TRUE(in["V_initial"].is_number()) << in["name"];
+  }
+  for (const auto& b : l["l2_budget"]) {
+    EXPECT_EQ(b["basis"], "model");
+    const double f2 = b["int_f_squared"].get<double>();
+    EXPECT_TRUE(std::isfinite(f2) && f2 > 0) << f2;
+  }
+  for (const char* measured : {"lemma2_error", "states", "force_convergence", "estimates"})
+    EXPECT_EQ(l[measured]["basis"], "measured") << measured;
+  EXPECT_TRUE(l["states"]["bounded"].get<bool>()) << l["states"].dump();
+  EXPECT_GT(l["lemma2_error"]["int_e_squared"].get<double>(), 0.0);
+  EXPECT_NE(l["estimates"]["final"][0].get<double>(), 0.0);  // x̂_h adapted
+  EXPECT_NE(o.err.find("Lyapunov monitors: Theorem 1"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("corrected reading, Lemma 2 form [model]"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("states [measured]"), std::string::npos) << o.err;
+  std::cout << "[ figures  ] corrected Lemma 2 form: " << l["inequalities"][3]["violations"]
+            << " of " << l["inequalities"][3]["intervals"] << " intervals broken; int f^2 "
+            << l["l2_budget"][1]["int_f_squared"] << " <= " << l["l2_budget"][1]["bound"] << "\n";
+}
+
+TEST_F(HardwareCommandWithEmulate,
+       ADryRunPrintsTheMarginAndRefusesAConfigurationPredictedUnstable) {
+  StartEmulator();
+  // Stable: the margin printed and in preflight.json, exit 0.
+  const Outcome stable =
+      Run(Args({"--dry-run", "--controller", "adaptive", "--out", (dir_ / "stable").string()}));
+  ASSERT_EQ(stable.status, 0) << stable.err;
+  EXPECT_NE(stable.err.find("predicted stability margin at the rig file's timing: stable"),
+            std::string::npos)
+      << stable.err;
+  EXPECT_NE(stable.err.find("adaptive.gamma = 0.06: below:"), std::string::npos) << stable.err;
+  EXPECT_NE(stable.err.find("drive.latency = 0:"), std::string::npos) << stable.err;
+  const nlohmann::json j = nlohmann::json::parse(ReadWholeFile(dir_ / "stable/preflight.json"));
+  const nlohmann::json& m = j["stability_margin"];
+  EXPECT_TRUE(m["predicted"].get<bool>());
+  EXPECT_TRUE(m["stable"].get<bool>());
+  EXPECT_FALSE(m["refused"].get<bool>());
+  EXPECT_EQ(m["timing"], "rig file");
+  std::vector<std::string> keys;
+  for (const auto& p : m["parameters"]) keys.push_back(p["key"]);
+  EXPECT_EQ(keys, (std::vector<std::string>{"adaptive.gamma", "controller.period", "impedance.c_d",
+                                            "drive.latency"}));
+  EXPECT_TRUE(j["preflight"]["ok"].get<bool>());
+
+  // γ far above its boundary: the pre-flight check still runs, then exit 3 naming γ and the
+  // boundary.
+  const Outcome unstable = Run(Args({"--dry-run", "--controller", "adaptive", "--out",
+                                     (dir_ / "unstable").string(), "--set", "adaptive.gamma=1e9"}));
+  EXPECT_EQ(unstable.status, 3) << unstable.err;
+  EXPECT_NE(unstable.err.find("pre-flight check passed, but the configuration is predicted "
+                              "unstable"),
+            std::string::npos)
+      << unstable.err;
+  EXPECT_NE(unstable.err.find("adaptive.gamma = 1e+09 is above its predicted boundary"),
+            std::string::npos)
+      << unstable.err;
+  const nlohmann::json u = nlohmann::json::parse(ReadWholeFile(dir_ / "unstable/preflight.json"));
+  EXPECT_TRUE(u["stability_margin"]["refused"].get<bool>());
+  EXPECT_TRUE(u["preflight"]["ok"].get<bool>());
+
+  // --allow-unstable lets it pass.
+  const Outcome allowed =
+      Run(Args({"--dry-run", "--controller", "adaptive", "--out", (dir_ / "allowed").string(),
+                "--set", "adaptive.gamma=1e9", "--allow-unstable"}));
+  EXPECT_EQ(allowed.status, 0) << allowed.err;
+  EXPECT_NE(allowed.err.find("--allow-unstable: going on although"), std::string::npos)
+      << allowed.err;
+
+  // At a previous run's measured latency (a latency.csv of 200 us per tick).
+  const fs::path latency = dir_ / "previous" / "latency.csv";
+  fs::create_directories(latency.parent_path());
+  {
+    std::ofstream out(latency);
+    out << "tick,wake_up_us,compute_us,command_us\n";
+    for (int k = 0; k < 50; ++k) out << k << ",10,20,200\n";
+  }
+  const Outcome measured =
+      Run(Args({"--dry-run", "--controller", "adaptive", "--out", (dir_ / "measured").string(),
+                "--latency-from", latency.parent_path().string()}));
+  ASSERT_EQ(measured.status, 0) << measured.err;
+  const nlohmann::json mm =
+      nlohmann::json::parse(ReadWholeFile(dir_ / "measured/preflight.json"))["stability_margin"];
+  EXPECT_EQ(mm["timing"], "measured");
+  EXPECT_DOUBLE_EQ(mm["measured_latency"]["p99"].get<double>(), 200e-6);
+  EXPECT_NE(measured.err.find("drive.latency = 0.0002:"), std::string::npos) << measured.err;
+  emulator_->Stop(SIGTERM);
 }
 
 // ----------------------------------------------------------------- one controller, two worlds
