@@ -64,13 +64,14 @@ void CheckBoundarySearch(const RigDefinition& rig, const diagrams::RigConfig& ba
 BoundarySearchResult FindStabilityBoundary(const RigDefinition& rig,
                                            const diagrams::RigConfig& base,
                                            const LinearizationOptions& linearization,
-                                           const BoundarySearchOptions& search) {
+                                           const BoundarySearchOptions& search,
+                                           const Eigen::VectorXd* operating_state) {
   CheckBoundarySearch(rig, base, linearization, search);
   auto config_at = [&](double value) { return ConfigAt(base, search, value); };
 
   BoundarySearchResult result;
   result.key = search.key;
-  const LoopLinearization reference = LinearizeLoop(rig, base, linearization);
+  const LoopLinearization reference = LinearizeLoop(rig, base, linearization, operating_state);
   auto evaluate = [&](double value) {
     const std::unique_ptr<diagrams::RigConfig> c = config_at(value);
     LoopLinearization l = search.own_operating_point

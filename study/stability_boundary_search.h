@@ -62,10 +62,13 @@ void CheckBoundarySearch(const RigDefinition& rig, const diagrams::RigConfig& ba
                          const LinearizationOptions& linearization,
                          const BoundarySearchOptions& search);
 
+/// With `operating_state` (an earlier linearisation's map.x0 of a loop with the same state
+/// layout), the reference point is that state instead of the end of base's own run.
 BoundarySearchResult FindStabilityBoundary(const RigDefinition& rig,
                                            const diagrams::RigConfig& base,
                                            const LinearizationOptions& linearization,
-                                           const BoundarySearchOptions& search);
+                                           const BoundarySearchOptions& search,
+                                           const Eigen::VectorXd* operating_state = nullptr);
 
 nlohmann::json BoundarySearchJson(const BoundarySearchResult& result);
 

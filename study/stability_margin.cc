@@ -11,6 +11,7 @@
 #include "diagrams/command_latency_file.h"
 #include "study/rig_definition.h"
 #include "study/run_output.h"
+#include "study/sweep_row.h"
 #include "study/usage_error.h"
 
 namespace forcesync::study {
@@ -40,7 +41,8 @@ double KeyNumber(const diagrams::RigConfig& config, const std::string& key) {
 // the config refuses it. Returns the search (key empty when there was no room).
 BoundarySearchResult SearchSide(const RigDefinition& rig, const diagrams::RigConfig& base,
                                 const LinearizationOptions& linearization, const MarginKey& k,
-                                double value, double end, bool below, MarginKey* used,
+                                double value, double end, bool below,
+                                const Eigen::VectorXd* reference, MarginKey* used,
                                 std::string* note) {
   for (int attempt = 0; attempt <= kShrinks; ++attempt) {
     if (!(below ? end < value : end > value)) break;
@@ -59,7 +61,7 @@ BoundarySearchResult SearchSide(const RigDefinition& rig, const diagrams::RigCon
     }
     (below ? used->low : used->high) = end;
     try {
-      return FindStabilityBoundary(rig, base, linearization, o);
+      return FindStabilityBoundary(rig, base, linearization, o, reference);
     } catch (const std::exception& e) {
       *note += std::string(*note == "" ? "" : "; ") + (below ? "below: " : "above: ") + e.what();
       break;
@@ -104,11 +106,18 @@ double ParameterMargin::Nearest() const {
 
 std::string StabilityMargin::Refusal() const {
   std::string s = "the configuration is predicted unstable";
-  if (!diverged.empty())
+  const char* at = timing == "measured" ? "the measured command latency" : "the rig file's timing";
+  if (!diverged.empty() && std::isnan(reference_radius))
     return s + ": the model's run to its operating point diverged (" + diverged + ")";
-  s += Printf(" (transversal spectral radius %.6g >= 1 of the linearised tick map at %s)",
-              transversal_radius,
-              timing == "measured" ? "the measured command latency" : "the rig file's timing");
+  if (transversal_radius >= 1.0 || std::isnan(reference_radius))
+    s += Printf(" (transversal spectral radius %.6g >= 1 of the linearised tick map at %s)",
+                transversal_radius, at);
+  else
+    s += Printf(
+        " (transversal spectral radius %.6g >= 1 of the linearised tick map at %s, about "
+        "the equilibrium the same loop reaches with %s; about the end of its own run, "
+        "%.3g from a fixed point: %.6g)",
+        reference_radius, at, reference.c_str(), fixed_point_distance, transversal_radius);
   for (const ParameterMargin& p : parameters) {
     const double b = p.Nearest();
     if (std::isnan(b)) continue;
@@ -196,18 +205,6 @@ StabilityMargin PredictStabilityMargin(const RigDefinition& rig,
     return done();
   }
   m.predicted = true;
-  try {
-    const LoopLinearization base = LinearizeLoop(rig, *c, linearization);
-    m.stable = base.stable();
-    m.transversal_radius = base.modes.transversal_radius;
-    m.fixed_point_distance = base.fixed_point_distance;
-    m.at_fixed_point = base.at_fixed_point;
-  } catch (const std::runtime_error& e) {
-    m.stable = false;
-    m.diverged = e.what();
-    return done();
-  }
-
   std::vector<MarginKey> keys;
   const std::string gain = c->law().gamma_key;
   const auto around = [&](const std::string& key, double factor) {
@@ -219,12 +216,61 @@ StabilityMargin PredictStabilityMargin(const RigDefinition& rig,
   around("impedance.c_d", kGainFactor);
   if (hardware != nullptr)
     for (const MarginKey& k : hardware->MarginKeys(*c)) keys.push_back(k);
+
+  try {
+    const LoopLinearization own = LinearizeLoop(rig, *c, linearization);
+    m.stable = own.stable();
+    m.transversal_radius = own.modes.transversal_radius;
+    m.fixed_point_distance = own.fixed_point_distance;
+    m.at_fixed_point = own.at_fixed_point;
+  } catch (const std::runtime_error& e) {
+    m.stable = false;
+    m.diverged = e.what();
+  }
+  // An unstable loop's run may end on a limit cycle (the drive at its current limit), where the
+  // map is flat and its linearisation looks stable. The paper's loop has the same equilibrium
+  // whatever its gains, periods and damping: the loop is linearised about the equilibrium of the
+  // same config with the swept keys at the rig's defaults too, and the searches start from there
+  // (not with a robust variant, whose equilibria move with the gains).
+  std::optional<Eigen::VectorXd> reference;
+  if (!c->ModifiedLaws()) {
+    const std::unique_ptr<diagrams::RigConfig> defaults = c->Defaults();
+    std::unique_ptr<diagrams::RigConfig> r = c->Clone();
+    std::string changed;
+    for (const MarginKey& k : keys) {
+      const double d = KeyNumber(*defaults, k.key), v = KeyNumber(*c, k.key);
+      if (!std::isfinite(d) || d == v) continue;
+      try {
+        r->SetValue(k.key, NumberText(d));
+        changed += (changed.empty() ? "" : ", ") + k.key + Printf(" = %g", d);
+      } catch (const std::exception&) {
+        // a default the rest of this config does not allow: that key stays
+      }
+    }
+    if (!changed.empty()) {
+      try {
+        r->Validate();
+        const LoopLinearization at_rest = LinearizeLoop(rig, *r, linearization);
+        if (at_rest.stable() && at_rest.at_fixed_point) {
+          const LoopLinearization about = LinearizeLoop(rig, *c, linearization, &at_rest.map.x0);
+          reference = at_rest.map.x0;
+          m.reference = changed;
+          m.reference_radius = about.modes.transversal_radius;
+          if (!about.stable()) m.stable = false;
+        }
+      } catch (const std::exception&) {
+        // the reference cannot be run or does not settle: the own point's verdict stands
+      }
+    }
+  }
+  if (!m.diverged.empty() && !reference) return done();
   for (const MarginKey& k : keys) {
     ParameterMargin p;
     p.swept = k;
     p.value = KeyNumber(*c, k.key);
-    p.below = SearchSide(rig, *c, linearization, k, p.value, k.low, true, &p.swept, &p.note);
-    p.above = SearchSide(rig, *c, linearization, k, p.value, k.high, false, &p.swept, &p.note);
+    const Eigen::VectorXd* at = reference ? &*reference : nullptr;
+    p.below = SearchSide(rig, *c, linearization, k, p.value, k.low, true, at, &p.swept, &p.note);
+    p.above = SearchSide(rig, *c, linearization, k, p.value, k.high, false, at, &p.swept, &p.note);
     m.parameters.push_back(std::move(p));
   }
   return done();
@@ -256,6 +302,12 @@ nlohmann::json StabilityMarginJson(const StabilityMargin& m) {
   j["fixed_point_distance"] = FiniteJson(m.fixed_point_distance);
   j["at_fixed_point"] = m.at_fixed_point;
   if (!m.diverged.empty()) j["diverged"] = m.diverged;
+  if (!m.reference.empty())
+    j["reference"] = {{"keys", m.reference},
+                      {"transversal_radius", FiniteJson(m.reference_radius)},
+                      {"what",
+                       "the loop linearised about the equilibrium the same config reaches with "
+                       "these keys at the rig's defaults; the boundary searches start from it"}};
   nlohmann::json parameters = nlohmann::json::array();
   for (const ParameterMargin& p : m.parameters)
     parameters.push_back({{"key", p.swept.key},
@@ -284,15 +336,19 @@ std::vector<std::string> StabilityMarginLines(const StabilityMargin& m) {
   if (!m.latency_file.empty())
     timing = Printf("the measured command latency of %s (p99 %g s, median %g s, %ld ticks)",
                     m.latency_file.c_str(), m.latency_p99, m.latency_p50, m.latency_ticks);
-  if (!m.diverged.empty()) {
+  if (!m.diverged.empty())
     lines.push_back("predicted stability margin at " + timing +
                     ": UNSTABLE, the model's run to its operating point diverged: " + m.diverged);
-    return lines;
-  }
-  lines.push_back(
-      Printf("predicted stability margin at %s: %s, transversal spectral radius "
-             "%.6f of the linearised tick map (%.2g s)",
-             timing.c_str(), m.stable ? "stable" : "UNSTABLE", m.transversal_radius, m.seconds));
+  else
+    lines.push_back(
+        Printf("predicted stability margin at %s: %s, transversal spectral radius "
+               "%.6f of the linearised tick map (%.2g s)",
+               timing.c_str(), m.stable ? "stable" : "UNSTABLE", m.transversal_radius, m.seconds));
+  if (!m.reference.empty())
+    lines.push_back(
+        Printf("  about the equilibrium the same loop reaches with %s: transversal "
+               "spectral radius %.6f",
+               m.reference.c_str(), m.reference_radius));
   for (const ParameterMargin& p : m.parameters)
     lines.push_back(Printf("  %s = %g: below: ", p.swept.key.c_str(), p.value) +
                     Side(p.below, p.value, p.swept, true) +

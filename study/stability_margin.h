@@ -1,5 +1,6 @@
 #pragma once
 
+#include <Eigen/Core>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -33,7 +34,12 @@ struct ParameterMargin {
 /// the point-to-point move (study::LinearizeLoop), and the boundary of each swept parameter
 /// (the law's gain, controller.period, impedance.c_d, the rig's own MarginKeys: the wrist's
 /// drive.latency) searched by bisection on both sides of its value (FindStabilityBoundary).
-/// Stable means a transversal spectral radius of the tick map below 1.
+/// Stable means a transversal spectral radius of the tick map below 1, about the end of the
+/// loop's own run and — when the swept keys differ from the rig's defaults, without a robust
+/// variant — about the equilibrium the same loop reaches with them at their defaults (the paper's
+/// loop has the same equilibrium whatever its gains and timing; an unstable loop's own run may end
+/// on a limit cycle, where its linearisation looks stable); the searches start from that
+/// equilibrium.
 ///
 /// Parameters (brackets around the configured value v): the law's gain [v/100, 100 v] and
 /// impedance.c_d [v/100, 100 v], controller.period [v/5, 5 v], log bisection to a relative
@@ -54,6 +60,11 @@ struct StabilityMargin {
   double fixed_point_distance = kNaN;             ///< of the operating point (LoopLinearization)
   bool at_fixed_point = false;
   std::string diverged;  ///< the model's run to its operating point failed: how ("" if not)
+  /// The swept keys that differ from the rig's defaults, at their defaults ("impedance.c_d =
+  /// 0.8"): the config whose equilibrium the loop is linearised about too (an unstable loop's own
+  /// run may end on a limit cycle, where the map is flat), "" if none differ or it did not settle.
+  std::string reference;
+  double reference_radius = kNaN;  ///< the transversal radius about that equilibrium
   std::vector<ParameterMargin> parameters;
   std::vector<std::string> notes;  ///< what the prediction changed in the config, one line each
   double seconds = 0.0;            ///< wall time of the prediction

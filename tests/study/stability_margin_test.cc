@@ -1,9 +1,9 @@
 // The predicted stability margin of a hardware run (study::PredictStabilityMargin) on the wrist:
 // its loop at the defaults is predicted stable with each swept parameter's boundary or the bracket
 // it is absent from; an adaptation gain far above the boundary is refused, naming the gain and
-// its boundary; the learning law cannot be linearised (not predicted, not refused); a measured
-// latency becomes the model's drive.latency, and one the model cannot hold is refused naming the
-// flag.
+// its boundary, and so is a damping below its boundary; the learning law cannot be linearised (not
+// predicted, not refused); a measured latency becomes the model's drive.latency, and one the model
+// cannot hold is refused naming the flag.
 
 #include "study/stability_margin.h"
 
@@ -34,6 +34,26 @@ const ParameterMargin* Find(const StabilityMargin& m, const std::string& key) {
   for (const ParameterMargin& p : m.parameters)
     if (p.swept.key == key) return &p;
   return nullptr;
+}
+
+// `m` is refused, with `key`'s boundary on one side (`below` its value) in (lo, hi), stable on the
+// far side from the value, and the refusal naming it as `phrase`.
+void ExpectRefusedAtBoundary(const StabilityMargin& m, const std::string& key, bool below,
+                             double lo, double hi, const std::string& phrase) {
+  ASSERT_TRUE(m.predicted) << m.not_predicted;
+  EXPECT_FALSE(m.stable);
+  ASSERT_TRUE(m.Refuses());
+  const ParameterMargin* p = Find(m, key);
+  ASSERT_NE(p, nullptr);
+  const BoundarySearchResult& side = below ? p->below : p->above;
+  ASSERT_TRUE(side.found);
+  EXPECT_EQ(side.stable_below, below);
+  EXPECT_GT(side.boundary, lo);
+  EXPECT_LT(side.boundary, hi);
+  const std::string why = m.Refusal();
+  EXPECT_NE(why.find("predicted unstable"), std::string::npos) << why;
+  EXPECT_NE(why.find(phrase), std::string::npos) << why;
+  EXPECT_TRUE(StabilityMarginJson(m)["refused"].get<bool>());
 }
 
 // A latency.csv as `forcesync hardware` writes it, every tick's command latency `us`.
@@ -84,21 +104,29 @@ TEST(StabilityMarginTest, AGainFarAboveItsBoundaryIsRefusedNamingTheGainAndTheBo
   diagrams::WristConfig c = Adaptive();
   c.loop.laws.SetNumber("adaptive.gamma", 1e9);
   const StabilityMargin m = PredictStabilityMargin(kWrist, c);
-  ASSERT_TRUE(m.predicted) << m.not_predicted;
-  EXPECT_FALSE(m.stable);
   EXPECT_GE(m.transversal_radius, 1.0);
-  ASSERT_TRUE(m.Refuses());
-  const ParameterMargin* gamma = Find(m, "adaptive.gamma");
-  ASSERT_NE(gamma, nullptr);
-  ASSERT_TRUE(gamma->below.found);
-  EXPECT_TRUE(gamma->below.stable_below);
-  EXPECT_GT(gamma->below.boundary, 1e7);
-  EXPECT_LT(gamma->below.boundary, 1e9);
-  const std::string why = m.Refusal();
-  EXPECT_NE(why.find("predicted unstable"), std::string::npos) << why;
-  EXPECT_NE(why.find("adaptive.gamma = 1e+09 is above its predicted boundary"), std::string::npos)
-      << why;
-  EXPECT_TRUE(StabilityMarginJson(m)["refused"].get<bool>());
+  ExpectRefusedAtBoundary(m, "adaptive.gamma", true, 1e7, 1e9,
+                          "adaptive.gamma = 1e+09 is above its predicted boundary");
+}
+
+// The damping loop below its C_d boundary (0.0524 N m s/rad, docs/stability_analysis.md) ends its
+// own 12 s run on a limit cycle at the drive's current limit, where the map looks stable; about
+// the equilibrium it reaches at the default C_d it is unstable, and the boundary is named.
+TEST(StabilityMarginTest, ADampingBelowItsBoundaryIsRefusedThoughItsOwnRunEndsOnALimitCycle) {
+  diagrams::WristConfig c;
+  c.SetValue("run.controller", "impedance");
+  c.SetValue("drive.mode", "position");
+  c.SetValue("impedance.c_d", "0.04");
+  const StabilityMargin m = PredictStabilityMargin(kWrist, c);
+  EXPECT_FALSE(m.at_fixed_point);
+  EXPECT_EQ(m.reference, "impedance.c_d = 0.8");
+  EXPECT_GE(m.reference_radius, 1.0);
+  EXPECT_NE(
+      m.Refusal().find("about the equilibrium the same loop reaches with impedance.c_d = 0.8"),
+      std::string::npos)
+      << m.Refusal();
+  ExpectRefusedAtBoundary(m, "impedance.c_d", false, 0.05, 0.055,
+                          "impedance.c_d = 0.04 is below its predicted boundary 0.05");
 }
 
 TEST(StabilityMarginTest, TheLearningLawIsNotPredictedAndNotRefused) {
