@@ -240,6 +240,7 @@ HardwarePlan PlanHardwareRun(const RigDefinition& rig, const HardwareRequest& re
   // opened.
   plan.margin = PredictStabilityMargin(rig, c, plan.latency ? &*plan.latency : nullptr);
   plan.allow_unstable = request.allow_unstable;
+  if (plan.Refused() && !plan.dry_run) return plan;  // refused: nothing is created either
   plan.dir = OutputDirectory::Prepare(plan.out);
   return plan;
 }

@@ -78,7 +78,8 @@ struct HardwarePlan {
 /// limit, an address this machine cannot reach, monitor.stop (the monitors watch the robot, the
 /// safety supervisor stops it), a latency file that cannot be read. Then the stability margin is
 /// predicted (plan.margin; a few seconds of simulation). Nothing is opened or sent; the output
-/// directory is created last.
+/// directory is created last (not for a run that plan.Refused(), which the caller ends; a dry run
+/// still writes its preflight.json).
 HardwarePlan PlanHardwareRun(const RigDefinition& rig, const HardwareRequest& request);
 
 /// The outcome of a hardware run: the run in the shape of a simulated one (its trajectory and

@@ -386,7 +386,7 @@ TEST_F(HardwareCommandOnLoopback, ARunPredictedUnstableIsRefusedBeforeAnythingIs
   EXPECT_NE(o.err.find("adaptive.gamma = 1e+09 is above its predicted boundary"), std::string::npos)
       << o.err;
   EXPECT_EQ(can_bus.Pending(), 0) << "a frame went out on the CAN bus";
-  EXPECT_FALSE(fs::exists(dir_ / "run/summary.json"));
+  EXPECT_FALSE(fs::exists(dir_ / "run")) << "nothing is written";
 }
 
 // ----------------------------------------------------------------- against forcesync emulate
