@@ -44,6 +44,7 @@ class LoggerObserver final : public hardware::rig::RigTickObserver {
     if (live_->tuner() != nullptr) executor.SetParameterTuner(live_->tuner());
     live_->AddTrajectoryChannels(log_, plan_.rig->roles());
     live_->AddSupervisorChannel(kSupervisorPeriod);
+    if (monitors_ != nullptr) live_->AddMonitorChannel(period_);
     live_->SetFinalTime(plan_.controller.config->EffectiveDuration());
     live_->Start(live_started_);
   }
@@ -73,7 +74,13 @@ class LoggerObserver final : public hardware::rig::RigTickObserver {
     next_ = 0;
   }
   void OnTick(const systems::Context& loop) override {
-    if (monitors_ != nullptr) (*monitors_)(loop);  // never stops the robot: it reports
+    if (monitors_ != nullptr) {
+      (*monitors_)(loop);  // never stops the robot: it reports
+      if (live_) {
+        const diagrams::StabilityMonitors::Watch w = monitors_->Current();
+        if (w.valid) live_->PublishMonitor(w.t, w.v, w.bound);
+      }
+    }
     const double t = loop.time();
     const double due = static_cast<double>(next_) * log_->period();
     if (t + 1e-9 < due) return;

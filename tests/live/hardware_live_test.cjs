@@ -8,7 +8,8 @@
 //    with an error status; summary.json has the live counters;
 //  - the emulator publishes its world's state (/world/state) with the world's time;
 //  - then a second run without --live-tune: its parameters are listed, setParameters is refused
-//    with a status naming --live-tune, nothing is changed.
+//    with a status naming --live-tune, nothing is changed; with --monitor lyapunov its monitors'
+//    V(t) and bound arrive on /monitor/lyapunov.
 // Run by ctest (live_hardware_client, label live: two 1 kHz loops, run alone) with
 // FORCESYNC, FORCESYNC_SOURCE_DIR and NODE_PATH set by tests/live/CMakeLists.txt.
 "use strict";
@@ -39,13 +40,13 @@ async function startEmulator(name) {
 }
 
 // One hardware run against a fresh emulator, a client on each; `arm(client)` before the run.
-async function runHardware(name, tune, arm) {
+async function runHardware(name, tune, arm, extra = []) {
   const emulator = await startEmulator(name);
   const world = connect(emulator.livePort);
   const out = path.join(dir, name);
   const hw = start(["hardware", "--config", rigFile, "--scenario", "point-to-point",
     "--controller", "adaptive", "--duration", "3", "--no-plots", "--quiet", "--out", out,
-    "--live", "127.0.0.1:0", ...(tune ? ["--live-tune"] : []), ...emulator.endpoints]);
+    "--live", "127.0.0.1:0", ...(tune ? ["--live-tune"] : []), ...extra, ...emulator.endpoints]);
   const c = connect(await hw.port);
   arm(c);
   const code = await hw.exited;
@@ -103,12 +104,16 @@ async function main() {
       asked = true;
       c2.client.setParameters([{ name: gain, value: 30 }], "refused");
     };
-  });
+  }, ["--monitor", "lyapunov"]);
   assert(asked, "the parameter was never set");
   assert.strictEqual(watched.c.serverInfo.metadata.tuning, "off");
   const refusal = watched.c.statuses.find((s) => /--live-tune/.test(s.message));
   assert(refusal && refusal.level === 2, JSON.stringify(watched.c.statuses));
   assert.strictEqual(readChanges(path.join(watched.out, "parameter_changes.csv")).length, 0);
+  // With --monitor lyapunov the monitors' V(t) and bound (against the model's human) are live.
+  const v = watched.c.received.get("/monitor/lyapunov") || [];
+  assert(v.length > 10 && v.every((m) => typeof m.V === "number" && typeof m.bound === "number"),
+    `${v.length} monitor messages`);
 
   fs.rmSync(dir, { recursive: true, force: true });
   console.log(`live_hardware_client: ${csv.rows.length} rows, ${topics.length} trajectory ` +
