@@ -77,7 +77,7 @@ BoundarySearchResult FindStabilityBoundary(const RigDefinition& rig,
     LoopLinearization l = search.own_operating_point
                               ? LinearizeLoopOrAt(rig, *c, linearization, reference.map.x0)
                               : LinearizeLoop(rig, *c, linearization, &reference.map.x0);
-    if (!l.at_fixed_point) {
+    if (!l.at_fixed_point && search.settle_off_fixed_point) {
       try {
         l = LinearizeLoop(rig, *c, linearization);  // the value's own operating point
       } catch (const std::runtime_error&) {

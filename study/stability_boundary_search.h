@@ -28,6 +28,11 @@ struct BoundarySearchOptions {
   /// against the sweep"). A value whose run does not reach an operating point is linearised
   /// about the base's.
   bool own_operating_point = false;
+  /// Where a value's linearisation (about the reference point) is not at a fixed point, search
+  /// the value's own operating point by running it (the default). Off, every value is linearised
+  /// about the reference point only: one run in all, for a search that must take seconds (the
+  /// hardware run's predicted margin, study::PredictStabilityMargin).
+  bool settle_off_fixed_point = true;
 };
 
 /// One linearisation of the search.

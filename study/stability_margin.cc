@@ -21,7 +21,7 @@ namespace fs = std::filesystem;
 
 constexpr double kGainFactor = 100.0;  // the law's gain and impedance.c_d: [v/100, 100 v]
 constexpr double kPeriodFactor = 5.0;  // controller.period: [v/5, 5 v]
-constexpr double kTolerance = 0.02;    // the final bracket, relative
+constexpr double kTolerance = 0.05;    // the final bracket, relative
 constexpr int kShrinks = 8;            // a refused bracket end moved halfway towards v
 
 // The nearest-rank quantile q of the sorted `v`.
@@ -53,6 +53,7 @@ BoundarySearchResult SearchSide(const RigDefinition& rig, const diagrams::RigCon
     o.log = k.log;
     o.relative_tolerance = kTolerance;
     o.own_operating_point = base.ModifiedLaws();  // a robust variant moves the equilibria
+    o.settle_off_fixed_point = false;             // one run per search, not one per value
     try {
       CheckBoundarySearch(rig, base, linearization, o);
     } catch (const UsageError&) {
@@ -217,8 +218,12 @@ StabilityMargin PredictStabilityMargin(const RigDefinition& rig,
   if (hardware != nullptr)
     for (const MarginKey& k : hardware->MarginKeys(*c)) keys.push_back(k);
 
+  // The searches start from the configured loop's own point (each of them would run it again),
+  // or from the equilibrium below.
+  std::optional<Eigen::VectorXd> reference;
   try {
     const LoopLinearization own = LinearizeLoop(rig, *c, linearization);
+    reference = own.map.x0;
     m.stable = own.stable();
     m.transversal_radius = own.modes.transversal_radius;
     m.fixed_point_distance = own.fixed_point_distance;
@@ -232,7 +237,6 @@ StabilityMargin PredictStabilityMargin(const RigDefinition& rig,
   // whatever its gains, periods and damping: the loop is linearised about the equilibrium of the
   // same config with the swept keys at the rig's defaults too, and the searches start from there
   // (not with a robust variant, whose equilibria move with the gains).
-  std::optional<Eigen::VectorXd> reference;
   if (!c->ModifiedLaws()) {
     const std::unique_ptr<diagrams::RigConfig> defaults = c->Defaults();
     std::unique_ptr<diagrams::RigConfig> r = c->Clone();
@@ -263,7 +267,7 @@ StabilityMargin PredictStabilityMargin(const RigDefinition& rig,
       }
     }
   }
-  if (!m.diverged.empty() && !reference) return done();
+  if (!reference) return done();
   for (const MarginKey& k : keys) {
     ParameterMargin p;
     p.swept = k;

@@ -43,7 +43,9 @@ struct ParameterMargin {
 ///
 /// Parameters (brackets around the configured value v): the law's gain [v/100, 100 v] and
 /// impedance.c_d [v/100, 100 v], controller.period [v/5, 5 v], log bisection to a relative
-/// bracket of 2 %; a bracket end the config refuses is moved halfway towards v (up to 8 times).
+/// bracket of 5 %, every value about one point (BoundarySearchOptions::settle_off_fixed_point
+/// off: a prediction costs about one run); a bracket end the config refuses is moved halfway
+/// towards v (up to 8 times).
 struct StabilityMargin {
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   /// The loop could be linearised; otherwise `not_predicted` says why (the learning law's
