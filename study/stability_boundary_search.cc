@@ -64,13 +64,14 @@ void CheckBoundarySearch(const RigDefinition& rig, const diagrams::RigConfig& ba
 BoundarySearchResult FindStabilityBoundary(const RigDefinition& rig,
                                            const diagrams::RigConfig& base,
                                            const LinearizationOptions& linearization,
-                                           const BoundarySearchOptions& search) {
+                                           const BoundarySearchOptions& search,
+                                           const Eigen::VectorXd* operating_state) {
   CheckBoundarySearch(rig, base, linearization, search);
   auto config_at = [&](double value) { return ConfigAt(base, search, value); };
 
   BoundarySearchResult result;
   result.key = search.key;
-  const LoopLinearization reference = LinearizeLoop(rig, base, linearization);
+  const LoopLinearization reference = LinearizeLoop(rig, base, linearization, operating_state);
   // The operating point of the bracket's stable end (own-point search): where a value whose own
   // run does not settle is linearised.
   Eigen::VectorXd stable_point = reference.map.x0;
@@ -81,7 +82,7 @@ BoundarySearchResult FindStabilityBoundary(const RigDefinition& rig,
     LoopLinearization l = search.own_operating_point
                               ? LinearizeLoopOrAt(rig, *c, linearization, stable_point)
                               : LinearizeLoop(rig, *c, linearization, &reference.map.x0);
-    if (!l.at_fixed_point) {
+    if (!l.at_fixed_point && search.settle_off_fixed_point) {
       try {
         // Base-point search: the value's own operating point; own-point search: the stable
         // end's, on the branch of equilibria.

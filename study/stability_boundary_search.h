@@ -32,6 +32,11 @@ struct BoundarySearchOptions {
   /// point for every value of a gain — so that the search finds where that branch loses
   /// stability, not where the runs from the scenario's start stop reaching it.
   bool own_operating_point = false;
+  /// Where a value's linearisation (about the reference point) is not at a fixed point, search
+  /// the value's own operating point by running it (the default). Off, every value is linearised
+  /// about the reference point only: one run in all, for a search that must take seconds (the
+  /// hardware run's predicted margin, study::PredictStabilityMargin).
+  bool settle_off_fixed_point = true;
 };
 
 /// One linearisation of the search.
@@ -71,10 +76,13 @@ void CheckBoundarySearch(const RigDefinition& rig, const diagrams::RigConfig& ba
                          const LinearizationOptions& linearization,
                          const BoundarySearchOptions& search);
 
+/// With `operating_state` (an earlier linearisation's map.x0 of a loop with the same state
+/// layout), the reference point is that state instead of the end of base's own run.
 BoundarySearchResult FindStabilityBoundary(const RigDefinition& rig,
                                            const diagrams::RigConfig& base,
                                            const LinearizationOptions& linearization,
-                                           const BoundarySearchOptions& search);
+                                           const BoundarySearchOptions& search,
+                                           const Eigen::VectorXd* operating_state = nullptr);
 
 nlohmann::json BoundarySearchJson(const BoundarySearchResult& result);
 
