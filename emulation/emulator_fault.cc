@@ -84,6 +84,19 @@ std::string_view EmulatorFaultKindName(EmulatorFaultKind kind) {
   return "?";
 }
 
+bool IsDriveFault(EmulatorFaultKind kind) {
+  switch (kind) {
+    case EmulatorFaultKind::kHeartbeatStop:
+    case EmulatorFaultKind::kEmcy:
+    case EmulatorFaultKind::kSdoSilence:
+    case EmulatorFaultKind::kSdoAbort:
+    case EmulatorFaultKind::kCanLatency:
+      return true;
+    default:
+      return false;
+  }
+}
+
 EmulatorFault ParseEmulatorFault(std::string_view text) {
   const Refusal refuse{std::string(text)};
   EmulatorFault f;
@@ -100,7 +113,22 @@ EmulatorFault ParseEmulatorFault(std::string_view text) {
     }
   if (!known) refuse("unknown fault '" + std::string(name) + "'; known: " + kKinds);
 
-  const std::vector<std::string_view> parts = Split(text.substr(at + 1), ':');
+  std::vector<std::string_view> parts = Split(text.substr(at + 1), ':');
+  constexpr std::string_view kNode = "node=";
+  if (parts.size() > 1 && parts.back().substr(0, kNode.size()) == kNode) {
+    const std::string_view n = parts.back().substr(kNode.size());
+    if (!IsDriveFault(f.kind))
+      refuse(
+          "node= is for the EPOS2's faults (heartbeat-stop, emcy, sdo-silence, sdo-abort, "
+          "can-latency); " +
+          std::string(name) + " is the Net F/T box's");
+    unsigned id = 0;
+    const auto r = std::from_chars(n.data(), n.data() + n.size(), id);
+    if (n.empty() || r.ec != std::errc() || r.ptr != n.data() + n.size() || id < 1 || id > 127)
+      refuse("node '" + std::string(n) + "' is not a CANopen node id 1..127 (decimal)");
+    f.node = static_cast<std::uint8_t>(id);
+    parts.pop_back();
+  }
   std::string_view when = parts[0];
   constexpr std::string_view kEnable = "enable+";
   if (when.substr(0, kEnable.size()) == kEnable) {

@@ -48,6 +48,11 @@ enum class FaultTimeBase {
 ///   rdt-drop@T:FRACTION[:DURATION]         rdt-reorder@T:FRACTION[:DURATION]   FRACTION (0, 1]
 ///   can-latency@T:MS[:DURATION]            MS in (0, 10000] (SDO responses and TPDOs)
 ///   rdt-latency@T:MS[:DURATION]            MS in (0, 1000] (the box's largest queue)
+///
+/// The EPOS2's faults (heartbeat-stop, emcy, sdo-silence, sdo-abort, can-latency) take an optional
+/// last argument node=N (N 1..127, decimal): only that node of the bus gets it; without it every
+/// node does (the wrist has one). The Net F/T box's faults take none. Whether N is a node of the
+/// emulated bus is the emulator's check (RigEmulator: a usage error naming the bus's node ids).
 struct EmulatorFault {
   EmulatorFaultKind kind = EmulatorFaultKind::kHeartbeatStop;
   FaultTimeBase base = FaultTimeBase::kReady;
@@ -59,8 +64,12 @@ struct EmulatorFault {
   std::uint32_t abort_code = 0x08000020;      ///< kSdoAbort
   double fraction = 0.0;                      ///< kRdtDrop, kRdtReorder
   double latency_ms = 0.0;                    ///< kCanLatency, kRdtLatency
+  std::optional<std::uint8_t> node;           ///< node=N: that node only; none: every node
   std::string text;                           ///< as given, for the log
 };
+
+/// True for the faults of an EPOS2 node (those that take node=N).
+bool IsDriveFault(EmulatorFaultKind kind);
 
 /// Parses one fault. Throws std::invalid_argument naming the text, what is wrong and what is
 /// allowed (the kinds, the time forms, each argument's range).

@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "config/usage_error.h"
+#include "emulation/wrist_rig_physics.h"
 #include "hardware/can/can_uri.h"
 #include "hardware/can/cannelloni_transport.h"
 #include "hardware/epos2/cia402.h"
@@ -55,20 +56,6 @@ Endpoint ParseEndpoint(const std::string& text) {
   return e;
 }
 
-std::string_view DemandName(DriveDemand::Kind k) {
-  switch (k) {
-    case DriveDemand::Kind::kPowerOff:
-      return "power-off";
-    case DriveDemand::Kind::kPosition:
-      return "position";
-    case DriveDemand::Kind::kVelocity:
-      return "velocity";
-    case DriveDemand::Kind::kCurrent:
-      return "current";
-  }
-  return "?";
-}
-
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
 Clock::duration FromSeconds(double s) {
@@ -77,14 +64,44 @@ Clock::duration FromSeconds(double s) {
 
 }  // namespace
 
-RigEmulator::RigEmulator(const RigEmulatorOptions& options, EmulatorEventLog& log)
-    : options_(options), log_(log), timeline_(options.faults) {
-  Setup(nullptr);
+EmulatedRig WristEmulatedRig(const RigEmulatorConfig& config) {
+  EmulatedRig rig;
+  rig.name = "wrist";
+  NetFtAxisMapping mapping;
+  try {
+    config.Validate();
+    mapping = config.Mapping();
+  } catch (const std::exception& e) {
+    throw UsageError(e.what());
+  }
+  try {
+    rig.physics = std::make_unique<WristRigPhysics>(config.wrist, mapping);
+  } catch (const std::exception& e) {
+    throw UsageError(std::string("the simulated wrist: ") + e.what());
+  }
+  devices::Epos2EmulatorConfig drive;
+  drive.node_id = config.node_id;
+  drive.units = config.UnitConfig();
+  rig.nodes.push_back(drive);
+  rig.shared = config;
+  return rig;
 }
+
+RigEmulator::RigEmulator(const RigEmulatorOptions& options, EmulatorEventLog& log)
+    : RigEmulator(options, WristEmulatedRig(options.config), log) {}
 
 RigEmulator::RigEmulator(const RigEmulatorOptions& options,
                          std::unique_ptr<hardware::can::CanTransport> bus, EmulatorEventLog& log)
-    : options_(options), log_(log), timeline_(options.faults) {
+    : RigEmulator(options, WristEmulatedRig(options.config), std::move(bus), log) {}
+
+RigEmulator::RigEmulator(const RigEmulatorOptions& options, EmulatedRig rig, EmulatorEventLog& log)
+    : options_(options), log_(log), rig_(std::move(rig)), timeline_(options.faults) {
+  Setup(nullptr);
+}
+
+RigEmulator::RigEmulator(const RigEmulatorOptions& options, EmulatedRig rig,
+                         std::unique_ptr<hardware::can::CanTransport> bus, EmulatorEventLog& log)
+    : options_(options), log_(log), rig_(std::move(rig)), timeline_(options.faults) {
   if (!bus) throw std::invalid_argument("RigEmulator: no CAN transport");
   Setup(std::move(bus));
 }
@@ -93,23 +110,49 @@ RigEmulator::~RigEmulator() {
   if (wake_fd_ >= 0) ::close(wake_fd_);
 }
 
-void RigEmulator::Setup(std::unique_ptr<hardware::can::CanTransport> bus) {
-  const RigEmulatorConfig& config = options_.config;
-  try {
-    config.Validate();
-    mapping_ = config.Mapping();
-  } catch (const std::exception& e) {
-    throw UsageError(e.what());
+std::vector<std::uint8_t> RigEmulator::node_ids() const {
+  std::vector<std::uint8_t> ids;
+  for (const devices::Epos2EmulatorConfig& n : rig_.nodes) ids.push_back(n.node_id);
+  return ids;
+}
+
+void RigEmulator::CheckFaultNodes() const {
+  std::string ids;
+  for (const std::uint8_t id : node_ids()) ids += (ids.empty() ? "" : ", ") + std::to_string(id);
+  for (const EmulatorFault& f : options_.faults) {
+    if (!f.node) continue;
+    bool found = false;
+    for (const std::uint8_t id : node_ids()) found = found || id == *f.node;
+    if (!found)
+      throw UsageError("--fault '" + f.text + "': node " + std::to_string(*f.node) +
+                       " is not on the emulated bus; its node ids: " + ids);
   }
+}
+
+template <class Act>
+void RigEmulator::ForFaultNodes(const EmulatorFault& fault, Act act) {
+  for (std::size_t i = 0; i < drives_.size(); ++i)
+    if (!fault.node || *fault.node == rig_.nodes[i].node_id) act(i);
+}
+
+void RigEmulator::Setup(std::unique_ptr<hardware::can::CanTransport> bus) {
+  const EmulatorSharedConfig& config = rig_.shared;
+  if (!rig_.physics || rig_.nodes.empty() ||
+      static_cast<int>(rig_.nodes.size()) != rig_.physics->joints() ||
+      rig_.nodes.size() > CanBusFanout::kMaxPorts)
+    throw std::invalid_argument("RigEmulator: the rig needs a world and one node per joint (1.." +
+                                std::to_string(CanBusFanout::kMaxPorts) + ")");
+  for (std::size_t i = 0; i < rig_.nodes.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (rig_.nodes[i].node_id == rig_.nodes[j].node_id)
+        throw UsageError("the emulated nodes " + std::to_string(j + 1) + " and " +
+                         std::to_string(i + 1) + " have the same node id " +
+                         std::to_string(rig_.nodes[i].node_id) + "; each needs its own (1..127)");
+  CheckFaultNodes();
   if (options_.duration_s && !(std::isfinite(*options_.duration_s) && *options_.duration_s > 0))
     throw UsageError("--duration " + std::to_string(*options_.duration_s) +
                      ": it must be a number of seconds > 0");
   const Endpoint netft = ParseEndpoint(options_.netft);
-  try {
-    physics_ = std::make_unique<SimulatedWristPhysics>(config.wrist);
-  } catch (const std::exception& e) {
-    throw UsageError(std::string("the simulated wrist: ") + e.what());
-  }
 
   if (bus) {
     bus_ = std::move(bus);
@@ -130,24 +173,24 @@ void RigEmulator::Setup(std::unique_ptr<hardware::can::CanTransport> bus) {
     }
   }
 
-  injector_ = std::make_unique<SdoAbortInjector>(
-      *bus_, config.node_id, [this](hardware::canopen::ObjectAddress a, std::uint32_t code) {
-        ++stats_.sdo_aborts_injected;
-        EmulatorEventLog::Line(log_, Clock::now(), "fault", "sdo-abort-sent")
-            .Unsigned("node", options_.config.node_id)
-            .Object("object", a)
-            .Hex("code", code, 8);
-      });
-
-  devices::Epos2EmulatorConfig drive;
-  drive.node_id = config.node_id;
-  drive.units = config.UnitConfig();
-  try {
-    drive_ = std::make_unique<devices::Epos2NodeEmulator>(
-        *injector_, drive, *physics_,
-        [this](const devices::Epos2EmulatorEvent& e) { OnDriveEvent(e); });
-  } catch (const std::exception& e) {
-    throw UsageError(std::string("the emulated EPOS2: ") + e.what());
+  fanout_ = std::make_unique<CanBusFanout>(*bus_, rig_.nodes.size());
+  for (std::size_t i = 0; i < rig_.nodes.size(); ++i) {
+    const std::uint8_t id = rig_.nodes[i].node_id;
+    injectors_.push_back(std::make_unique<SdoAbortInjector>(
+        fanout_->port(i), id, [this, id](hardware::canopen::ObjectAddress a, std::uint32_t code) {
+          ++stats_.sdo_aborts_injected;
+          EmulatorEventLog::Line(log_, Clock::now(), "fault", "sdo-abort-sent")
+              .Unsigned("node", id)
+              .Object("object", a)
+              .Hex("code", code, 8);
+        }));
+    try {
+      drives_.push_back(std::make_unique<devices::Epos2NodeEmulator>(
+          *injectors_.back(), rig_.nodes[i], rig_.physics->joint(static_cast<int>(i)),
+          [this](const devices::Epos2EmulatorEvent& e) { OnDriveEvent(e); }));
+    } catch (const std::exception& e) {
+      throw UsageError(std::string("the emulated EPOS2: ") + e.what());
+    }
   }
 
   devices::NetFtBoxEmulator::Options box;
@@ -160,9 +203,8 @@ void RigEmulator::Setup(std::unique_ptr<hardware::can::CanTransport> bus) {
   box.max_latency = std::chrono::microseconds(1000000);
   box.seed = config.netft_seed;
   try {
-    box_ = std::make_unique<devices::NetFtBoxEmulator>(box, [this](Clock::time_point) {
-      return mapping_.WrenchOf(physics_->state().sensor_torque);
-    });
+    box_ = std::make_unique<devices::NetFtBoxEmulator>(
+        box, [this](Clock::time_point) { return rig_.physics->SensorWrench(); });
   } catch (const std::exception& e) {
     throw UsageError("--netft " + options_.netft + ": " + e.what());
   }
@@ -201,7 +243,7 @@ void RigEmulator::OnDriveEvent(const devices::Epos2EmulatorEvent& e) {
     if (e.kind == "rpdo" || e.kind == "tpdo") {
       line.Hex("cob_id", e.address.index, 3).Int("pdo", e.value);
     } else if (e.kind == "sync") {
-      line.Number("world_t", physics_->state().time);
+      line.Number("world_t", rig_.physics->time());
     } else {
       if (e.address.index != 0 || e.address.subindex != 0) line.Object("object", e.address);
       line.Int("value", e.value);
@@ -209,30 +251,28 @@ void RigEmulator::OnDriveEvent(const devices::Epos2EmulatorEvent& e) {
       if (!e.detail.empty()) line.Text("detail", e.detail);
     }
   }
-  if (e.kind == "sync" && physics_->started()) last_sync_world_time_ = physics_->state().time;
+  if (e.kind == "sync" && rig_.physics->started()) last_sync_world_time_ = rig_.physics->time();
   if (e.kind == "402-state" &&
       e.value == static_cast<std::int64_t>(hardware::epos2::Cia402State::kOperationEnabled) &&
       !enabled_at_) {
     enabled_at_ = e.time;
     timeline_.Arm(FaultTimeBase::kEnable, e.time);
-    if (options_.config.world_start == WorldStart::kEnable && !physics_->started()) {
-      if (options_.config.world_start_delay_s == 0)
+    if (rig_.shared.world_start == WorldStart::kEnable && !rig_.physics->started()) {
+      if (rig_.shared.world_start_delay_s == 0)
         StartWorld(e.time, "the drive was first enabled");
       else
-        world_start_at_ = e.time + FromSeconds(options_.config.world_start_delay_s);
+        world_start_at_ = e.time + FromSeconds(rig_.shared.world_start_delay_s);
     }
   }
 }
 
 void RigEmulator::StartWorld(Clock::time_point at, const char* why) {
-  physics_->Start();
+  rig_.physics->Start();
   world_started_at_ = at;
-  if (options_.config.world_log_period_s > 0) next_world_log_ = at;
-  const auto& s = physics_->state();
-  EmulatorEventLog::Line(log_, at, "world", "start")
-      .Text("why", why)
-      .Number("theta", s.angle)
-      .Number("theta_h", s.intention);
+  if (rig_.shared.world_log_period_s > 0) next_world_log_ = at;
+  EmulatorEventLog::Line line(log_, at, "world", "start");
+  line.Text("why", why);
+  rig_.physics->LogStart(line);
 }
 
 // ------------------------------------------------------------------------------- faults
@@ -240,31 +280,38 @@ void RigEmulator::StartWorld(Clock::time_point at, const char* why) {
 void RigEmulator::ApplyFault(const EmulatorFaultTimeline::Action& a, Clock::time_point now) {
   const EmulatorFault& f = *a.fault;
   ++stats_.faults_applied;
-  EmulatorEventLog::Line(log_, now, "fault", a.clear ? "clear" : "apply")
-      .Text("fault", f.text)
-      .Text("what", EmulatorFaultKindName(f.kind));
+  {
+    EmulatorEventLog::Line line(log_, now, "fault", a.clear ? "clear" : "apply");
+    line.Text("fault", f.text).Text("what", EmulatorFaultKindName(f.kind));
+    if (f.node) line.Unsigned("node", *f.node);
+  }
   const auto latency = [](double ms) {
     return std::chrono::microseconds(static_cast<std::int64_t>(std::llround(ms * 1000.0)));
   };
   switch (f.kind) {
     case EmulatorFaultKind::kHeartbeatStop:
-      if (a.clear)
-        drive_->ResumeHeartbeat();
-      else
-        drive_->StopHeartbeat(now);
+      ForFaultNodes(f, [&](std::size_t i) {
+        if (a.clear)
+          drives_[i]->ResumeHeartbeat();
+        else
+          drives_[i]->StopHeartbeat(now);
+      });
       break;
     case EmulatorFaultKind::kEmcy:
-      drive_->InjectFault(f.error_code, now);
+      ForFaultNodes(f, [&](std::size_t i) { drives_[i]->InjectFault(f.error_code, now); });
       break;
     case EmulatorFaultKind::kSdoSilence:
-      drive_->SetSdoSilent(!a.clear);
+      ForFaultNodes(f, [&](std::size_t i) { drives_[i]->SetSdoSilent(!a.clear); });
       break;
     case EmulatorFaultKind::kSdoAbort:
-      injector_->Arm(f.object, f.any_subindex, f.abort_code);
+      ForFaultNodes(
+          f, [&](std::size_t i) { injectors_[i]->Arm(f.object, f.any_subindex, f.abort_code); });
       break;
     case EmulatorFaultKind::kCanLatency:
-      drive_->SetResponseLatency(a.clear ? Clock::duration::zero()
-                                         : Clock::duration(latency(f.latency_ms)));
+      ForFaultNodes(f, [&](std::size_t i) {
+        drives_[i]->SetResponseLatency(a.clear ? Clock::duration::zero()
+                                               : Clock::duration(latency(f.latency_ms)));
+      });
       break;
     case EmulatorFaultKind::kRdtDrop:
       box_faults_.drop_fraction = a.clear ? 0.0 : f.fraction;
@@ -307,20 +354,17 @@ void RigEmulator::LogBoxChanges(Clock::time_point now) {
         .Bool("streaming", s.streaming);
   if (s.stop_requests != o.stop_requests)
     EmulatorEventLog::Line(log_, now, "netft", "rdt-stop").Unsigned("requests", s.stop_requests);
-  if (s.bias_requests != o.bias_requests)
-    EmulatorEventLog::Line(log_, now, "netft", "rdt-bias")
-        .Unsigned("requests", s.bias_requests)
-        .Number("tau", physics_->state().sensor_torque);
+  if (s.bias_requests != o.bias_requests) {
+    EmulatorEventLog::Line line(log_, now, "netft", "rdt-bias");
+    line.Unsigned("requests", s.bias_requests);
+    rig_.physics->LogSensorLoad(line);
+  }
   count(s.bad_requests, o.bad_requests, "rdt-bad-request");
   if (s.records_sent != o.records_sent) {
-    const hardware::netft::NetFtWrench w = mapping_.WrenchOf(physics_->state().sensor_torque);
-    const int i = static_cast<int>(mapping_.axis());
-    const double value = mapping_.force_axis() ? w.force_N[static_cast<std::size_t>(i)]
-                                               : w.torque_Nm[static_cast<std::size_t>(i - 3)];
-    EmulatorEventLog::Line(log_, now, "netft", "rdt-records")
-        .Unsigned("count", s.records_sent - o.records_sent)
-        .Unsigned("rdt_sequence", s.rdt_sequence)
-        .Number(NetFtAxisMapping::AxisName(mapping_.axis()), value);
+    EmulatorEventLog::Line line(log_, now, "netft", "rdt-records");
+    line.Unsigned("count", s.records_sent - o.records_sent)
+        .Unsigned("rdt_sequence", s.rdt_sequence);
+    rig_.physics->LogSensorAxes(line);
   }
   count(s.records_dropped, o.records_dropped, "rdt-dropped");
   count(s.records_reordered, o.records_reordered, "rdt-reordered");
@@ -355,28 +399,19 @@ void RigEmulator::LogCanChanges(Clock::time_point now) {
 }
 
 void RigEmulator::LogWorld(Clock::time_point now) {
-  if (!physics_->started() || options_.config.world_log_period_s <= 0 || now < next_world_log_)
-    return;
-  const auto& s = physics_->state();
+  const RigPhysics& physics = *rig_.physics;
+  if (!physics.started() || rig_.shared.world_log_period_s <= 0 || now < next_world_log_) return;
   EmulatorEventLog::Line line(log_, now, "world", "state");
-  line.Number("world_t", s.time)
-      .Number("theta", s.angle)
-      .Number("thetadot", s.angular_velocity)
-      .Number("tau", s.sensor_torque)
-      .Number("tau_true", s.true_torque)
-      .Number("theta_h", s.intention)
-      .Number("current", s.motor_current)
-      .Number("voltage", s.motor_voltage)
-      .Text("demand", DemandName(s.demand.kind))
-      .Number("setpoint", s.demand.value)
-      .Number("drift_us", 1e6 * (s.time - Seconds(now - world_started_at_)));
+  line.Number("world_t", physics.time());
+  physics.LogState(line);
+  line.Number("drift_us", 1e6 * (physics.time() - Seconds(now - world_started_at_)));
   if (last_sync_world_time_ >= 0) {
     // The motion regulator's next tick at or after the SYNC reads the setpoint it applied.
-    const auto& m = physics_->config().motion_regulator;
+    const auto& m = physics.regulator();
     const double k = std::ceil((last_sync_world_time_ - m.offset) / m.period - 1e-9);
     line.Number("sync_to_tick_us", 1e6 * (m.offset + k * m.period - last_sync_world_time_));
   }
-  const auto period = FromSeconds(options_.config.world_log_period_s);
+  const auto period = FromSeconds(rig_.shared.world_log_period_s);
   next_world_log_ += period;
   if (next_world_log_ <= now) next_world_log_ = now + period;
 }
@@ -384,10 +419,11 @@ void RigEmulator::LogWorld(Clock::time_point now) {
 // ------------------------------------------------------------------------------- the loop
 
 Clock::time_point RigEmulator::Deadline(Clock::time_point now) const {
-  Clock::time_point t = std::min(drive_->NextDeadline(), box_->next_deadline());
+  Clock::time_point t = box_->next_deadline();
+  for (const auto& d : drives_) t = std::min(t, d->NextDeadline());
   t = std::min(t, timeline_.NextDue());
   if (world_start_at_) t = std::min(t, *world_start_at_);
-  if (physics_->started()) {
+  if (rig_.physics->started()) {
     t = std::min(t, now + kWorldStepCap);
     t = std::min(t, next_world_log_);
   }
@@ -396,32 +432,38 @@ Clock::time_point RigEmulator::Deadline(Clock::time_point now) const {
 }
 
 void RigEmulator::FillStats(Clock::time_point now) {
-  stats_.drive = drive_->Snapshot();
+  stats_.nodes.clear();
+  for (const auto& d : drives_) stats_.nodes.push_back(d->Snapshot());
+  stats_.drive = stats_.nodes.front();
   stats_.netft = box_->stats();
   stats_.can = bus_->stats();
-  stats_.world_time_s = physics_->state().time;
+  stats_.world_time_s = rig_.physics->time();
   stats_.world_drift_s =
-      physics_->started() ? stats_.world_time_s - Seconds(now - world_started_at_) : 0.0;
+      rig_.physics->started() ? stats_.world_time_s - Seconds(now - world_started_at_) : 0.0;
   stats_.log_lines = log_.lines();
 }
 
 RigEmulatorOutcome RigEmulator::Run() {
   origin_ = Clock::now();
   log_.set_origin(origin_);
-  EmulatorEventLog::Line(log_, origin_, "emulator", "ready")
-      .Text("rig", "wrist")
-      .Text("can", options_.can)
-      .Text("can_endpoint", can_endpoint())
-      .Text("netft", netft_endpoint())
-      .Unsigned("node", options_.config.node_id)
-      .Text("world_start", options_.config.world_start == WorldStart::kBoot ? "boot" : "enable")
-      .Unsigned("faults", options_.faults.size());
+  {
+    EmulatorEventLog::Line line(log_, origin_, "emulator", "ready");
+    line.Text("rig", rig_.name)
+        .Text("can", options_.can)
+        .Text("can_endpoint", can_endpoint())
+        .Text("netft", netft_endpoint())
+        .Unsigned("node", rig_.nodes.front().node_id);
+    for (std::size_t i = 1; i < rig_.nodes.size(); ++i)
+      line.Unsigned("node" + std::to_string(i + 1), rig_.nodes[i].node_id);
+    line.Text("world_start", rig_.shared.world_start == WorldStart::kBoot ? "boot" : "enable")
+        .Unsigned("faults", options_.faults.size());
+  }
   timeline_.Arm(FaultTimeBase::kReady, origin_);
-  if (options_.config.world_start == WorldStart::kBoot) {
-    if (options_.config.world_start_delay_s == 0)
+  if (rig_.shared.world_start == WorldStart::kBoot) {
+    if (rig_.shared.world_start_delay_s == 0)
       StartWorld(origin_, "the emulator is ready (world.start = boot)");
     else
-      world_start_at_ = origin_ + FromSeconds(options_.config.world_start_delay_s);
+      world_start_at_ = origin_ + FromSeconds(rig_.shared.world_start_delay_s);
   }
   const Clock::time_point end =
       options_.duration_s ? origin_ + FromSeconds(*options_.duration_s) : Clock::time_point::max();
@@ -440,25 +482,27 @@ RigEmulatorOutcome RigEmulator::Run() {
       }
       if (world_start_at_ && now >= *world_start_at_) {
         const Clock::time_point at = std::max(*world_start_at_, last_poll);
-        drive_->Poll(at);  // the joint held up to the start instant
+        for (const auto& d : drives_) d->AdvancePhysics(at);  // the joints held up to the start
+        for (const auto& d : drives_) d->Poll(at);
         world_start_at_.reset();
         StartWorld(at, "world.start_delay after world.start");
       }
       timeline_.RunDue(now, [&](const EmulatorFaultTimeline::Action& a) { ApplyFault(a, now); });
-      if (physics_->started() && stats_.loop_passes > 0)
+      if (rig_.physics->started() && stats_.loop_passes > 0)
         stats_.longest_pass_gap_s = std::max(stats_.longest_pass_gap_s, Seconds(now - last_poll));
-      drive_->Poll(now);
+      for (const auto& d : drives_) d->AdvancePhysics(now);  // the world to now, every demand
+      for (const auto& d : drives_) d->Poll(now);
       last_poll = now;
-      if (!physics_->status().ok()) {
+      if (!rig_.physics->status().ok()) {
         outcome.kind = RigEmulatorOutcome::Kind::kWorldFailed;
-        outcome.message = physics_->status().message;
+        outcome.message = rig_.physics->status().message;
         break;
       }
       box_->Service(now);
       LogBoxChanges(now);
       LogCanChanges(now);
       LogWorld(now);
-      if (world_observer_ && physics_->started()) world_observer_(physics_->state());
+      if (world_observer_ && rig_.physics->started()) world_observer_(*rig_.physics);
       ++stats_.loop_passes;
       log_.Flush();
 
@@ -505,11 +549,19 @@ RigEmulatorOutcome RigEmulator::Run() {
     EmulatorEventLog::Line line(log_, now, "emulator", "stop");
     line.Text("why", why);
     if (!outcome.message.empty()) line.Text("detail", outcome.message);
-    line.Unsigned("syncs", stats_.drive.syncs)
-        .Unsigned("rpdos", stats_.drive.rpdos)
-        .Unsigned("tpdos", stats_.drive.tpdos)
-        .Unsigned("sdo_requests", stats_.drive.sdo_requests)
-        .Unsigned("emcys", stats_.drive.emcys_sent)
+    devices::Epos2EmulatorSnapshot sum;  // over the nodes; every node counts each SYNC
+    sum.syncs = stats_.drive.syncs;
+    for (const devices::Epos2EmulatorSnapshot& n : stats_.nodes) {
+      sum.rpdos += n.rpdos;
+      sum.tpdos += n.tpdos;
+      sum.sdo_requests += n.sdo_requests;
+      sum.emcys_sent += n.emcys_sent;
+    }
+    line.Unsigned("syncs", sum.syncs)
+        .Unsigned("rpdos", sum.rpdos)
+        .Unsigned("tpdos", sum.tpdos)
+        .Unsigned("sdo_requests", sum.sdo_requests)
+        .Unsigned("emcys", sum.emcys_sent)
         .Unsigned("records_sent", stats_.netft.records_sent)
         .Unsigned("faults_applied", stats_.faults_applied)
         .Number("world_t", stats_.world_time_s)

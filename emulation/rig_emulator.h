@@ -9,14 +9,15 @@
 #include <string>
 #include <vector>
 
+#include "emulation/can_bus_fanout.h"
 #include "emulation/devices/epos2_node_emulator.h"
 #include "emulation/devices/netft_box_emulator.h"
 #include "emulation/emulator_event_log.h"
 #include "emulation/emulator_fault.h"
 #include "emulation/emulator_fault_timeline.h"
 #include "emulation/rig_emulator_config.h"
+#include "emulation/rig_physics.h"
 #include "emulation/sdo_abort_injector.h"
-#include "emulation/simulated_wrist_physics.h"
 #include "hardware/can/can_transport.h"
 #include "hardware/can/slcan_adapter_transport.h"
 
@@ -33,11 +34,27 @@ struct RigEmulatorOptions {
   /// The Net F/T box's UDP endpoint "HOST:PORT": numeric IPv4, PORT 0..65535 (0: any free port,
   /// see netft_endpoint()); the real box listens on 49152.
   std::string netft = "127.0.0.1:49152";
+  /// The wrist's rig (the constructors without an EmulatedRig build it from this; the others do
+  /// not read it).
   RigEmulatorConfig config;
   std::vector<EmulatorFault> faults;
   /// Run() returns after this long [s] (> 0), or at RequestStop(); nullopt: only at RequestStop().
   std::optional<double> duration_s;
 };
+
+/// A rig as a RigEmulator plays it: its world and the EPOS2 nodes on its one bus, node i driving
+/// the world's joint(i) (nodes.size() == physics->joints(), 1..CanBusFanout::kMaxPorts, distinct
+/// node ids), and the settings every rig shares (the box's and the world clock's).
+struct EmulatedRig {
+  std::string name;  ///< the rig's name, for the log ("wrist", "arm")
+  std::unique_ptr<RigPhysics> physics;
+  std::vector<devices::Epos2EmulatorConfig> nodes;
+  EmulatorSharedConfig shared;
+};
+
+/// The wrist's EmulatedRig from its config (WristRigPhysics, the node epos2.node_id). Throws
+/// config::UsageError for an invalid config.
+EmulatedRig WristEmulatedRig(const RigEmulatorConfig& config);
 
 /// How Run() ended.
 struct RigEmulatorOutcome {
@@ -54,7 +71,8 @@ struct RigEmulatorOutcome {
 
 /// Counters of a run (Run() fills them; read them after it returns).
 struct RigEmulatorStats {
-  devices::Epos2EmulatorSnapshot drive;  ///< the node emulator's, at the end
+  devices::Epos2EmulatorSnapshot drive;               ///< the first node emulator's, at the end
+  std::vector<devices::Epos2EmulatorSnapshot> nodes;  ///< every node's, in the rig's order
   devices::NetFtBoxEmulator::Stats netft;
   hardware::can::CanTransportStats can;
   double world_time_s = 0.0;  ///< the world's clock at the end
@@ -72,31 +90,29 @@ struct RigEmulatorStats {
   std::uint64_t log_lines = 0;
 };
 
-/// The robot's rig as its controller sees it: one maxon EPOS2 on a CAN bus
-/// (devices::Epos2NodeEmulator) and one ATI Net F/T box on UDP
-/// (devices::NetFtBoxEmulator) around the simulated wrist and its simulated human
-/// (SimulatedWristPhysics: the world of `forcesync simulate --rig wrist`), with faults
-/// injected at chosen times and every protocol event logged as one JSON line. What
-/// `forcesync emulate --rig wrist` runs; docs/rig_emulator.md is its manual.
+/// The robot's rig as its controller sees it: the rig's maxon EPOS2 nodes on one CAN bus
+/// (devices::Epos2NodeEmulator each, behind a CanBusFanout port and its SdoAbortInjector) and one
+/// ATI Net F/T box on UDP (devices::NetFtBoxEmulator) around the rig's simulated world and its
+/// simulated human (a RigPhysics: WristRigPhysics, the world of `forcesync simulate --rig wrist`;
+/// SimulatedArmPhysics, that of `--rig arm`), with faults injected at chosen times (per node, or
+/// on every node) and every protocol event logged as one JSON line. What `forcesync emulate`
+/// runs; docs/rig_emulator.md is its manual.
 ///
-///   master ══ CAN (slcan pty / cannelloni / …) ══▶ [SdoAbortInjector] ▶ Epos2NodeEmulator ─┐
-///                                                                                          │
-///                                                                                          Step(demand,
-///                                                                                          dt)
-///   master ══ UDP RDT ══▶ NetFtBoxEmulator ◀── wrench (NetFtAxisMapping) ◀── SimulatedWristPhysics
+///   master ══ CAN ══▶ CanBusFanout ─▶ [SdoAbortInjector] ▶ Epos2NodeEmulator i ─ Step ─▶ joint(i)
+///   master ══ UDP RDT ══▶ NetFtBoxEmulator ◀── SensorWrench() ◀── RigPhysics
 ///
 /// One thread (Run()'s) does everything in one poll loop: it sleeps in ppoll() on the CAN
 /// transport's fd, the box's socket and a wake-up eventfd until the earliest deadline — the node
-/// emulator's (heartbeat, SDO timeout, the 1 ms physics step while its power stage is on), the
+/// emulators' (heartbeat, SDO timeout, the 1 ms physics step while a power stage is on), the
 /// box's next record, the next fault, the world's log line, the end of the run, and at most 1 ms
-/// while the world runs — and on every pass polls the node emulator (which advances the physics
-/// to "now" in steps of at most 1 ms, then serves the frames) and then the box (whose records
-/// carry the torque of that instant). The world's clock is the sum of those steps; it follows the
-/// monotonic clock to within the node emulator's rounding (< 1e-12 s per pass), reported as
-/// world_drift_s and in the world's log lines.
+/// while the world runs — and on every pass advances every node's joint to "now" (in steps of at
+/// most 1 ms; RigPhysics), then polls every node (its frames and timers: a SYNC reads the world
+/// at now), then the box (whose records carry the load of that instant). The world's clock is the
+/// sum of those steps; it follows the monotonic clock to within the node emulator's rounding (<
+/// 1e-12 s per pass), reported as world_drift_s and in the world's log lines.
 ///
 /// The world starts (its t = 0, the hand at θ_h(0), the joint at rest at the start angle) when
-/// the drive is first enabled (world.start = enable, the default) or when the emulator is ready
+/// a drive is first enabled (world.start = enable, the default) or when the emulator is ready
 /// (boot), plus world.start_delay; until then the joint is held where it is. Faults are armed at
 /// the emulator's time origin and at the first enable (EmulatorFault's time bases).
 ///
@@ -106,13 +122,18 @@ class RigEmulator {
  public:
   using Clock = std::chrono::steady_clock;
 
-  /// Opens the devices and builds the world. Throws config::UsageError, one line, for anything that
-  /// stops it from starting: a bad URI or endpoint, a device that cannot be opened, a UDP port in
-  /// use, an invalid config. `log` must outlive the emulator; its origin is set by Run().
+  /// Opens the devices and builds the wrist's world (WristEmulatedRig(options.config)). Throws
+  /// config::UsageError, one line, for anything that stops it from starting: a bad URI or
+  /// endpoint, a device that cannot be opened, a UDP port in use, an invalid config, a fault for a
+  /// node that is not on the bus. `log` must outlive the emulator; its origin is set by Run().
   RigEmulator(const RigEmulatorOptions& options, EmulatorEventLog& log);
   /// The same on a CAN transport the caller opened (tests, programs with their own bus).
   RigEmulator(const RigEmulatorOptions& options, std::unique_ptr<hardware::can::CanTransport> bus,
               EmulatorEventLog& log);
+  /// Any rig: `rig` instead of options.config.
+  RigEmulator(const RigEmulatorOptions& options, EmulatedRig rig, EmulatorEventLog& log);
+  RigEmulator(const RigEmulatorOptions& options, EmulatedRig rig,
+              std::unique_ptr<hardware::can::CanTransport> bus, EmulatorEventLog& log);
   ~RigEmulator();
   RigEmulator(const RigEmulator&) = delete;
   RigEmulator& operator=(const RigEmulator&) = delete;
@@ -132,16 +153,24 @@ class RigEmulator {
 
   /// Called on Run()'s thread on every pass of its loop once the world has started, after the
   /// physics was advanced to now: what a live view of the emulated world publishes
-  /// (study::ServeEmulatorLive). Must not block or allocate. Set it before Run().
-  using WorldObserver = std::function<void(const SimulatedWristPhysics::State& state)>;
+  /// (study::ServeEmulatorLive, from RigPhysics's live fields). Must not block or allocate. Set it
+  /// before Run().
+  using WorldObserver = std::function<void(const RigPhysics& physics)>;
   void SetWorldObserver(WorldObserver observer) { world_observer_ = std::move(observer); }
 
   const RigEmulatorStats& stats() const { return stats_; }
   const RigEmulatorOptions& options() const { return options_; }
-  const SimulatedWristPhysics& physics() const { return *physics_; }
+  const RigPhysics& physics() const { return *rig_.physics; }
+  const EmulatedRig& rig() const { return rig_; }
+  /// The node ids on the bus, in the rig's order.
+  std::vector<std::uint8_t> node_ids() const;
 
  private:
   void Setup(std::unique_ptr<hardware::can::CanTransport> bus);
+  void CheckFaultNodes() const;
+  /// Calls act(node index) for the fault's node, or every node.
+  template <class Act>
+  void ForFaultNodes(const EmulatorFault& fault, Act act);
   void OnDriveEvent(const devices::Epos2EmulatorEvent& e);
   void StartWorld(Clock::time_point at, const char* why);
   void ApplyFault(const EmulatorFaultTimeline::Action& action, Clock::time_point now);
@@ -155,11 +184,11 @@ class RigEmulator {
   EmulatorEventLog& log_;
   std::unique_ptr<hardware::can::CanTransport> bus_;
   hardware::can::SlcanAdapterTransport* adapter_ = nullptr;  // bus_ when "slcan:pty"
-  std::unique_ptr<SdoAbortInjector> injector_;
-  std::unique_ptr<SimulatedWristPhysics> physics_;
-  std::unique_ptr<devices::Epos2NodeEmulator> drive_;
+  EmulatedRig rig_;
+  std::unique_ptr<CanBusFanout> fanout_;
+  std::vector<std::unique_ptr<SdoAbortInjector>> injectors_;
+  std::vector<std::unique_ptr<devices::Epos2NodeEmulator>> drives_;
   std::unique_ptr<devices::NetFtBoxEmulator> box_;
-  NetFtAxisMapping mapping_;
   EmulatorFaultTimeline timeline_;
   devices::NetFtBoxEmulator::Faults box_faults_;
   int wake_fd_ = -1;
@@ -167,7 +196,7 @@ class RigEmulator {
 
   // The run's clock.
   Clock::time_point origin_{};
-  std::optional<Clock::time_point> enabled_at_;      // first Operation enabled
+  std::optional<Clock::time_point> enabled_at_;      // first Operation enabled (any node)
   std::optional<Clock::time_point> world_start_at_;  // due, not yet started
   Clock::time_point world_started_at_{};
   Clock::time_point next_world_log_ = Clock::time_point::max();

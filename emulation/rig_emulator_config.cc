@@ -27,15 +27,6 @@ config::KeyTable<RigEmulatorConfig> BuildTable() {
   t.Add(config::FlagKey<C>("epos2.invert_direction",
                            "a positive joint angle is a negative motor angle",
                            [](C& c) -> bool& { return c.invert_direction; }));
-  t.Add(NumberKey<C>("netft.rate", "Net F/T RDT output rate [Hz]", [](C& c) -> double& {
-          return c.netft_rate_hz;
-        }).Allowed(config::OpenClosed(0, 10000, "Hz")));
-  t.Add(NumberKey<C>("netft.counts_per_force", "Net F/T counts per N (ATI's default 1e6)",
-                     [](C& c) -> double& { return c.counts_per_force; })
-            .Allowed(Positive()));
-  t.Add(NumberKey<C>("netft.counts_per_torque", "Net F/T counts per N m (ATI's default 1e6)",
-                     [](C& c) -> double& { return c.counts_per_torque; })
-            .Allowed(Positive()));
   t.Add(config::ChoiceKey<C>("netft.axis", "the sensor axis that reads the joint's load",
                              [](C& c) -> NetFtAxisMapping::Axis& { return c.axis; },
                              {{"fx", NetFtAxisMapping::Axis::kFx},
@@ -53,26 +44,7 @@ config::KeyTable<RigEmulatorConfig> BuildTable() {
   t.Add(NumberKey<C>("netft.lever_arm", "distance of a force axis from the joint axis [m]",
                      [](C& c) -> double& { return c.lever_arm_m; })
             .Allowed(Positive("m")));
-  t.Add(NumberKey<C>("netft.range_force", "saturation limit of each force axis [N]",
-                     [](C& c) -> double& { return c.range_force_n; })
-            .Allowed(Positive("N")));
-  t.Add(NumberKey<C>("netft.range_torque", "saturation limit of each torque axis [N m]",
-                     [](C& c) -> double& { return c.range_torque_nm; })
-            .Allowed(Positive("N m")));
-  t.Add(config::WholeKey<C>(
-      "netft.seed", "seed of the rdt-drop and rdt-reorder faults",
-      [](C& c) -> std::uint32_t& { return c.netft_seed; }, 0, 0xFFFFFFFFLL));
-  t.Add(config::ChoiceKey<C>("world.start",
-                             "when the world's clock starts: enable (the drive first enabled) | "
-                             "boot (the emulator ready)",
-                             [](C& c) -> WorldStart& { return c.world_start; },
-                             {{"enable", WorldStart::kEnable}, {"boot", WorldStart::kBoot}}));
-  t.Add(NumberKey<C>("world.start_delay", "world clock starts this long after world.start [s]",
-                     [](C& c) -> double& { return c.world_start_delay_s; })
-            .Allowed(Closed(0, 1e6, "s")));
-  t.Add(NumberKey<C>("world.log_period", "period of the world's log lines [s] (0: none)",
-                     [](C& c) -> double& { return c.world_log_period_s; })
-            .Allowed(Closed(0, 1e6, "s")));
+  AddSharedEmulatorKeys(t);
   return t;
 }
 
@@ -139,22 +111,13 @@ NetFtAxisMapping RigEmulatorConfig::Mapping() const {
   return NetFtAxisMapping(axis, axis_sign, lever_arm_m);
 }
 
-hardware::netft::NetFtCalibration RigEmulatorConfig::Calibration() const {
+hardware::netft::NetFtCalibration EmulatorSharedConfig::Calibration() const {
   return hardware::netft::NetFtCalibration(counts_per_force, counts_per_torque);
 }
 
 ResolvedRigEmulatorConfig ResolveRigEmulatorConfig(const config::ConfigRequest& request) {
   ResolvedRigEmulatorConfig out;
-  config::KeyOrigins origins =
-      config::ApplyConfigRequest(request, [&](std::string_view key, std::string_view value) {
-        return out.config.SetValue(key, value);
-      });
-  out.origin = std::move(origins.where);
-  try {
-    out.config.Validate();
-  } catch (const std::exception& e) {
-    throw config::UsageError(config::WithOrigins(e.what(), out.origin));
-  }
+  out.config = ResolveEmulatorConfig<RigEmulatorConfig>(request, &out.origin);
   return out;
 }
 

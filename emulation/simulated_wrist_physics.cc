@@ -6,45 +6,13 @@
 
 #include "diagrams/wrist_controller.h"
 #include "diagrams/wrist_world.h"
+#include "emulation/rig_physics.h"
 #include "systems/framework/diagram.h"
-#include "systems/framework/leaf_system.h"
-#include "systems/framework/schedule.h"
 
 namespace forcesync::emulation {
 
 using devices::DriveDemand;
 using devices::DriveMeasurement;
-
-namespace {
-
-plants::Epos2DemandKind KindOf(DriveDemand::Kind kind) {
-  switch (kind) {
-    case DriveDemand::Kind::kPosition:
-      return plants::Epos2DemandKind::kPosition;
-    case DriveDemand::Kind::kVelocity:
-      return plants::Epos2DemandKind::kVelocity;
-    case DriveDemand::Kind::kCurrent:
-      return plants::Epos2DemandKind::kCurrent;
-    case DriveDemand::Kind::kPowerOff:
-      break;
-  }
-  return plants::Epos2DemandKind::kPowerOff;
-}
-
-template <typename Grid>
-void CollectEventGrids(const systems::System& system, std::vector<Grid>* grids) {
-  if (system.is_diagram()) {
-    const auto& diagram = static_cast<const systems::Diagram&>(system);
-    for (int i = 0; i < diagram.num_subsystems(); ++i)
-      CollectEventGrids(diagram.subsystem(i), grids);
-    return;
-  }
-  const auto& leaf = static_cast<const systems::LeafSystem&>(system);
-  for (const auto& u : leaf.periodic_updates()) grids->push_back({u.period, u.offset});
-  for (const auto& p : leaf.periodic_publishes()) grids->push_back({p.period, p.offset});
-}
-
-}  // namespace
 
 SimulatedWristPhysics::SimulatedWristPhysics(const diagrams::WristConfig& config)
     : config_(config), world_(diagrams::BuildWristWorldWithDemandKind(config)) {
@@ -59,51 +27,29 @@ SimulatedWristPhysics::SimulatedWristPhysics(const diagrams::WristConfig& config
   true_torque_ = world_->GetOutputPort<double>("true_torque");
   intention_ = world_->GetOutputPort<double>("intention");
 
-  CollectEventGrids(*world_, &grids_);
-
   auto context = world_->CreateDefaultContext();
   context->FixInputPort(kind_, plants::Epos2DemandKind::kPowerOff);
   context->FixInputPort(setpoint_, 0.0);
   systems::SimulatorConfig sim;
   sim.integrator = config_.loop.integrator;
   sim.settings = config_.loop.settings;
-  simulator_ = std::make_unique<systems::Simulator>(*world_, std::move(context), sim);
-  simulator_->Initialize();
-  simulator_->context().EvalOutputs();
+  stepper_ = std::make_unique<WorldStepper>(*world_, std::move(context), sim);
   ReadOutputs();
 }
 
 SimulatedWristPhysics::~SimulatedWristPhysics() = default;
 
 void SimulatedWristPhysics::Step(const DriveDemand& demand, double dt_s) {
-  if (!(dt_s > 0.0) || !std::isfinite(dt_s))
-    throw std::invalid_argument("SimulatedWristPhysics::Step: dt = " + std::to_string(dt_s) +
-                                " s; it must be finite and > 0");
+  WorldStepper::CheckStep(dt_s, "SimulatedWristPhysics");
   state_.demand = demand;
-  if (!started_ || !status_.ok()) return;
-  systems::Context& c = simulator_->context();
-  c.FixInputPort(kind_, KindOf(demand.kind));
+  if (!started_ || !stepper_->status().ok()) return;
+  systems::Context& c = stepper_->context();
+  c.FixInputPort(kind_, DemandKindOf(demand.kind));
   // A non-finite setpoint would poison the world; the drive never sends one (it refuses them), so
   // one here is a power stage without a setpoint: nothing demanded.
   c.FixInputPort(setpoint_, std::isfinite(demand.value) ? demand.value : 0.0);
-  target_time_ = SnapToSchedule(target_time_ + dt_s);
-  const systems::SimulationStatus s = simulator_->AdvancePendingTo(target_time_);
-  if (!s.ok()) status_ = s;
+  stepper_->Advance(dt_s, "SimulatedWristPhysics");
   ReadOutputs();
-}
-
-double SimulatedWristPhysics::SnapToSchedule(double t) const {
-  // FirstScheduledIndex gives the first instant at or after t; one a few ulps before t is the
-  // instant before that.
-  for (const EventGrid& g : grids_) {
-    const long k = systems::FirstScheduledIndex(g.offset, g.period, t, false);
-    for (const long j : {k - 1, k}) {
-      if (j < 0) continue;
-      const double tick = g.offset + static_cast<double>(j) * g.period;
-      if (systems::SameInstant(tick, t)) return tick;
-    }
-  }
-  return t;
 }
 
 DriveMeasurement SimulatedWristPhysics::Measure() const {
@@ -111,7 +57,7 @@ DriveMeasurement SimulatedWristPhysics::Measure() const {
 }
 
 void SimulatedWristPhysics::ReadOutputs() {
-  const systems::Context& c = simulator_->context();
+  const systems::Context& c = stepper_->context();
   state_.time = c.time();
   state_.angle = c.GetOutput(angle_);
   state_.angular_velocity = c.GetOutput(velocity_);

@@ -5,6 +5,7 @@
 
 #include "diagrams/wrist_config.h"
 #include "emulation/devices/drive_physics.h"
+#include "emulation/world_stepper.h"
 #include "systems/framework/diagram.h"
 #include "systems/simulation/simulation_status.h"
 #include "systems/simulation/simulator.h"
@@ -29,23 +30,21 @@ namespace forcesync::emulation {
 ///   kVelocity → θ̇_d [rad/s] through its 1 kHz velocity regulator;
 ///   kCurrent  → i_d [A] straight to the 10 kHz current regulator (clamped to drive.current_limit).
 /// When the kind changes the motion regulator starts again from zero, as the firmware does.
-/// Step(d, dt) advances the world from t to t + dt with the events due at t + dt left pending
-/// (Simulator::AdvancePendingTo), so a regulator tick that falls exactly on a step's end runs with
-/// the next step's demand: a demand given for [t, t + dt) is what every tick in that interval
-/// reads. The step's end t + dt is summed, so after many steps it is some ulps off the tick it
-/// means (k·T, as the world's schedule computes it); an end within systems::SameInstant of one of
-/// the world's scheduled instants is therefore taken to be that instant exactly, and the world's
-/// clock never drifts off its own tick grid (otherwise the tick would run in the step that ends a
-/// hair after it, with that step's demand: one tick late). Fed the setpoints of a `simulate --rig
-/// wrist` run tick by tick (dt = the controller period, demand kind = drive.mode), the world
-/// therefore moves exactly as in that run.
+/// Step(d, dt) advances the world from t to t + dt by a WorldStepper: the events due at t + dt left
+/// pending, so a regulator tick that falls exactly on a step's end runs with the next step's
+/// demand (a demand given for [t, t + dt) is what every tick in that interval reads), and a step's
+/// end within systems::SameInstant of one of the world's scheduled instants taken to be that
+/// instant exactly, so the world's clock never drifts off its own tick grid (otherwise the tick
+/// would run in the step that ends a hair after it, with that step's demand: one tick late). Fed
+/// the setpoints of a `simulate --rig wrist` run tick by tick (dt = the controller period, demand
+/// kind = drive.mode), the world therefore moves exactly as in that run.
 ///
 /// Clock: the world's time starts at 0 (the joint at rest at config.StartPosition(), the intention
 /// at θ_h(0)) and advances only by Step() once Start() was called; before, Step() only records the
 /// demand (the hand waits, the joint is held where it is). The emulator calls Start() when its
 /// drive is first enabled (or at once), so that the run and the intention share their t = 0.
 ///
-/// State: the world's Context (in the Simulator). A step the simulator cannot complete (a NaN, a
+/// State: the world's Context (in the WorldStepper). A step the simulator cannot complete (a NaN, a
 /// failing integrator) latches: status() tells why, the world stays at its last good instant and
 /// later steps do nothing. Step() allocates nothing. Not thread-safe: one thread steps it and
 /// reads it (the emulator's).
@@ -84,32 +83,22 @@ class SimulatedWristPhysics final : public devices::DrivePhysics {
   bool started() const { return started_; }
   const State& state() const { return state_; }
   /// ok() unless a step failed (then the world is frozen at status().time).
-  const systems::SimulationStatus& status() const { return status_; }
+  const systems::SimulationStatus& status() const { return stepper_->status(); }
   const diagrams::WristConfig& config() const { return config_; }
   const systems::Diagram& world() const { return *world_; }
 
  private:
   void ReadOutputs();
-  /// t, or the world's scheduled instant that is systems::SameInstant with it.
-  double SnapToSchedule(double t) const;
-
-  /// The (period, offset) of every periodic event of the world's blocks.
-  struct EventGrid {
-    double period, offset;
-  };
 
   diagrams::WristConfig config_;
   std::unique_ptr<systems::Diagram> world_;
-  std::unique_ptr<systems::Simulator> simulator_;
+  std::unique_ptr<WorldStepper> stepper_;
   systems::InputPort<double> setpoint_;
   systems::InputPort<plants::Epos2DemandKind> kind_;
   systems::OutputPort<double> angle_, velocity_, current_, voltage_, current_demand_,
       sensor_torque_, true_torque_, intention_;
-  std::vector<EventGrid> grids_;
   bool started_ = false;
-  double target_time_ = 0.0;
   State state_;
-  systems::SimulationStatus status_;
 };
 
 }  // namespace forcesync::emulation

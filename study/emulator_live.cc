@@ -1,5 +1,9 @@
 #include "study/emulator_live.h"
 
+#include <memory>
+#include <string>
+#include <vector>
+
 namespace forcesync::study {
 
 std::unique_ptr<LiveRun> ServeEmulatorLive(const LiveRequest& request,
@@ -9,21 +13,16 @@ std::unique_ptr<LiveRun> ServeEmulatorLive(const LiveRequest& request,
   auto live = std::make_unique<LiveRun>(request, nullptr, period, "forcesync emulate");
   if (!live->serving()) return live;
   using Kind = live::LiveField::Kind;
-  const int channel = live->AddChannel("/world/state", "forcesync.EmulatedWorld",
-                                       {{"theta", Kind::kNumber, "rad"},
-                                        {"thetadot", Kind::kNumber, "rad/s"},
-                                        {"tau", Kind::kNumber, "N m"},
-                                        {"tau_true", Kind::kNumber, "N m"},
-                                        {"theta_h", Kind::kNumber, "rad"},
-                                        {"current", Kind::kNumber, "A"},
-                                        {"voltage", Kind::kNumber, "V"},
-                                        {"setpoint", Kind::kNumber, ""}},
-                                       period);
+  std::vector<live::LiveField> fields;
+  for (const emulation::RigPhysics::LiveField& f : emulator.physics().live_fields())
+    fields.push_back({std::string(f.name), Kind::kNumber, std::string(f.unit)});
+  const int channel = live->AddChannel("/world/state", "forcesync.EmulatedWorld", fields, period);
   LiveRun* run = live.get();
-  emulator.SetWorldObserver([run, channel](const emulation::SimulatedWristPhysics::State& s) {
-    const double values[8] = {s.angle,     s.angular_velocity, s.sensor_torque, s.true_torque,
-                              s.intention, s.motor_current,    s.motor_voltage, s.demand.value};
-    run->Publish(channel, s.time, values);
+  // The values' buffer is made once, here: the observer runs in the emulator's loop.
+  auto values = std::make_shared<std::vector<double>>(fields.size());
+  emulator.SetWorldObserver([run, channel, values](const emulation::RigPhysics& physics) {
+    physics.LiveValues(*values);
+    run->Publish(channel, physics.time(), *values);
   });
   live->Start(say);
   return live;

@@ -21,6 +21,10 @@ struct EmulationRequest {
   std::optional<double> duration_s;  ///< stop after this long [s] (> 0)
 };
 
+/// The options of a RigEmulator from `request`'s flags (can, netft, the faults parsed, duration),
+/// the rig's config left for the rig to fill. Throws UsageError naming a bad --fault.
+emulation::RigEmulatorOptions EmulatorOptionsOf(const EmulationRequest& request);
+
 /// A rig's emulated robot (RigDefinition::emulation()): the devices of the rig, played on their
 /// real protocols around its simulated world, for a controller to run against.
 class RigEmulation {

@@ -159,13 +159,16 @@ int RunEmulate(const EmulateOptions& o) {
   std::printf("netft: %s\nready\n", emulator->netft_endpoint().c_str());
   std::fflush(stdout);
   if (!o.quiet) {
+    std::string nodes;
+    for (const std::uint8_t id : emulator->node_ids())
+      nodes += (nodes.empty() ? "" : ", ") + std::to_string(id);
     std::fprintf(
         stderr,
-        "forcesync: emulate: EPOS2 node %u on %s, Net F/T on %s; world starts on %s; "
+        "forcesync: emulate: EPOS2 node%s %s on %s, Net F/T on %s; world starts on %s; "
         "%zu fault(s); Ctrl-C to stop\n",
-        unsigned{emulator->options().config.node_id}, emulator->can_endpoint().c_str(),
+        emulator->node_ids().size() > 1 ? "s" : "", nodes.c_str(), emulator->can_endpoint().c_str(),
         emulator->netft_endpoint().c_str(),
-        emulator->options().config.world_start == emulation::WorldStart::kBoot ? "boot" : "enable",
+        emulator->rig().shared.world_start == emulation::WorldStart::kBoot ? "boot" : "enable",
         emulator->options().faults.size());
     std::fflush(stderr);
   }

@@ -131,6 +131,13 @@ void Epos2NodeEmulator::HandleFrame(const can::CanFrame& f, Clock::time_point no
   pdos_.HandleRpdo(f, now);
 }
 
+void Epos2NodeEmulator::AdvancePhysics(Clock::time_point now) {
+  std::lock_guard lock(mutex_);
+  now_ = now;
+  if (!nmt_.booted()) PowerOnLocked(now);
+  cia402_.Advance(now);
+}
+
 void Epos2NodeEmulator::Poll(Clock::time_point now) {
   std::lock_guard lock(mutex_);
   now_ = now;

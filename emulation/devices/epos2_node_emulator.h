@@ -84,6 +84,13 @@ class Epos2NodeEmulator {
 
   /// Power on: initialisation, boot-up message, pre-operational. The first Poll() does it too.
   void PowerOn(Clock::time_point now);
+  /// Brings the joint up to `now` (powering on first if needed): the power stage's demand over
+  /// the time since the last call, handed to the DrivePhysics, and the actual values updated.
+  /// Poll() starts with it; a host whose nodes share one world (several joints of one arm) calls it
+  /// for every node before polling any, so that the world has advanced under every node's demand
+  /// before a SYNC reads it.
+  void AdvancePhysics(Clock::time_point now);
+  /// AdvancePhysics(now), then the frames and the timers due at `now`.
   void Poll(Clock::time_point now);
   Clock::time_point NextDeadline() const;
   /// Polls until `stop` is requested, sleeping on the bus fd and the next deadline.

@@ -114,3 +114,48 @@ TEST(EmulatorFaultTest, MalformedFaultsAreRefusedNamingWhatIsAllowed) {
 
 }  // namespace
 }  // namespace forcesync::emulation
+
+namespace forcesync::emulation {
+namespace {
+
+// node=N, the last argument, picks one node for the EPOS2's faults; without it: every node.
+TEST(EmulatorFaultTest, TheDrivesFaultsTakeANode) {
+  EmulatorFault f = ParseEmulatorFault("heartbeat-stop@4:node=2");
+  EXPECT_EQ(f.kind, EmulatorFaultKind::kHeartbeatStop);
+  EXPECT_EQ(f.at_s, 4.0);
+  EXPECT_EQ(f.node, std::uint8_t{2});
+  EXPECT_FALSE(f.duration_s);
+  f = ParseEmulatorFault("heartbeat-stop@enable+1:0.5:node=127");
+  EXPECT_EQ(f.duration_s, 0.5);
+  EXPECT_EQ(f.node, std::uint8_t{127});
+  f = ParseEmulatorFault("sdo-abort@0:0x6065.00:0x06090031:node=1");
+  EXPECT_EQ(f.object.index, 0x6065);
+  EXPECT_EQ(f.abort_code, 0x06090031u);
+  EXPECT_EQ(f.node, std::uint8_t{1});
+  f = ParseEmulatorFault("can-latency@1:20:node=2");
+  EXPECT_EQ(f.latency_ms, 20.0);
+  EXPECT_EQ(f.node, std::uint8_t{2});
+  f = ParseEmulatorFault("emcy@1:node=2");
+  EXPECT_EQ(f.error_code, 0x1000);
+  EXPECT_EQ(f.node, std::uint8_t{2});
+  EXPECT_FALSE(ParseEmulatorFault("sdo-silence@1").node);
+  EXPECT_TRUE(IsDriveFault(EmulatorFaultKind::kSdoSilence));
+  EXPECT_FALSE(IsDriveFault(EmulatorFaultKind::kSensorStall));
+}
+
+TEST(EmulatorFaultTest, ABadNodeIsRefusedNamingWhatIsAllowed) {
+  EXPECT_NE(Refusal("heartbeat-stop@4:node=0").find("node '0' is not a CANopen node id 1..127"),
+            std::string::npos);
+  EXPECT_NE(Refusal("heartbeat-stop@4:node=128").find("1..127"), std::string::npos);
+  EXPECT_NE(Refusal("heartbeat-stop@4:node=x").find("node 'x'"), std::string::npos);
+  EXPECT_NE(Refusal("heartbeat-stop@4:node=").find("node ''"), std::string::npos);
+  const std::string box = Refusal("sensor-stall@1:node=2");
+  EXPECT_NE(box.find("--fault 'sensor-stall@1:node=2': node= is for the EPOS2's faults"),
+            std::string::npos)
+      << box;
+  // node= is the last argument only; elsewhere it is the kind's argument and refused as such.
+  EXPECT_NE(Refusal("heartbeat-stop@4:node=2:1").find("too many arguments"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace forcesync::emulation
