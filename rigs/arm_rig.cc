@@ -7,6 +7,7 @@
 #include "diagrams/arm_controller.h"
 #include "diagrams/arm_world.h"
 #include "plants/two_link_arm_model.h"
+#include "rigs/arm_emulation.h"
 #include "rigs/arm_study.h"
 #include "study/run_plots.h"
 
@@ -188,6 +189,11 @@ std::vector<std::string> ArmRig::WriteRunPlots(const study::RunResult& result,
 const study::StudyDefinition* ArmRig::study() const {
   static const ArmStudy study;
   return &study;
+}
+
+const study::RigEmulation* ArmRig::emulation() const {
+  static const ArmEmulation emulation;
+  return &emulation;
 }
 
 }  // namespace forcesync::rigs

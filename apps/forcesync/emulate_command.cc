@@ -217,9 +217,10 @@ Command AddEmulateCommand(CLI::App& app) {
   Command c;
   CLI::App* e = c.app = app.add_subcommand(
       "emulate",
-      "Play the robot's rig for a controller: an EPOS2 drive on CAN and an ATI Net F/T box on UDP "
-      "around the simulated wrist and its simulated human (docs/rig_emulator.md)");
-  e->add_option("--rig", o->rig, RigFlagHelp() + " (default here: wrist, the rig with an emulator)")
+      "Play the robot's rig for a controller: its EPOS2 drives on one CAN bus and an ATI Net F/T "
+      "box on UDP around the rig's simulated world and its simulated human (docs/rig_emulator.md)");
+  e->add_option("--rig", o->rig,
+                RigFlagHelp() + " (default here: wrist; wrist and arm have an emulator)")
       ->type_name("NAME");
   e->add_option("--can", o->can,
                 "slcan:pty (play the USB-CAN adapter on a new pseudo-terminal; its path is "
@@ -230,11 +231,13 @@ Command AddEmulateCommand(CLI::App& app) {
                 "The Net F/T box's UDP endpoint (numeric IPv4; port 0: any free one, printed); "
                 "default 127.0.0.1:49152")
       ->type_name("HOST:PORT");
-  e->add_option("--node-id", o->node_id, "The EPOS2's node id, 1..127 (key epos2.node_id)")
+  e->add_option("--node-id", o->node_id,
+                "The wrist's EPOS2 node id, 1..127 (key epos2.node_id; the arm's: joint1.node_id, "
+                "joint2.node_id)")
       ->type_name("N");
   e->add_option("--config", o->config_file,
-                "YAML file of config keys: the wrist's (as 'simulate --rig wrist') and epos2.*, "
-                "netft.*, world.*")
+                "YAML file of config keys: the rig's (as 'simulate --rig NAME') and the "
+                "emulator's (--list-keys)")
       ->type_name("FILE.yaml");
   e->add_option("--set", o->sets, "Set one config key (see --list-keys); repeatable; wins")
       ->type_name("KEY=VALUE")
@@ -242,7 +245,8 @@ Command AddEmulateCommand(CLI::App& app) {
   e->add_option("--fault", o->faults,
                 "Inject a fault at a time: KIND@T[:ARGS], T = seconds after ready or "
                 "enable+SECONDS; kinds heartbeat-stop, emcy, sdo-silence, sdo-abort, rdt-drop, "
-                "rdt-reorder, sensor-stall, sensor-saturate, can-latency, rdt-latency; repeatable")
+                "rdt-reorder, sensor-stall, sensor-saturate, can-latency, rdt-latency; the EPOS2's "
+                "take a last :node=N (default: every node); repeatable")
       ->type_name("SPEC")
       ->allow_extra_args(false);
   e->add_option("--log", o->log_file, "Write the JSON-lines event log here (default: stderr)")

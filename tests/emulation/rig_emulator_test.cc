@@ -15,6 +15,8 @@
 #include <thread>
 #include <vector>
 
+#include "emulation/arm_emulator_config.h"
+#include "emulation/simulated_arm_physics.h"
 #include "hardware/can/virtual_can_bus.h"
 #include "hardware/canopen/canopen_master.h"
 #include "hardware/epos2/epos2_drive.h"
@@ -82,6 +84,15 @@ class Rig {
   explicit Rig(RigEmulatorOptions options) : log_(stream_.get(), Clock::now()) {
     options.netft = "127.0.0.1:0";
     emulator_ = std::make_unique<RigEmulator>(options, bus_.Connect("epos2"), log_);
+    StartMaster();
+  }
+  // Any rig's emulator (the arm's).
+  Rig(RigEmulatorOptions options, EmulatedRig rig) : log_(stream_.get(), Clock::now()) {
+    options.netft = "127.0.0.1:0";
+    emulator_ = std::make_unique<RigEmulator>(options, std::move(rig), bus_.Connect("epos2"), log_);
+    StartMaster();
+  }
+  void StartMaster() {
     master_end_ = bus_.Connect("master");
     master_ = std::make_unique<hardware::canopen::CanOpenMaster>(
         *master_end_, hardware::canopen::CanOpenMasterConfig{.node_id = 0x7F,
@@ -100,6 +111,24 @@ class Rig {
     o.host = "127.0.0.1";
     o.port = static_cast<std::uint16_t>(std::stoi(endpoint.substr(endpoint.rfind(':') + 1)));
     return std::make_unique<hardware::netft::NetFtClient>(o);
+  }
+  // 1 kHz ticks for `duration` with several drives: SYNC, each drive's setpoint by
+  // `setpoint(index, drive)`; the sensor polled.
+  template <class Setpoint>
+  void RunTicksOf(const std::vector<epos2::Epos2Drive*>& drives, Clock::duration duration,
+                  Setpoint setpoint, hardware::netft::NetFtClient* sensor = nullptr) {
+    Clock::time_point next = Clock::now();
+    const Clock::time_point end = next + duration;
+    while (next < end) {
+      master_->RunUntil(next);
+      for (std::size_t i = 0; i < drives.size(); ++i) {
+        drives[i]->Update(Clock::now());
+        setpoint(i, *drives[i]);
+      }
+      if (sensor) sensor->Poll();
+      master_->SendSync();
+      next += milliseconds(1);
+    }
   }
   // 1 kHz ticks for `duration`: SYNC, setpoint by `setpoint(drive)`; the sensor polled.
   template <class Setpoint>
@@ -348,6 +377,184 @@ TEST(RigEmulatorTest, SlcanPtyIsPlayedAndNamed) {
     RigEmulator e(options, log);
   } catch (const study::UsageError& e) {
     EXPECT_EQ(std::string(e.what()).rfind("--can: socketcan:can0", 0), 0u) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace forcesync::emulation
+
+// ------------------------------------------------------------------------------- the arm
+
+namespace forcesync::emulation {
+namespace {
+
+EmulatedRig ArmRig(const ArmEmulatorConfig& config = {}) { return ArmEmulatedRig(config); }
+
+// The arm's master: each joint's EPOS2 in current mode (−3), the default joints' units.
+std::unique_ptr<epos2::Epos2Drive> ArmDrive(hardware::canopen::CanOpenMaster& master,
+                                            std::uint8_t node) {
+  epos2::Epos2Config c = MasterConfig(node);
+  c.mode = epos2::Epos2Mode::kCurrent;
+  return std::make_unique<epos2::Epos2Drive>(master, c);
+}
+
+// Both nodes on the one bus answer at their own ids: the device name, and an identity of their
+// own (0x1018:04, the serial number: 1 and 2); a third id has no node.
+TEST(RigEmulatorTest, TheArmsTwoNodesAnswerAtTheirIdsOnOneBus) {
+  ArmEmulatorConfig config;
+  config.joints[1].node_id = 7;
+  Rig rig(RigEmulatorOptions{}, ArmRig(config));
+  rig.master().AddNode(1, Clock::duration::zero());
+  rig.master().AddNode(7, Clock::duration::zero());
+  EXPECT_EQ(rig.master().ReadSdoString(1, {0x1008, 0x00}), "EPOS2 70/10");
+  EXPECT_EQ(rig.master().ReadSdoString(7, {0x1008, 0x00}), "EPOS2 70/10");
+  EXPECT_EQ(rig.master().ReadSdo(1, {0x1018, 0x04}, false), 1);
+  EXPECT_EQ(rig.master().ReadSdo(7, {0x1018, 0x04}, false), 2);
+  rig.master().AddNode(3, Clock::duration::zero());
+  EXPECT_ANY_THROW(rig.master().ReadSdo(3, {0x1018, 0x04}, false));
+  const auto log = rig.Log();
+  const auto ready = Select(log, "emulator", "ready");
+  ASSERT_EQ(ready.size(), 1u);
+  EXPECT_EQ(ready[0]["rig"], "arm");
+  EXPECT_EQ(ready[0]["node"], 1);
+  EXPECT_EQ(ready[0]["node2"], 7);
+  EXPECT_EQ(Select(log, "epos2", "boot-up").size(), 2u);
+}
+
+// Both drives configured by one master (PDOs mapped per node), started, enabled in current mode;
+// one SYNC a millisecond for both. Node 1 drives 1 A, node 2 0 A: both nodes answer every SYNC
+// with their TPDOs, joint 1 moves forwards (≈ ½ (M⁻¹ τ)_1 t² = 0.6 rad in 0.3 s at 1.04 N m;
+// more than 0.1 rad whatever the hand does), each node's current is its setpoint (the 1 mA of
+// 0x6078), and the box streams the hand's force: in the last link's frame, rotated back by
+// q1 + q2 (the drives' own angles, one SYNC old) it is (−f, 0) to within 2 % of |f|.
+TEST(RigEmulatorTest, InCurrentModeNode1MovesJoint1AndTheBoxStreamsTheHandsForce) {
+  Rig rig(RigEmulatorOptions{}, ArmRig());
+  auto d1 = ArmDrive(rig.master(), 1);
+  auto d2 = ArmDrive(rig.master(), 2);
+  for (auto* d : {d1.get(), d2.get()}) d->Configure();
+  for (auto* d : {d1.get(), d2.get()}) d->StartOperational();
+  for (auto* d : {d1.get(), d2.get()}) d->Enable();
+  auto sensor = rig.Sensor();
+  sensor->StartStreaming();
+  const double q1_start = d1->feedback().position_rad;
+  rig.RunTicksOf(
+      {d1.get(), d2.get()}, milliseconds(300),
+      [](std::size_t i, epos2::Epos2Drive& d) { d.SendCurrentSetpoint(i == 0 ? 1.0 : 0.0); },
+      sensor.get());
+  EXPECT_GT(d1->feedback().position_rad - q1_start, 0.1);
+  EXPECT_NEAR(d1->feedback().current_a, 1.0, 0.002);
+  EXPECT_NEAR(d2->feedback().current_a, 0.0, 0.002);
+  EXPECT_EQ(d1->state(), epos2::Cia402State::kOperationEnabled);
+  EXPECT_EQ(d2->state(), epos2::Cia402State::kOperationEnabled);
+  ASSERT_TRUE(sensor->has_sample());
+  const auto& w = sensor->latest().wrench;
+  const double a = d1->feedback().position_rad + d2->feedback().position_rad;
+  const double fx = std::cos(a) * w.force_N[0] - std::sin(a) * w.force_N[1];
+  const double fy = std::sin(a) * w.force_N[0] + std::cos(a) * w.force_N[1];
+  EXPECT_GT(std::abs(fx), 0.05);
+  EXPECT_LT(std::abs(fy), 0.02 * std::abs(fx) + 1e-3);
+  EXPECT_EQ(w.torque_Nm, (std::array<double, 3>{0, 0, 0}));
+  d1->Stop();
+  d2->Stop();
+  sensor->StopStreaming();
+  rig.Stop();
+  const RigEmulatorStats& s = rig.emulator().stats();
+  ASSERT_EQ(s.nodes.size(), 2u);
+  for (const auto& n : s.nodes) {
+    EXPECT_GT(n.syncs, 250u);
+    EXPECT_GT(n.tpdos, 250u);
+    EXPECT_GT(n.rpdos, 250u);
+  }
+  EXPECT_GT(s.netft.records_sent, 250u);
+  const auto log = rig.Log();
+  const auto state = Select(log, "world", "state");
+  ASSERT_FALSE(state.empty());
+  EXPECT_EQ(state.back()["demand1"], "current");
+  EXPECT_EQ(state.back()["setpoint1"], 1.0);
+  EXPECT_FALSE(Select(log, "netft", "rdt-records").empty());
+  EXPECT_TRUE(Select(log, "netft", "rdt-records").back().contains("fx"));
+}
+
+// heartbeat-stop with node=2: node 2's heartbeat stops at 0.3 s, node 1's goes on; the master
+// (consumer time 100 ms each) finds node 2 lost, node 1 not.
+TEST(RigEmulatorTest, AHeartbeatStopOnNode2StopsOnlyNode2sHeartbeat) {
+  RigEmulatorOptions options;
+  options.faults.push_back(ParseEmulatorFault("heartbeat-stop@0.3:node=2"));
+  Rig rig(options, ArmRig());
+  rig.master().AddNode(1, milliseconds(100));
+  rig.master().AddNode(2, milliseconds(100));
+  for (const std::uint8_t node : {1, 2})
+    rig.master().WriteSdo(node, {0x1017, 0x00}, 10, 2);  // heartbeat every 10 ms
+  rig.Idle(milliseconds(200));
+  EXPECT_FALSE(rig.master().node_status(1).heartbeat_lost);
+  EXPECT_FALSE(rig.master().node_status(2).heartbeat_lost);
+  rig.Idle(milliseconds(500));
+  EXPECT_FALSE(rig.master().node_status(1).heartbeat_lost);
+  EXPECT_TRUE(rig.master().node_status(2).heartbeat_lost);
+  const auto log = rig.Log();
+  const auto stopped = Select(log, "epos2", "heartbeat-stopped");
+  ASSERT_EQ(stopped.size(), 1u);
+  EXPECT_EQ(stopped[0]["node"], 2);
+  const auto applied = Select(log, "fault", "apply");
+  ASSERT_EQ(applied.size(), 1u);
+  EXPECT_EQ(applied[0]["node"], 2);
+}
+
+// The other EPOS2 faults pick their node the same way (ForFaultNodes): an SDO abort armed for
+// node 1 only leaves node 2 answering; sdo-silence on node 2 leaves node 1 answering; an EMCY for
+// node 2 comes from node 2 alone; a can-latency without node= delays both.
+TEST(RigEmulatorTest, TheDrivesFaultsActOnTheirNodeOrOnEveryNode) {
+  RigEmulatorOptions options;
+  options.faults.push_back(ParseEmulatorFault("sdo-abort@0:0x1018.04:node=1"));
+  options.faults.push_back(ParseEmulatorFault("sdo-silence@0:node=2"));
+  options.faults.push_back(ParseEmulatorFault("emcy@0:0x2310:node=2"));
+  options.faults.push_back(ParseEmulatorFault("can-latency@0:50"));
+  Rig rig(options, ArmRig());
+  rig.master().AddNode(1, Clock::duration::zero());
+  rig.master().AddNode(2, Clock::duration::zero());
+  rig.Idle(milliseconds(100));
+  try {
+    rig.master().ReadSdo(1, {0x1018, 0x04}, false);
+    FAIL() << "node 1's 0x1018:04 was not aborted";
+  } catch (const hardware::canopen::SdoError& e) {
+    EXPECT_NE(std::string(e.what()).find("0x08000020"), std::string::npos) << e.what();
+  }
+  const Clock::time_point asked = Clock::now();
+  EXPECT_EQ(rig.master().ReadSdoString(1, {0x1008, 0x00}), "EPOS2 70/10");
+  EXPECT_GE(Clock::now() - asked, milliseconds(50));                 // the latency on node 1 too
+  EXPECT_ANY_THROW(rig.master().ReadSdo(2, {0x1018, 0x04}, false));  // silent: a timeout
+  EXPECT_EQ(rig.master().node_status(1).emcy_count, 0u);
+  EXPECT_GE(rig.master().node_status(2).emcy_count, 1u);
+  EXPECT_EQ(rig.master().node_status(2).last_emcy.error_code, 0x2310);
+  const auto log = rig.Log();
+  const auto emcy = Select(log, "epos2", "emcy");
+  ASSERT_FALSE(emcy.empty());
+  for (const auto& l : emcy) EXPECT_EQ(l["node"], 2);
+  const auto knobs = Select(log, "epos2", "knob");
+  int latency_knobs = 0;
+  for (const auto& l : knobs) latency_knobs += l["detail"] == "response latency [us]" ? 1 : 0;
+  EXPECT_EQ(latency_knobs, 2);
+}
+
+// A fault for a node the bus does not have is refused before anything starts, naming the ids.
+TEST(RigEmulatorTest, AFaultForANodeNotOnTheBusIsRefusedNamingItsNodes) {
+  hardware::can::VirtualCanBus bus;
+  EmulatorEventLog log(nullptr, Clock::now());
+  RigEmulatorOptions options;
+  options.faults.push_back(ParseEmulatorFault("heartbeat-stop@4:node=3"));
+  try {
+    RigEmulator e(options, ArmRig(), bus.Connect("epos2"), log);
+    FAIL() << "accepted";
+  } catch (const study::UsageError& e) {
+    EXPECT_STREQ(e.what(),
+                 "--fault 'heartbeat-stop@4:node=3': node 3 is not on the emulated bus; its "
+                 "node ids: 1, 2");
+  }
+  try {
+    RigEmulator e(options, bus.Connect("epos2"), log);  // the wrist: node 1 only
+    FAIL() << "accepted";
+  } catch (const study::UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("its node ids: 1"), std::string::npos) << e.what();
   }
 }
 

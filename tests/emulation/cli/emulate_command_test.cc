@@ -249,7 +249,10 @@ TEST_F(EmulateTest, BadFlagsAndConfigsGiveOneLineAndExitStatus2) {
 
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
       {{"--netft", "127.0.0.1:0"}, "--can is required"},
-      {{"--rig", "arm", "--can", "slcan:pty"}, "--rig 'arm': this rig has no emulator"},
+      {{"--rig", "nonesuch", "--can", "slcan:pty"}, "nonesuch"},
+      {{"--rig", "arm", "--can", "slcan:pty", "--fault", "heartbeat-stop@4:node=3"},
+       "--fault 'heartbeat-stop@4:node=3': node 3 is not on the emulated bus; its node ids: 1, 2"},
+      {{"--rig", "arm", "--can", "slcan:pty", "--set", "joint2.node_id=1"}, "joint2.node_id"},
       {{"--can", "bogus:x"}, "--can:"},
       {{"--can", "slcan:/nonexistent/ttyACM0"}, "/nonexistent/ttyACM0"},
       {{"--can", "cannelloni:localhost:20000"}, "not a numeric IPv4 address"},
@@ -321,6 +324,41 @@ TEST_F(EmulateTest, TheDurationEndsItWithStatus0) {
   EXPECT_NE(r.out.find("slcan: /dev/pts/"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("\nnetft: 127.0.0.1:"), std::string::npos) << r.out;
   EXPECT_NE(r.err.find("stopped (duration reached)"), std::string::npos) << r.err;
+}
+
+// `emulate --rig arm`: the arm's two nodes and the box, ready on the same contract as the
+// wrist's (the endpoints, then "ready"); both nodes boot on the one bus; a --duration ends it.
+TEST_F(EmulateTest, TheArmStartsPrintsItsEndpointsAndReady) {
+  const Clock::time_point start = Clock::now();
+  const Outcome r =
+      RunToEnd({"--rig", "arm", "--can", "slcan:pty", "--netft", "127.0.0.1:0", "--duration", "0.5",
+                "--set", "joint2.node_id=5", "--log", (dir_ / "emulate.jsonl").string()});
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_GE(Clock::now() - start, milliseconds(500));
+  EXPECT_EQ(r.out.rfind("slcan: /dev/pts/", 0), 0u) << r.out;
+  EXPECT_NE(r.out.find("\nnetft: 127.0.0.1:"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\nready\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("EPOS2 nodes 1, 5"), std::string::npos) << r.err;
+  std::vector<json> log;
+  std::ifstream in(dir_ / "emulate.jsonl");
+  for (std::string line; std::getline(in, line);) log.push_back(json::parse(line));
+  ASSERT_GE(log.size(), 3u);
+  EXPECT_EQ(log.front()["kind"], "ready");
+  EXPECT_EQ(log.front()["rig"], "arm");
+  EXPECT_EQ(log.back()["why"], "duration reached");
+  std::vector<int> booted;
+  for (const json& l : log)
+    if (l["src"] == "epos2" && l["kind"] == "boot-up") booted.push_back(l["node"].get<int>());
+  EXPECT_EQ(booted, (std::vector<int>{1, 5}));
+}
+
+TEST_F(EmulateTest, ListKeysOfTheArmPrintsItsJointsAndTheArmsKeys) {
+  const Outcome r = RunToEnd({"--rig", "arm", "--list-keys"});
+  EXPECT_EQ(r.status, 0) << r.err;
+  for (const char* key : {"joint1.node_id", "joint2.node_id", "joint2.current_limit", "netft.frame",
+                          "world.start", "human.k_h", "intention.target"})
+    EXPECT_NE(r.out.find(key), std::string::npos) << key;
+  EXPECT_EQ(r.out.find("epos2.node_id"), std::string::npos);
 }
 
 // ------------------------------------------------------------------------------- 1 kHz runs
