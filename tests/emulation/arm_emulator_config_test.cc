@@ -5,19 +5,12 @@
 #include <string>
 
 #include "study/usage_error.h"
+#include "tests/support/key_refusal.h"
 
 namespace forcesync::emulation {
 namespace {
 
-std::string Refusal(ArmEmulatorConfig c, const std::string& key, const std::string& value) {
-  try {
-    c.SetValue(key, value);
-    c.Validate();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "(accepted)";
-}
+using test::KeyRefusal;
 
 TEST(ArmEmulatorConfigTest, TheJointsNodesAndTheArmsKeysInOneConfig) {
   ArmEmulatorConfig c;
@@ -45,14 +38,14 @@ TEST(ArmEmulatorConfigTest, TheJointsNodesAndTheArmsKeysInOneConfig) {
 
 TEST(ArmEmulatorConfigTest, BadValuesAreRefusedNamingTheKey) {
   const ArmEmulatorConfig c;
-  EXPECT_NE(Refusal(c, "joint1.node_id", "0").find("joint1.node_id"), std::string::npos);
-  EXPECT_NE(Refusal(c, "joint2.node_id", "1").find("distinct"), std::string::npos);
-  EXPECT_NE(Refusal(c, "joint1.efficiency", "1.5").find("joint1.efficiency"), std::string::npos);
-  EXPECT_NE(Refusal(c, "netft.frame", "tool").find("netft.frame"), std::string::npos);
-  const std::string unknown = Refusal(c, "joint3.node_id", "3");
+  EXPECT_NE(KeyRefusal(c, "joint1.node_id", "0").find("joint1.node_id"), std::string::npos);
+  EXPECT_NE(KeyRefusal(c, "joint2.node_id", "1").find("distinct"), std::string::npos);
+  EXPECT_NE(KeyRefusal(c, "joint1.efficiency", "1.5").find("joint1.efficiency"), std::string::npos);
+  EXPECT_NE(KeyRefusal(c, "netft.frame", "tool").find("netft.frame"), std::string::npos);
+  const std::string unknown = KeyRefusal(c, "joint3.node_id", "3");
   EXPECT_NE(unknown.find("unknown key 'joint3.node_id'"), std::string::npos) << unknown;
   EXPECT_NE(unknown.find("joint1.node_id"), std::string::npos) << unknown;
-  EXPECT_NE(Refusal(c, "epos2.node_id", "3").find("unknown key 'epos2.node_id'"),
+  EXPECT_NE(KeyRefusal(c, "epos2.node_id", "3").find("unknown key 'epos2.node_id'"),
             std::string::npos);
 }
 

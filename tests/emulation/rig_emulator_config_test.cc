@@ -8,6 +8,7 @@
 #include <string>
 
 #include "study/usage_error.h"
+#include "tests/support/key_refusal.h"
 #include "tests/support/test_directory.h"
 
 namespace forcesync::emulation {
@@ -15,15 +16,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Refusal(RigEmulatorConfig c, const std::string& key, const std::string& value) {
-  try {
-    c.SetValue(key, value);
-    c.Validate();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "(accepted)";
-}
+using test::KeyRefusal;
 
 TEST(RigEmulatorConfigTest, EmulatorKeysAndWristKeysInOneConfig) {
   RigEmulatorConfig c;
@@ -65,42 +58,43 @@ TEST(RigEmulatorConfigTest, EmulatorKeysAndWristKeysInOneConfig) {
 
 TEST(RigEmulatorConfigTest, BadValuesAreRefusedNamingTheKey) {
   const RigEmulatorConfig c;
-  EXPECT_EQ(Refusal(c, "epos2.node_id", "0"),
+  EXPECT_EQ(KeyRefusal(c, "epos2.node_id", "0"),
             "epos2.node_id = 0 is out of range; allowed: a whole number from 1 to 127");
-  EXPECT_EQ(Refusal(c, "epos2.node_id", "one"),
+  EXPECT_EQ(KeyRefusal(c, "epos2.node_id", "one"),
             "epos2.node_id: 'one' is not a whole number; allowed: a whole number from 1 to 127");
-  EXPECT_EQ(Refusal(c, "epos2.encoder_lines", "8"),
+  EXPECT_EQ(KeyRefusal(c, "epos2.encoder_lines", "8"),
             "epos2.encoder_lines = 8 is out of range; allowed: a whole number from 16 to "
             "2500000");
-  EXPECT_EQ(Refusal(c, "netft.rate", "0"),
+  EXPECT_EQ(KeyRefusal(c, "netft.rate", "0"),
             "netft.rate = 0 is out of range; allowed: (0, 10000] Hz");
-  EXPECT_EQ(Refusal(c, "netft.sign", "2"), "netft.sign = 2 is out of range; allowed: 1 or -1");
-  EXPECT_EQ(Refusal(c, "netft.lever_arm", "-0.1"),
+  EXPECT_EQ(KeyRefusal(c, "netft.sign", "2"), "netft.sign = 2 is out of range; allowed: 1 or -1");
+  EXPECT_EQ(KeyRefusal(c, "netft.lever_arm", "-0.1"),
             "netft.lever_arm = -0.1 is out of range; allowed: > 0 m");
-  EXPECT_EQ(Refusal(c, "netft.axis", "z"),
+  EXPECT_EQ(KeyRefusal(c, "netft.axis", "z"),
             "netft.axis: 'z' is unknown; allowed: fx, fy, fz, tx, ty, tz");
-  EXPECT_EQ(Refusal(c, "netft.range_torque", "nan"),
+  EXPECT_EQ(KeyRefusal(c, "netft.range_torque", "nan"),
             "netft.range_torque = nan is out of range; allowed: > 0 N m");
-  EXPECT_EQ(Refusal(c, "world.start", "now"),
+  EXPECT_EQ(KeyRefusal(c, "world.start", "now"),
             "world.start: 'now' is unknown; allowed: enable, boot");
-  EXPECT_EQ(Refusal(c, "epos2.invert_direction", "maybe"),
+  EXPECT_EQ(KeyRefusal(c, "epos2.invert_direction", "maybe"),
             "epos2.invert_direction: 'maybe' is not a boolean; allowed: true | false (also "
             "yes | no, on | off, 1 | 0)");
-  EXPECT_EQ(Refusal(c, "netft.seed", "-1"),
+  EXPECT_EQ(KeyRefusal(c, "netft.seed", "-1"),
             "netft.seed = -1 is out of range; allowed: a whole number from 0 to 4294967295");
   // Unknown keys: the emulator's own groups list its keys; others also say where to look.
-  EXPECT_EQ(Refusal(c, "netft.host", "x")
+  EXPECT_EQ(KeyRefusal(c, "netft.host", "x")
                 .rfind("unknown key 'netft.host'; the emulator's keys: "
                        "epos2.node_id, ",
                        0),
             0u);
-  const std::string other = Refusal(c, "humann.k_h", "2");
+  const std::string other = KeyRefusal(c, "humann.k_h", "2");
   EXPECT_EQ(other.rfind("unknown key 'humann.k_h'; the emulator's keys: ", 0), 0u) << other;
   EXPECT_NE(other.find("the wrist's: see 'forcesync emulate --list-keys'"), std::string::npos);
   // The wrist's own refusals come through unchanged.
-  EXPECT_NE(Refusal(c, "human.k_h", "-1").find("human.k_h"), std::string::npos);
+  EXPECT_NE(KeyRefusal(c, "human.k_h", "-1").find("human.k_h"), std::string::npos);
   // The units must make a drive the master can talk to.
-  EXPECT_NE(Refusal(c, "motor.N", "200000").find("the emulated drive's units"), std::string::npos);
+  EXPECT_NE(KeyRefusal(c, "motor.N", "200000").find("the emulated drive's units"),
+            std::string::npos);
 }
 
 TEST(RigEmulatorConfigTest, SetValueLeavesTheConfigUnchangedOnError) {
