@@ -62,35 +62,42 @@ class Emulator : public forcesync::test::EmulateProcess {
   int Stop(int signal = SIGTERM) { return EmulateProcess::Stop(signal); }
 };
 
+// The test master's view of an emulated EPOS2 (the default units, generous limits).
+struct Timeouts {
+  milliseconds drive_heartbeat{500};   // we report the drive's heartbeat lost after this
+  milliseconds master_heartbeat{500};  // the drive faults without ours for this long
+};
+epos2::Epos2Config DriveConfig(std::uint8_t node, epos2::Epos2Mode mode, Timeouts t) {
+  epos2::Epos2Config c;
+  c.node_id = node;
+  c.mode = mode;
+  c.units = {.encoder_lines_per_revolution = 500,
+             .gear_ratio = kGearRatio,
+             .invert_direction = false,
+             .torque_constant_nm_per_a = kTorqueConstant,
+             .gear_efficiency = kEfficiency};
+  c.continuous_current_limit_a = 3.0;
+  c.output_current_limit_a = 6.0;
+  c.max_following_error_rad = 0.3;
+  c.max_velocity_rad_s = 5.0;
+  c.drive_heartbeat_timeout = t.drive_heartbeat;
+  c.master_heartbeat_timeout = t.master_heartbeat;
+  c.state_transition_timeout = milliseconds(3000);
+  c.boot_timeout = milliseconds(5000);
+  return c;
+}
+
 // The test master: an EPOS2 drive on a CANopen master over `uri`, and a Net F/T client.
 class Master {
  public:
-  struct Timeouts {
-    milliseconds drive_heartbeat{500};   // we report the drive's heartbeat lost after this
-    milliseconds master_heartbeat{500};  // the drive faults without ours for this long
-  };
+  using Timeouts = ::Timeouts;
   Master(const std::string& uri, std::uint16_t netft_port, Timeouts t) {
     bus_ = can::OpenCanTransport(uri);
     master_ = std::make_unique<canopen::CanOpenMaster>(
         *bus_, canopen::CanOpenMasterConfig{.node_id = 0x7F,
                                             .heartbeat_period = milliseconds(10),
                                             .sdo_timeout = milliseconds(300)});
-    epos2::Epos2Config c;
-    c.node_id = 1;
-    c.mode = epos2::Epos2Mode::kPosition;
-    c.units = {.encoder_lines_per_revolution = 500,
-               .gear_ratio = kGearRatio,
-               .invert_direction = false,
-               .torque_constant_nm_per_a = kTorqueConstant,
-               .gear_efficiency = kEfficiency};
-    c.continuous_current_limit_a = 3.0;
-    c.output_current_limit_a = 6.0;
-    c.max_following_error_rad = 0.3;
-    c.max_velocity_rad_s = 5.0;
-    c.drive_heartbeat_timeout = t.drive_heartbeat;
-    c.master_heartbeat_timeout = t.master_heartbeat;
-    c.state_transition_timeout = milliseconds(3000);
-    c.boot_timeout = milliseconds(5000);
+    const epos2::Epos2Config c = DriveConfig(1, epos2::Epos2Mode::kPosition, t);
     drive_ = std::make_unique<epos2::Epos2Drive>(*master_, c);
     netft::NetFtClient::Options o;
     o.host = "127.0.0.1";
@@ -350,6 +357,66 @@ TEST_F(EmulateTest, TheArmStartsPrintsItsEndpointsAndReady) {
   for (const json& l : log)
     if (l["src"] == "epos2" && l["kind"] == "boot-up") booted.push_back(l["node"].get<int>());
   EXPECT_EQ(booted, (std::vector<int>{1, 5}));
+}
+
+// `emulate --rig arm` over its pseudo-terminal: a master with both drives in current mode (each
+// node's PDOs mapped by Configure(), one SYNC a millisecond for both), node 1 at 0.5 A, node 2 at
+// 0 A; --fault heartbeat-stop@enable+0.3:node=2. Joint 1 moves forwards (≈ ½ (M⁻¹ τ)_1 t² = 0.07
+// rad in the first 0.3 s at 0.52 N m; > 0.02 rad whatever the hand does), the box streams the
+// hand's force, and only node 2's heartbeat is lost (the consumer time 200 ms after its last).
+TEST_F(EmulateTest, TheArmOverItsPtyCurrentModeAndOnlyNode2sHeartbeatStops) {
+  Emulator e(dir_, {"--rig", "arm", "--can", "slcan:pty", "--netft", "127.0.0.1:0", "--log",
+                    (dir_ / "emulate.jsonl").string(), "--duration", "120", "--fault",
+                    "heartbeat-stop@enable+0.3:node=2"});
+  ASSERT_TRUE(e.WaitReady()) << e.stdout_text() << e.Stderr();
+  auto bus = can::OpenCanTransport("slcan:" + e.slcan() + "?bitrate=1000000");
+  canopen::CanOpenMaster master(
+      *bus,
+      {.node_id = 0x7F, .heartbeat_period = milliseconds(10), .sdo_timeout = milliseconds(300)});
+  const Timeouts t{.drive_heartbeat = milliseconds(200)};
+  epos2::Epos2Drive d1(master, DriveConfig(1, epos2::Epos2Mode::kCurrent, t));
+  epos2::Epos2Drive d2(master, DriveConfig(2, epos2::Epos2Mode::kCurrent, t));
+  netft::NetFtClient::Options box;
+  box.host = "127.0.0.1";
+  box.port = e.netft_port();
+  netft::NetFtClient sensor(box);
+  for (epos2::Epos2Drive* d : {&d1, &d2}) d->Configure();
+  for (epos2::Epos2Drive* d : {&d1, &d2}) d->StartOperational();
+  for (epos2::Epos2Drive* d : {&d1, &d2}) d->Enable();
+  sensor.StartStreaming();
+  const double q1_start = d1.feedback().position_rad;
+  double q1_at_300ms = q1_start;
+  std::vector<std::uint8_t> lost;
+  Clock::time_point next = Clock::now();
+  for (int i = 0; i < 800; ++i) {
+    master.RunUntil(next);
+    d1.Update(Clock::now());
+    d2.Update(Clock::now());
+    sensor.Poll();
+    canopen::MasterEvent ev;
+    while (master.PopEvent(&ev))
+      if (ev.kind == canopen::MasterEventKind::kHeartbeatLost) lost.push_back(ev.node);
+    if (i == 300) q1_at_300ms = d1.feedback().position_rad;
+    d1.SendCurrentSetpoint(i < 300 ? 0.5 : 0.0);
+    d2.SendCurrentSetpoint(0.0);
+    master.SendSync();
+    next += milliseconds(1);
+  }
+  EXPECT_GT(q1_at_300ms - q1_start, 0.02);
+  EXPECT_EQ(lost, (std::vector<std::uint8_t>{2}));
+  EXPECT_FALSE(master.node_status(1).heartbeat_lost);
+  EXPECT_TRUE(master.node_status(2).heartbeat_lost);
+  ASSERT_TRUE(sensor.has_sample());
+  EXPECT_GT(std::hypot(sensor.latest().wrench.force_N[0], sensor.latest().wrench.force_N[1]), 0.01);
+  EXPECT_GT(sensor.stats().records_received, 500u);
+  EXPECT_EQ(e.Stop(), 0) << e.Stderr();
+  const auto stopped = e.Log("epos2", "heartbeat-stopped");
+  ASSERT_EQ(stopped.size(), 1u);
+  EXPECT_EQ(stopped[0]["node"], 2);
+  std::uint64_t tpdos[2] = {0, 0};
+  for (const json& l : e.Log("epos2", "tpdo")) ++tpdos[l["node"].get<int>() == 1 ? 0 : 1];
+  EXPECT_GT(tpdos[0], 500u);
+  EXPECT_GT(tpdos[1], 500u);
 }
 
 TEST_F(EmulateTest, ListKeysOfTheArmPrintsItsJointsAndTheArmsKeys) {
