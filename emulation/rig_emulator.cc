@@ -87,13 +87,6 @@ EmulatedRig WristEmulatedRig(const RigEmulatorConfig& config) {
   return rig;
 }
 
-RigEmulator::RigEmulator(const RigEmulatorOptions& options, EmulatorEventLog& log)
-    : RigEmulator(options, WristEmulatedRig(options.config), log) {}
-
-RigEmulator::RigEmulator(const RigEmulatorOptions& options,
-                         std::unique_ptr<hardware::can::CanTransport> bus, EmulatorEventLog& log)
-    : RigEmulator(options, WristEmulatedRig(options.config), std::move(bus), log) {}
-
 RigEmulator::RigEmulator(const RigEmulatorOptions& options, EmulatedRig rig, EmulatorEventLog& log)
     : options_(options), log_(log), rig_(std::move(rig)), timeline_(options.faults) {
   Setup(nullptr);

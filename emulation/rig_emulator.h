@@ -34,9 +34,6 @@ struct RigEmulatorOptions {
   /// The Net F/T box's UDP endpoint "HOST:PORT": numeric IPv4, PORT 0..65535 (0: any free port,
   /// see netft_endpoint()); the real box listens on 49152.
   std::string netft = "127.0.0.1:49152";
-  /// The wrist's rig (the constructors without an EmulatedRig build it from this; the others do
-  /// not read it).
-  RigEmulatorConfig config;
   std::vector<EmulatorFault> faults;
   /// Run() returns after this long [s] (> 0), or at RequestStop(); nullopt: only at RequestStop().
   std::optional<double> duration_s;
@@ -122,16 +119,12 @@ class RigEmulator {
  public:
   using Clock = std::chrono::steady_clock;
 
-  /// Opens the devices and builds the wrist's world (WristEmulatedRig(options.config)). Throws
-  /// config::UsageError, one line, for anything that stops it from starting: a bad URI or
-  /// endpoint, a device that cannot be opened, a UDP port in use, an invalid config, a fault for a
-  /// node that is not on the bus. `log` must outlive the emulator; its origin is set by Run().
-  RigEmulator(const RigEmulatorOptions& options, EmulatorEventLog& log);
-  /// The same on a CAN transport the caller opened (tests, programs with their own bus).
-  RigEmulator(const RigEmulatorOptions& options, std::unique_ptr<hardware::can::CanTransport> bus,
-              EmulatorEventLog& log);
-  /// Any rig: `rig` instead of options.config.
+  /// Opens the devices and builds `rig`'s world (a rig's: WristEmulatedRig, ArmEmulatedRig).
+  /// Throws config::UsageError, one line, for anything that stops it from starting: a bad URI or
+  /// endpoint, a device that cannot be opened, a UDP port in use, a fault for a node that is not
+  /// on the bus. `log` must outlive the emulator; its origin is set by Run().
   RigEmulator(const RigEmulatorOptions& options, EmulatedRig rig, EmulatorEventLog& log);
+  /// The same on a CAN transport the caller opened (tests, programs with their own bus).
   RigEmulator(const RigEmulatorOptions& options, EmulatedRig rig,
               std::unique_ptr<hardware::can::CanTransport> bus, EmulatorEventLog& log);
   ~RigEmulator();

@@ -14,9 +14,10 @@ std::vector<config::KeyInfo> WristEmulation::WorldKeys() const {
 
 std::unique_ptr<emulation::RigEmulator> WristEmulation::Start(
     const study::EmulationRequest& request, emulation::EmulatorEventLog& log) const {
-  emulation::RigEmulatorOptions options = study::EmulatorOptionsOf(request);
-  options.config = emulation::ResolveRigEmulatorConfig(request.config).config;
-  return std::make_unique<emulation::RigEmulator>(options, log);
+  const emulation::RigEmulatorConfig config =
+      emulation::ResolveRigEmulatorConfig(request.config).config;
+  return std::make_unique<emulation::RigEmulator>(study::EmulatorOptionsOf(request),
+                                                  emulation::WristEmulatedRig(config), log);
 }
 
 }  // namespace forcesync::rigs

@@ -81,11 +81,9 @@ class MemoryStream {
 // bus; a Net F/T client.
 class Rig {
  public:
-  explicit Rig(RigEmulatorOptions options) : log_(stream_.get(), Clock::now()) {
-    options.netft = "127.0.0.1:0";
-    emulator_ = std::make_unique<RigEmulator>(options, bus_.Connect("epos2"), log_);
-    StartMaster();
-  }
+  // The wrist's emulator, of `wrist`'s config.
+  explicit Rig(RigEmulatorOptions options, const RigEmulatorConfig& wrist = {})
+      : Rig(std::move(options), WristEmulatedRig(wrist)) {}
   // Any rig's emulator (the arm's).
   Rig(RigEmulatorOptions options, EmulatedRig rig) : log_(stream_.get(), Clock::now()) {
     options.netft = "127.0.0.1:0";
@@ -243,9 +241,9 @@ TEST(RigEmulatorTest, TheWorldStartsWhenTheDriveIsEnabledOrAtBoot) {
   const diagrams::WristConfig wrist;
   const double counts_per_rad = 4.0 * 500 * wrist.motor.gear_ratio / (2 * M_PI);
   for (const WorldStart start : {WorldStart::kEnable, WorldStart::kBoot}) {
-    RigEmulatorOptions options;
-    options.config.world_start = start;
-    Rig rig(options);
+    RigEmulatorConfig emulated;
+    emulated.world_start = start;
+    Rig rig(RigEmulatorOptions{}, emulated);
     rig.master().AddNode(1, Clock::duration::zero());  // no drive: the test reads 0x6064 itself
     rig.Idle(milliseconds(3500));
     const double counts =
@@ -318,7 +316,7 @@ TEST(RigEmulatorTest, TheDurationEndsTheRun) {
   options.duration_s = 0.2;
   hardware::can::VirtualCanBus bus;
   EmulatorEventLog log(nullptr, Clock::now());
-  RigEmulator emulator(options, bus.Connect("epos2"), log);
+  RigEmulator emulator(options, WristEmulatedRig({}), bus.Connect("epos2"), log);
   const Clock::time_point start = Clock::now();
   const RigEmulatorOutcome outcome = emulator.Run();
   EXPECT_EQ(outcome.kind, RigEmulatorOutcome::Kind::kDurationReached);
@@ -330,9 +328,9 @@ TEST(RigEmulatorTest, TheDurationEndsTheRun) {
 TEST(RigEmulatorTest, SetupFailuresAreUsageErrorsOnOneLine) {
   hardware::can::VirtualCanBus bus;
   EmulatorEventLog log(nullptr, Clock::now());
-  auto refused = [&](RigEmulatorOptions o) -> std::string {
+  auto refused = [&](RigEmulatorOptions o, const RigEmulatorConfig& wrist = {}) -> std::string {
     try {
-      RigEmulator e(o, bus.Connect("epos2"), log);
+      RigEmulator e(o, WristEmulatedRig(wrist), bus.Connect("epos2"), log);
     } catch (const study::UsageError& e) {
       const std::string what = e.what();
       EXPECT_EQ(what.find('\n'), std::string::npos) << what;
@@ -351,12 +349,13 @@ TEST(RigEmulatorTest, SetupFailuresAreUsageErrorsOnOneLine) {
   o.duration_s = 0.0;
   EXPECT_NE(refused(o).find("--duration"), std::string::npos);
   o.duration_s.reset();
-  o.config.netft_rate_hz = -5;
-  EXPECT_NE(refused(o).find("netft.rate"), std::string::npos);
+  RigEmulatorConfig bad_rate;
+  bad_rate.netft_rate_hz = -5;
+  EXPECT_NE(refused(o, bad_rate).find("netft.rate"), std::string::npos);
   // A port in use by another box.
   RigEmulatorOptions first;
   first.netft = "127.0.0.1:0";
-  RigEmulator a(first, bus.Connect("a"), log);
+  RigEmulator a(first, WristEmulatedRig({}), bus.Connect("a"), log);
   RigEmulatorOptions second;
   second.netft = a.netft_endpoint();
   EXPECT_NE(refused(second).find("--netft " + a.netft_endpoint()), std::string::npos);
@@ -367,14 +366,14 @@ TEST(RigEmulatorTest, SlcanPtyIsPlayedAndNamed) {
   options.can = "slcan:pty";
   options.netft = "127.0.0.1:0";
   EmulatorEventLog log(nullptr, Clock::now());
-  RigEmulator emulator(options, log);
+  RigEmulator emulator(options, WristEmulatedRig({}), log);
   EXPECT_TRUE(emulator.plays_slcan_adapter());
   EXPECT_EQ(emulator.can_endpoint().rfind("/dev/pts/", 0), 0u) << emulator.can_endpoint();
   options.can = "slcan:";
-  EXPECT_THROW(RigEmulator(options, log), study::UsageError);
+  EXPECT_THROW(RigEmulator(options, WristEmulatedRig({}), log), study::UsageError);
   options.can = "socketcan:can0";  // no AF_CAN on these machines: refused with the reason
   try {
-    RigEmulator e(options, log);
+    RigEmulator e(options, WristEmulatedRig({}), log);
   } catch (const study::UsageError& e) {
     EXPECT_EQ(std::string(e.what()).rfind("--can: socketcan:can0", 0), 0u) << e.what();
   }
@@ -551,7 +550,8 @@ TEST(RigEmulatorTest, AFaultForANodeNotOnTheBusIsRefusedNamingItsNodes) {
                  "node ids: 1, 2");
   }
   try {
-    RigEmulator e(options, bus.Connect("epos2"), log);  // the wrist: node 1 only
+    RigEmulator e(options, WristEmulatedRig({}), bus.Connect("epos2"),
+                  log);  // the wrist: node 1 only
     FAIL() << "accepted";
   } catch (const study::UsageError& e) {
     EXPECT_NE(std::string(e.what()).find("its node ids: 1"), std::string::npos) << e.what();
