@@ -1,11 +1,12 @@
 #include "study/loop_linearization.h"
 
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 
+#include "config/value_text.h"
 #include "study/rig_definition.h"
 #include "study/run_output.h"
-#include "study/sweep_row.h"
 #include "study/usage_error.h"
 #include "systems/framework/diagram.h"
 #include "systems/framework/leaf_system.h"
@@ -51,8 +52,10 @@ long CommonTicks(const systems::Diagram& diagram, double dt) {
     }
     if (whole) return n;
   }
+  std::sort(periods.begin(), periods.end());
+  periods.erase(std::unique(periods.begin(), periods.end()), periods.end());
   std::string list;
-  for (double p : periods) list += (list.empty() ? "" : ", ") + NumberText(p);
+  for (double p : periods) list += (list.empty() ? "" : ", ") + config::FormatShort(p);
   throw UsageError(
       Printf("the loop's sampled blocks (periods %s s) do not come back to the same "
              "phase within %ld controller periods of %g s: its tick map is not "

@@ -63,6 +63,28 @@ TEST(WristLinearizationTest, TheTimingModelsDelaysAreStateAndAVaryingLatencyIsRe
   }
 }
 
+// The equilibrium's tick map spans as many controller ticks as the loop's sampled blocks need to
+// be at the same phase again: 2 at 0.5 ms against the drive's 1 ms cycle; periods that do not
+// come into phase within 1000 ticks are refused, naming them.
+TEST(WristLinearizationTest, TheTickMapSpansTheLoopsCommonSamplingPeriod) {
+  diagrams::WristConfig c = Impedance();
+  c.loop.controller_period = 0.0005;
+  const study::LoopLinearization half = study::LinearizeLoop(kWrist, c);
+  EXPECT_EQ(half.ticks, 2);
+  EXPECT_NEAR(half.span, 0.001, 1e-15);
+  EXPECT_EQ(study::LinearizeLoop(kWrist, Impedance()).ticks, 1);
+  c.loop.controller_period = 0.0003371;
+  try {
+    study::LinearizeLoop(kWrist, c);
+    ADD_FAILURE() << "an aperiodic tick map was linearised";
+  } catch (const study::UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("(periods 0.0001, 0.0003371, 0.001 s) do not come back to "
+                                         "the same phase within 1000 controller periods"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 // With a boundary layer the equilibria form a set along which the stability varies (the rest
 // position's gain on τ at rest is (k̂1 |θ| + k̂2 |θ̇|)/φ, and where k̂ ends depends on γ): about the
 // base run's point the per-tick adaptive law has a γ boundary at 0.239, which its runs do not

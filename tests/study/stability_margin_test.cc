@@ -89,7 +89,12 @@ TEST(StabilityMarginTest, TheWristsDefaultsArePredictedStableWithEachParametersM
   EXPECT_FALSE(latency->swept.log);
   EXPECT_TRUE(latency->below.key.empty());  // at 0: no room below
   EXPECT_FALSE(latency->above.key.empty());
-  ASSERT_NE(Find(m, "controller.period"), nullptr);
+  const ParameterMargin* period = Find(m, "controller.period");
+  ASSERT_NE(period, nullptr);
+  // No period boundary within x5 either way (docs/running_on_the_robot.md: the tick map over the
+  // drive's common span; over one tick at 0.5 ms a false one appeared at 0.37 ms).
+  EXPECT_FALSE(period->below.found);
+  EXPECT_FALSE(period->above.found);
   ASSERT_NE(Find(m, "impedance.c_d"), nullptr);
   const nlohmann::json j = StabilityMarginJson(m);
   EXPECT_TRUE(j["stable"].get<bool>());
