@@ -296,4 +296,52 @@ KeyEntry<Config> MillisecondsKey(std::string key, std::string help, Ref ref, std
   return e;
 }
 
+/// `entry`, a key of the config `Inner`, as a key `key` of `Outer`, whose part it reaches by
+/// `part` (a generic lambda returning the part of an `Outer&` or a `const Outer&`): one
+/// declaration serves every place a config is embedded (an arm's two joints each have the
+/// wrist's drive keys under "jointJ.").
+template <class Outer, class Inner, class Part>
+KeyEntry<Outer> Rebased(const KeyEntry<Inner>& entry, std::string key, Part part) {
+  KeyEntry<Outer> o;
+  o.key = std::move(key);
+  o.help = entry.help;
+  o.allowed = entry.allowed;
+  o.interval = entry.interval;
+  o.whole_range = entry.whole_range;
+  o.used_by = entry.used_by;
+  o.condition = entry.condition;
+  o.required = entry.required;
+  o.replaced_by = entry.replaced_by;
+  o.get = [get = entry.get, part](const Outer& c) { return get(part(c)); };
+  o.set = [set = entry.set, part](Outer& c, std::string_view k, std::string_view v) {
+    set(part(c), k, v);
+  };
+  if (entry.number)
+    o.number = [number = entry.number, part](const Outer& c) { return number(part(c)); };
+  if (entry.used) o.used = [used = entry.used, part](const Outer& c) { return used(part(c)); };
+  if (entry.applies)
+    o.applies = [applies = entry.applies, part](const Outer& c) { return applies(part(c)); };
+  return o;
+}
+
+/// The key table's problems of `config`: each required key unset ("K is missing: help"), each
+/// numeric value outside what its key allows ("K = V is out of range; allowed: …"), for the keys
+/// `select` accepts (by name). The rules between keys are the config's own.
+template <class Config, class Select>
+std::vector<std::string> KeyTableProblems(const KeyTable<Config>& table, const Config& config,
+                                          Select select) {
+  std::vector<std::string> out;
+  for (const KeyEntry<Config>& e : table.entries()) {
+    if (!select(e.key)) continue;
+    const std::string value = e.get(config);
+    if (value.empty()) {
+      if (e.required) out.push_back(e.key + " is missing: " + e.help);
+      continue;
+    }
+    if (e.number && e.interval && !e.interval->Contains(e.number(config)))
+      out.push_back(e.key + " = " + value + " is out of range; allowed: " + e.allowed);
+  }
+  return out;
+}
+
 }  // namespace forcesync::config

@@ -158,8 +158,9 @@ void SimulatedArmPhysics::ReadOutputs() {
 }
 
 hardware::netft::NetFtWrench SimulatedArmPhysics::SensorWrench() const {
-  // The hand pushes the arm with −f along the task's x (HumanLimb's force_on_robot).
-  Eigen::Vector2d F(-state_.force, 0.0);
+  // The hand pushes the arm with −f along the task's x (HumanLimb's force_on_robot). Before the
+  // world starts nobody holds the handle (the master's tare is taken then): no force.
+  Eigen::Vector2d F(started_ ? -state_.force : 0.0, 0.0);
   if (config_.frame == ArmSensorFrame::kLink2) {
     const double a = state_.q[0] + state_.q[1];
     F = Eigen::Vector2d(std::cos(a) * F.x() + std::sin(a) * F.y(),

@@ -35,7 +35,9 @@ namespace forcesync::emulation {
 /// task frame (f the sensor model's output, the paper's sign: f < 0 when the tip lags x_h), in
 /// the frame config.frame names: task, or link2 (rotated by −(q1 + q2): F_x along the last link,
 /// elbow → hand), F_z and the torques 0. A master recovers the task-space force through the
-/// mounting and the arm's forward kinematics: f = −(R(q1 + q2) F_sensor)_x.
+/// mounting and the arm's forward kinematics: f = −(R(q1 + q2) F_sensor)_x. Before Start() nobody
+/// holds the handle: the box reads no force (a master's tare before the enable sees the sensor
+/// unloaded, as on the robot), though the scenario's human would already pull at t = 0.
 ///
 /// Joints: joint(j) is node j's DrivePhysics. The world advances when both joints have been
 /// stepped over an interval (to the smaller of their step ends), with each joint's latest demand

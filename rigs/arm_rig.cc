@@ -8,6 +8,7 @@
 #include "diagrams/arm_world.h"
 #include "plants/two_link_arm_model.h"
 #include "rigs/arm_emulation.h"
+#include "rigs/arm_hardware.h"
 #include "rigs/arm_study.h"
 #include "study/run_plots.h"
 
@@ -189,6 +190,11 @@ std::vector<std::string> ArmRig::WriteRunPlots(const study::RunResult& result,
 const study::StudyDefinition* ArmRig::study() const {
   static const ArmStudy study;
   return &study;
+}
+
+const study::RigHardware* ArmRig::hardware() const {
+  static const ArmHardware hardware;
+  return &hardware;
 }
 
 const study::RigEmulation* ArmRig::emulation() const {

@@ -11,8 +11,8 @@ namespace forcesync::rigs {
 /// f_filtered, qd1, qd2, and f_measured with a sensor model), the joint tracking error as its
 /// metric, its documented instabilities (docs/controller_recipe.md §9), the run's figures and the
 /// study of Section 5.1 (ArmStudy: the six runs, the bounds of docs/equations.md §8, Figs. 4–12).
-/// Its robot emulated (ArmEmulation: two EPOS2 nodes on one bus and the Net F/T at the hand); no
-/// hardware world yet (a later issue: two EPOS2 joints on one bus).
+/// Its robot (ArmHardware: two EPOS2 joints on one bus and the Net F/T at the hand) and that robot
+/// emulated (ArmEmulation).
 class ArmRig final : public study::RigDefinition {
  public:
   std::string_view name() const override { return "arm"; }
@@ -41,6 +41,7 @@ class ArmRig final : public study::RigDefinition {
   std::vector<std::string> WriteRunPlots(const study::RunResult& result,
                                          const std::filesystem::path& dir) const override;
   const study::StudyDefinition* study() const override;
+  const study::RigHardware* hardware() const override;
   const study::RigEmulation* emulation() const override;
 };
 

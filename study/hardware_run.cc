@@ -353,17 +353,19 @@ nlohmann::json HardwareReportJson(const RigRunReport& r) {
   j["phases"] = phases;
   j["control_start_mono"] = r.control_start_monotonic_s;
   if (r.fault.cause != SafetyFaultCause::kNone)
-    j["fault"] = {{"cause", hardware::safety::SafetyFaultCauseName(r.fault.cause)},
-                  {"meaning", hardware::safety::SafetyFaultCauseMeaning(r.fault.cause)},
-                  {"phase", r.fault_phase},
-                  {"tick", r.fault.tick},
-                  {"time", FiniteJson(r.fault.time_s)},
-                  {"value", FiniteJson(r.fault.value)},
-                  {"limit", FiniteJson(r.fault.limit)},
-                  {"message", std::string(r.fault.message)},
-                  {"reaction",
-                   "quick stop sent in the tick of detection; fault latched; log "
-                   "flushed; run ended"}};
+    j["fault"] = {
+        {"cause", hardware::safety::SafetyFaultCauseName(r.fault.cause)},
+        {"meaning", hardware::safety::SafetyFaultCauseMeaning(r.fault.cause)},
+        {"phase", r.fault_phase},
+        {"node", r.fault_node_id == 0 ? nlohmann::json(nullptr) : nlohmann::json(r.fault_node_id)},
+        {"tick", r.fault.tick},
+        {"time", FiniteJson(r.fault.time_s)},
+        {"value", FiniteJson(r.fault.value)},
+        {"limit", FiniteJson(r.fault.limit)},
+        {"message", std::string(r.fault.message)},
+        {"reaction",
+         "quick stop sent in the tick of detection; fault latched; log "
+         "flushed; run ended"}};
   else
     j["fault"] = nullptr;
   j["quick_stop"] = {

@@ -14,7 +14,7 @@
 #include "hardware/epos2/epos2_objects.h"
 #include "hardware/netft/netft_status.h"
 #include "hardware/realtime/real_time_privileges.h"
-#include "hardware/world/hardware_joint_world.h"
+#include "hardware/rig/joint_mechanics.h"
 
 namespace forcesync::hardware::rig {
 
@@ -26,8 +26,8 @@ using world::CommandDecision;
 
 namespace {
 
-const JointRigConfig& Checked(const JointRigConfig& c) {
-  const std::vector<std::string> problems = c.Problems();
+const JointRigConfig& Checked(const JointRigConfig& c, bool common_only) {
+  const std::vector<std::string> problems = common_only ? c.CommonProblems() : c.Problems();
   if (!problems.empty()) {
     std::string text = "the rig configuration is incomplete or wrong:";
     for (const std::string& p : problems) text += "\n  " + p;
@@ -36,8 +36,8 @@ const JointRigConfig& Checked(const JointRigConfig& c) {
   return c;
 }
 
-epos2::Epos2Config EffectiveDrive(const JointRigConfig& c) {
-  epos2::Epos2Config d = c.drive;
+epos2::Epos2Config EffectiveDrive(const JointRigConfig& c, const epos2::Epos2Config& drive) {
+  epos2::Epos2Config d = drive;
   if (std::isnan(d.profile_velocity_rad_s)) d.profile_velocity_rad_s = d.max_velocity_rad_s / 2;
   d.startup_sync_period = std::chrono::duration_cast<std::chrono::microseconds>(
       std::chrono::duration<double>(c.period_s));
@@ -55,6 +55,9 @@ std::string Format(const char* format, ...) {
 }
 
 const char* Text(std::string_view v) { return v.empty() ? "" : v.data(); }
+
+// "joint J (node N): " before a joint's own sentence when the rig has several; "" for one.
+std::string Who(const std::string& name) { return name.empty() ? name : name + ": "; }
 
 safety::SensorCondition ConditionOf(std::uint32_t status) {
   if (status & netft::status_bit::kSaturationOrAdError) return safety::SensorCondition::kSaturated;
@@ -110,8 +113,15 @@ std::string SignalName(int signal) {
 }  // namespace
 
 JointRig::JointRig(const JointRigConfig& config)
-    : config_(Checked(config)),
-      supervisor_(config.limits, config.SetpointKind(), config.period_s) {}
+    : config_(Checked(config, false)),
+      mechanics_(std::make_unique<JointMechanics>(config.drive, config.limits, config.mapping,
+                                                  config.period_s)) {}
+
+JointRig::JointRig(const JointRigConfig& config, std::unique_ptr<RigMechanics> mechanics)
+    : config_(Checked(config, true)), mechanics_(std::move(mechanics)) {
+  if (!mechanics_ || mechanics_->joints().empty())
+    throw std::invalid_argument("JointRig: a robot needs its mechanics and at least one joint");
+}
 
 JointRig::~JointRig() { Close(); }
 
@@ -128,26 +138,42 @@ void JointRig::Open(std::unique_ptr<can::CanTransport> transport) {
   m.sdo_timeout = config_.sdo_timeout;
   // Made in order and kept only when all succeeded, so that a failure leaves the rig closed.
   auto master = std::make_unique<canopen::CanOpenMaster>(*transport, m);
-  auto drive = std::make_unique<epos2::Epos2Drive>(*master, EffectiveDrive(config_));
+  const std::vector<RigMechanics::Joint>& specs = mechanics_->joints();
+  std::vector<std::unique_ptr<epos2::Epos2Drive>> drives;
+  for (const RigMechanics::Joint& j : specs)
+    drives.push_back(
+        std::make_unique<epos2::Epos2Drive>(*master, EffectiveDrive(config_, j.drive)));
   auto client = std::make_unique<netft::NetFtClient>(config_.SensorOptions());
-  auto sensor = std::make_unique<world::JointTorqueSensor>(*client, config_.mapping);
+  auto sensor = std::make_unique<world::JointTorqueSensor>(*client, mechanics_->sensor_mapping());
   transport_ = std::move(transport);
   master_ = std::move(master);
-  drive_ = std::move(drive);
+  drives_ = std::move(drives);
   client_ = std::move(client);
   sensor_ = std::move(sensor);
   joints_.clear();
-  joints_.push_back({drive_.get(), nullptr});
+  for (std::size_t k = 0; k < specs.size(); ++k) {
+    RigJoint j;
+    j.drive = drives_[k].get();
+    j.node_id = specs[k].drive.node_id;
+    j.mode = specs[k].drive.mode;
+    j.kind = SetpointKindOf(j.mode);
+    if (specs.size() > 1)
+      j.name = "joint " + std::to_string(k + 1) + " (node " + std::to_string(j.node_id) + ")";
+    joints_.push_back(std::move(j));
+  }
+  setpoints_.assign(joints_.size(), 0.0);
+  samples_.assign(joints_.size(), safety::SafetySample{});
 }
 
 std::unique_ptr<systems::Diagram> JointRig::BuildWorld() {
   if (!is_open()) throw std::logic_error("JointRig::BuildWorld() before Open()");
-  return world::BuildHardwareJointWorld(*drive_, *sensor_, *this, config_.period_s);
+  std::vector<epos2::Epos2Drive*> drives;
+  for (const auto& d : drives_) drives.push_back(d.get());
+  return mechanics_->BuildWorld(drives, *sensor_, *this, config_.period_s);
 }
 
-double JointRig::HoldSetpoint() const {
-  return config_.SetpointKind() == safety::SetpointKind::kPosition ? drive_->feedback().position_rad
-                                                                   : 0.0;
+double JointRig::HoldSetpoint(const RigJoint& j) const {
+  return j.kind == safety::SetpointKind::kPosition ? j.drive->feedback().position_rad : 0.0;
 }
 
 // ------------------------------------------------------------------------------ the loop of phases
@@ -249,10 +275,12 @@ JointRig::PhaseEnd JointRig::RunPhase(RigPhase phase) {
     report_.controller_time_s = context_->time();
   }
   if (phase == RigPhase::kRamp && end == PhaseEnd::kDone)
-    AddEvent(ControlTime(now),
-             Format("setpoint ramped from %.6g to hold %.6g %s over %.3g s", phase_start_value_,
-                    phase_end_value_, safety::SetpointUnit(config_.SetpointKind()),
-                    config_.stop_ramp_s));
+    for (const RigJoint& j : joints_)
+      AddEvent(ControlTime(now),
+               Who(j.name) + Format("setpoint ramped from %.6g to hold %.6g %s "
+                                    "over %.3g s",
+                                    j.phase_start_value, j.phase_end_value,
+                                    safety::SetpointUnit(j.kind), config_.stop_ramp_s));
   if (phase == RigPhase::kJointPosition && end == PhaseEnd::kDone && loop_ != nullptr)
     PrepareLoop();
   if (end == PhaseEnd::kStopped) NoteStop(phase, now);
@@ -363,30 +391,25 @@ JointRig::Progress JointRig::Enter(RigPhase phase, Clock::time_point now) {
         return Progress::kFailed;
       }
       return Progress::kDone;
-    case RigPhase::kLimits: {
-      const safety::SafetyLimits& l = config_.limits;
-      AddItem(phase, "limits set", true,
-              Format("angle [%.4f, %.4f] rad, |velocity| %.3g rad/s, braking %.3g rad/s^2, "
-                     "|current| %.3g A, |torque| %.3g N m (= %.3g N x %.3g m unless set), |force| "
-                     "%.3g N, setpoint rate %.3g %s, sensor age %.3g s, %d consecutive deadline "
-                     "misses",
-                     l.angle_min_rad, l.angle_max_rad, l.velocity_rad_s,
-                     l.braking_deceleration_rad_s2, l.current_a, l.EffectiveExternalTorque(),
-                     l.contact_force_n, l.contact_lever_arm_m, l.contact_force_n, l.setpoint_rate,
-                     safety::SetpointRateUnit(config_.SetpointKind()), l.sensor_age_s,
-                     l.deadline_misses));
+    case RigPhase::kLimits:
+      AddItem(phase, "limits set", true, mechanics_->DescribeLimits());
       return Progress::kDone;
-    }
     case RigPhase::kBootWait:
       // A drive left in fault keeps its 402 state through the NMT reset communication that
       // starts the configuration, but not its error history: 0x1003 is in the communication
       // profile area, which that reset returns to its power-on values (CiA 301). So the last
       // error is read first, while it is still there (a drive that does not answer is left to
       // the boot wait's own, clearer, error).
-      error_before_reset_ = 0;
+      read_joint_ = 0;
+      for (RigJoint& j : joints_) j.error_before_reset = 0;
       StartReads({SdoSequence::Read(epos2::object::kStatusword)}, now);
       return Progress::kContinue;
     case RigPhase::kFaultCheck:
+      read_joint_ = 0;
+      for (RigJoint& j : joints_) {
+        j.in_fault = false;
+        j.last_error.clear();
+      }
       StartReads({SdoSequence::Read(epos2::object::kStatusword)}, now);
       return Progress::kContinue;
     case RigPhase::kSensorStreaming:
@@ -398,14 +421,15 @@ JointRig::Progress JointRig::Enter(RigPhase phase, Clock::time_point now) {
       sensor_settled_at_ = Clock::time_point::max();
       return Progress::kContinue;
     case RigPhase::kJointPosition:
+      read_joint_ = 0;
       StartReads({SdoSequence::Read(epos2::object::kPositionActual, true)}, now);
       return Progress::kContinue;
     case RigPhase::kTare:
-      // The joint held still, nobody touching the handle: before enabling when asked
-      // (tare.when = disabled: the joint at rest by itself), else while the drive holds it.
+      // The joints held still, nobody touching the handle: before enabling when asked
+      // (tare.when = disabled: the joints at rest by themselves), else while the drives hold them.
       tare_powered_ = enabled_;
-      phase_end_value_ =
-          config_.SetpointKind() == safety::SetpointKind::kPosition ? start_angle_rad_ : 0.0;
+      for (RigJoint& j : joints_)
+        j.phase_end_value = j.kind == safety::SetpointKind::kPosition ? j.start_rad : 0.0;
       phase_duration_s_ = config_.tare_duration_s;
       phase_ticks_ = std::max(1L, static_cast<long>(std::llround(config_.tare_duration_s / T)));
       return Progress::kContinue;
@@ -418,15 +442,17 @@ JointRig::Progress JointRig::Enter(RigPhase phase, Clock::time_point now) {
       phase_ticks_ = std::max(1L, control_ticks_);
       return Progress::kContinue;
     case RigPhase::kRamp:
-      phase_start_value_ = last_sent_setpoint_;
-      phase_end_value_ = HoldSetpoint();
+      for (RigJoint& j : joints_) {
+        j.phase_start_value = j.last_sent;
+        j.phase_end_value = HoldSetpoint(j);
+      }
       phase_duration_s_ = config_.stop_ramp_s;
       phase_ticks_ = static_cast<long>(std::llround(config_.stop_ramp_s / T)) + 1;
       return Progress::kContinue;
     case RigPhase::kStop:
-      // After a fault (or the operator's quick stop) the drive brakes by itself: watch it; else
-      // disable it.
-      watch_stop_ = supervisor_.tripped() || quick_stop_sent_;
+      // After a fault (or the operator's quick stop) the drives brake by themselves: watch them;
+      // else disable them.
+      watch_stop_ = mechanics_->tripped() || quick_stop_sent_;
       watch_next_sync_ = now;
       return Progress::kContinue;
     case RigPhase::kSdoConfiguration:
@@ -447,12 +473,17 @@ JointRig::Progress JointRig::Step(RigPhase phase, Clock::time_point now) {
     case RigPhase::kPdoMapping: {
       const Progress p = StepDrives(Epos2Operation::Kind::kPdoMapping, now);
       if (p == Progress::kFailed) AddItem(phase, ItemOf(phase), false, drive_error_);
-      if (p == Progress::kDone)
+      if (p == Progress::kDone) {
+        std::string nodes;
+        for (const RigJoint& j : joints_)
+          nodes += (nodes.empty() ? "" : ", ") +
+                   Format("node %u \"%s\"", j.node_id, j.device_name.c_str());
         AddItem(phase, ItemOf(phase), true,
-                Format("node %u \"%s\" on %s: identity checked, %s, every start-up object written "
-                       "and read back, PDOs mapped",
-                       config_.drive.node_id, device_name_.c_str(), config_.can_uri.c_str(),
-                       std::string(epos2::Epos2ModeName(config_.drive.mode)).c_str()));
+                Format("%s on %s: identity checked, %s, every start-up object written and read "
+                       "back, PDOs mapped",
+                       nodes.c_str(), config_.can_uri.c_str(),
+                       std::string(epos2::Epos2ModeName(joints_[0].mode)).c_str()));
+      }
       return p;
     }
     case RigPhase::kOperational: {
@@ -484,16 +515,18 @@ JointRig::Progress JointRig::Step(RigPhase phase, Clock::time_point now) {
   }
 }
 
-JointRig::Progress JointRig::StepDrives(Epos2Operation::Kind kind, Clock::time_point now) {
+JointRig::Progress JointRig::StepDrives(Epos2Operation::Kind kind, Clock::time_point now,
+                                        bool only_in_fault) {
   bool all_done = true;
   for (RigJoint& j : joints_) {
+    if (only_in_fault && !j.in_fault) continue;
     if (!j.operation) {
       j.operation = std::make_unique<Epos2Operation>(*j.drive, kind);
       j.operation->Begin(now);
     }
     switch (j.operation->Step(now)) {
       case Epos2Operation::Status::kFailed:
-        drive_error_ = j.operation->error();
+        drive_error_ = Who(j.name) + j.operation->error();
         return Progress::kFailed;
       case Epos2Operation::Status::kDone:
         break;
@@ -508,14 +541,22 @@ JointRig::Progress JointRig::StepDrives(Epos2Operation::Kind kind, Clock::time_p
 }
 
 void JointRig::StartReads(std::vector<SdoSequence::Item> steps, Clock::time_point now) {
-  reads_ = std::make_unique<SdoSequence>(*master_, config_.drive.node_id, std::move(steps));
+  reads_ = std::make_unique<SdoSequence>(*master_, joints_[read_joint_].node_id, std::move(steps));
   reads_->Begin(now);
 }
 
+bool JointRig::NextJointReads(std::vector<SdoSequence::Item> steps, Clock::time_point now) {
+  if (++read_joint_ >= joints_.size()) return false;
+  read_stage_ = 0;
+  StartReads(std::move(steps), now);
+  return true;
+}
+
 JointRig::Progress JointRig::StepBootWait(Clock::time_point now) {
-  if (read_stage_ < 2) {
+  while (read_joint_ < joints_.size()) {
     const SdoSequence::Status s = reads_->Step(now);
     if (s == SdoSequence::Status::kInProgress) return Progress::kContinue;
+    RigJoint& j = joints_[read_joint_];
     if (read_stage_ == 0 && s == SdoSequence::Status::kDone &&
         InFault(epos2::DecodeStatusword(static_cast<std::uint16_t>(reads_->value(0))))) {
       StartReads({SdoSequence::Read({0x1003, 1})}, now);
@@ -523,8 +564,9 @@ JointRig::Progress JointRig::StepBootWait(Clock::time_point now) {
       return Progress::kContinue;
     }
     if (read_stage_ == 1 && s == SdoSequence::Status::kDone)
-      error_before_reset_ = static_cast<std::uint16_t>(reads_->value(0) & 0xFFFF);
-    read_stage_ = 2;
+      j.error_before_reset = static_cast<std::uint16_t>(reads_->value(0) & 0xFFFF);
+    if (NextJointReads({SdoSequence::Read(epos2::object::kStatusword)}, now))
+      return Progress::kContinue;
   }
   configuration_begun_ = true;  // the NMT reset communication goes out now
   const Progress p = StepDrives(Epos2Operation::Kind::kBootWait, now);
@@ -540,64 +582,76 @@ JointRig::Progress JointRig::StepSdoConfiguration(Clock::time_point now) {
       AddItem(RigPhase::kSdoConfiguration, ItemOf(RigPhase::kSdoConfiguration), false,
               drive_error_);
     if (p != Progress::kDone) return p;
+    read_joint_ = 0;
     StartReads({SdoSequence::ReadString(epos2::object::kDeviceName)}, now);
     read_stage_ = 1;
   }
-  const SdoSequence::Status s = reads_->Step(now);
-  if (s == SdoSequence::Status::kInProgress) return Progress::kContinue;
-  device_name_ = s == SdoSequence::Status::kDone ? reads_->text(0) : "(device name not readable)";
+  for (;;) {
+    const SdoSequence::Status s = reads_->Step(now);
+    if (s == SdoSequence::Status::kInProgress) return Progress::kContinue;
+    joints_[read_joint_].device_name =
+        s == SdoSequence::Status::kDone ? reads_->text(0) : "(device name not readable)";
+    if (!NextJointReads({SdoSequence::ReadString(epos2::object::kDeviceName)}, now)) break;
+    read_stage_ = 1;
+  }
   return Progress::kDone;
 }
 
 JointRig::Progress JointRig::StepFaultCheck(Clock::time_point now) {
   const RigPhase phase = RigPhase::kFaultCheck;
-  if (read_stage_ == 0) {  // the drive's 402 state, read by SDO (nothing moves)
+  // Each node's 402 state, read by SDO (nothing moves), and a faulted one's last error.
+  while (read_joint_ < joints_.size()) {
     const SdoSequence::Status s = reads_->Step(now);
     if (s == SdoSequence::Status::kInProgress) return Progress::kContinue;
-    if (s == SdoSequence::Status::kFailed) {
-      AddItem(phase, ItemOf(phase), false, reads_->error());
-      return Progress::kFailed;
-    }
-    fault_statusword_ = static_cast<std::uint16_t>(reads_->value(0));
-    const epos2::Cia402State state = epos2::DecodeStatusword(fault_statusword_);
-    if (!InFault(state)) {
-      AddItem(phase, ItemOf(phase), true,
-              Format("state \"%s\" (statusword 0x%04X)", Text(epos2::Cia402StateName(state)),
-                     fault_statusword_));
-      return Progress::kDone;
-    }
-    fault_last_error_ = error_before_reset_ != 0
-                            ? Format("0x%04X %s", error_before_reset_,
-                                     Text(epos2::Epos2ErrorCodeText(error_before_reset_)))
-                            : std::string();
-    read_stage_ = 2;
-    if (error_before_reset_ == 0) {
-      StartReads({SdoSequence::Read({0x1003, 1})}, now);
-      read_stage_ = 1;
-    }
-  }
-  if (read_stage_ == 1) {
-    const SdoSequence::Status s = reads_->Step(now);
-    if (s == SdoSequence::Status::kInProgress) return Progress::kContinue;
-    if (s == SdoSequence::Status::kDone) {
+    RigJoint& j = joints_[read_joint_];
+    if (read_stage_ == 0) {
+      if (s == SdoSequence::Status::kFailed) {
+        AddItem(phase, ItemOf(phase), false, Who(j.name) + reads_->error());
+        return Progress::kFailed;
+      }
+      j.statusword = static_cast<std::uint16_t>(reads_->value(0));
+      j.in_fault = InFault(epos2::DecodeStatusword(j.statusword));
+      if (j.in_fault && j.error_before_reset != 0)
+        j.last_error = Format("0x%04X %s", j.error_before_reset,
+                              Text(epos2::Epos2ErrorCodeText(j.error_before_reset)));
+      if (j.in_fault && j.error_before_reset == 0) {
+        StartReads({SdoSequence::Read({0x1003, 1})}, now);
+        read_stage_ = 1;
+        return Progress::kContinue;
+      }
+    } else if (s == SdoSequence::Status::kDone) {
       const auto code = static_cast<std::uint16_t>(reads_->value(0) & 0xFFFF);
-      fault_last_error_ = Format("0x%04X %s", code, Text(epos2::Epos2ErrorCodeText(code)));
+      j.last_error = Format("0x%04X %s", code, Text(epos2::Epos2ErrorCodeText(code)));
     }
-    read_stage_ = 2;
+    if (NextJointReads({SdoSequence::Read(epos2::object::kStatusword)}, now))
+      return Progress::kContinue;
   }
-  const std::string last = fault_last_error_.empty() ? "unknown" : fault_last_error_;
+  std::string states, faults;
+  for (const RigJoint& j : joints_) {
+    const epos2::Cia402State state = epos2::DecodeStatusword(j.statusword);
+    if (j.in_fault)
+      faults += (faults.empty() ? "" : "; ") + Who(j.name) + "the drive is in fault (last error " +
+                (j.last_error.empty() ? std::string("unknown") : j.last_error) + ")";
+    else
+      states += (states.empty() ? "" : "; ") + Who(j.name) +
+                Format("state \"%s\" (statusword 0x%04X)", Text(epos2::Cia402StateName(state)),
+                       j.statusword);
+  }
+  if (faults.empty()) {
+    AddItem(phase, ItemOf(phase), true, states);
+    return Progress::kDone;
+  }
   if (!reset_fault_) {
     AddItem(phase, ItemOf(phase), false,
-            "the drive is in fault (last error " + last +
-                "): find and remove the cause, then run again with --reset-fault (a restart "
+            faults +
+                ": find and remove the cause, then run again with --reset-fault (a restart "
                 "after a fault is an explicit act)");
     return Progress::kFailed;
   }
-  const Progress p = StepDrives(Epos2Operation::Kind::kFaultReset, now);
+  const Progress p = StepDrives(Epos2Operation::Kind::kFaultReset, now, true);
   if (p == Progress::kFailed) AddItem(phase, ItemOf(phase), false, drive_error_);
   if (p == Progress::kDone)
-    AddItem(phase, ItemOf(phase), true,
-            "the drive was in fault (last error " + last + "); reset as asked (--reset-fault)");
+    AddItem(phase, ItemOf(phase), true, faults + "; reset as asked (--reset-fault)");
   return p;
 }
 
@@ -644,46 +698,57 @@ JointRig::Progress JointRig::StepSensorStreaming(Clock::time_point now) {
 
 JointRig::Progress JointRig::StepJointPosition(Clock::time_point now) {
   const RigPhase phase = RigPhase::kJointPosition;
-  const SdoSequence::Status s = reads_->Step(now);
-  if (s == SdoSequence::Status::kInProgress) return Progress::kContinue;
-  if (s == SdoSequence::Status::kFailed) {
-    AddItem(phase, "joint inside its limits", false, reads_->error());
-    return Progress::kFailed;
-  }
-  const safety::SafetyLimits& l = config_.limits;
-  const double angle = drive_->units().CountsToPosition(reads_->value(0));
-  const double start = start_angle_rad_;
-  if (angle < l.angle_min_rad || angle > l.angle_max_rad) {
-    AddItem(phase, "joint inside its limits", false,
-            Format("the joint is at %.4f rad, outside [%.4f, %.4f] rad: move it inside by hand "
-                   "(drive disabled) before the run",
-                   angle, l.angle_min_rad, l.angle_max_rad));
-    return Progress::kFailed;
-  }
-  AddItem(phase, "joint inside its limits", true,
-          Format("at %.4f rad, inside [%.4f, %.4f] rad", angle, l.angle_min_rad, l.angle_max_rad));
-  if (start < l.angle_min_rad || start > l.angle_max_rad) {
-    AddItem(phase, "start angle reachable", false,
-            Format("the controller starts at %.4f rad, outside the angle limits [%.4f, %.4f] rad",
-                   start, l.angle_min_rad, l.angle_max_rad));
-    return Progress::kFailed;
-  }
-  if (config_.SetpointKind() == safety::SetpointKind::kPosition) {
-    AddItem(phase, "start angle reachable", true,
-            Format("the joint will move %.4f rad to the controller's start angle %.4f rad at <= "
-                   "%.3g rad/s",
-                   start - angle, start, config_.approach_speed_rad_s));
-  } else if (std::abs(angle - start) > config_.start_tolerance_rad) {
-    AddItem(phase, "start angle reachable", false,
-            Format("the joint is at %.4f rad, %.4f rad from the controller's start angle %.4f "
-                   "rad, more than start.tolerance = %.4f rad: in %s mode the rig does not move "
-                   "it there; move it by hand (drive disabled)",
-                   angle, angle - start, start, config_.start_tolerance_rad,
-                   safety::SetpointKindName(config_.SetpointKind())));
-    return Progress::kFailed;
-  } else {
-    AddItem(phase, "start angle reachable", true,
-            Format("the joint is %.4f rad from the controller's start angle", angle - start));
+  while (read_joint_ < joints_.size()) {
+    const SdoSequence::Status s = reads_->Step(now);
+    if (s == SdoSequence::Status::kInProgress) return Progress::kContinue;
+    const RigJoint& j = joints_[read_joint_];
+    const std::string inside =
+        (j.name.empty() ? std::string("joint") : j.name) + " inside its limits";
+    const std::string reachable =
+        (j.name.empty() ? std::string() : j.name + ": ") + "start angle reachable";
+    if (s == SdoSequence::Status::kFailed) {
+      AddItem(phase, inside, false, reads_->error());
+      return Progress::kFailed;
+    }
+    const safety::SafetyLimits& l = mechanics_->joints()[read_joint_].limits;
+    const double angle = j.drive->units().CountsToPosition(reads_->value(0));
+    const double start = j.start_rad;
+    if (angle < l.angle_min_rad || angle > l.angle_max_rad) {
+      AddItem(phase, inside, false,
+              Format("the joint is at %.4f rad, outside [%.4f, %.4f] rad: move it inside by hand "
+                     "(drive disabled) before the run",
+                     angle, l.angle_min_rad, l.angle_max_rad));
+      return Progress::kFailed;
+    }
+    AddItem(
+        phase, inside, true,
+        Format("at %.4f rad, inside [%.4f, %.4f] rad", angle, l.angle_min_rad, l.angle_max_rad));
+    if (start < l.angle_min_rad || start > l.angle_max_rad) {
+      AddItem(phase, reachable, false,
+              Format("the controller starts at %.4f rad, outside the angle limits [%.4f, %.4f] "
+                     "rad",
+                     start, l.angle_min_rad, l.angle_max_rad));
+      return Progress::kFailed;
+    }
+    if (j.kind == safety::SetpointKind::kPosition) {
+      AddItem(phase, reachable, true,
+              Format("the joint will move %.4f rad to the controller's start angle %.4f rad at "
+                     "<= %.3g rad/s",
+                     start - angle, start, config_.approach_speed_rad_s));
+    } else if (std::abs(angle - start) > config_.start_tolerance_rad) {
+      AddItem(phase, reachable, false,
+              Format("the joint is at %.4f rad, %.4f rad from the controller's start angle %.4f "
+                     "rad, more than start.tolerance = %.4f rad: in %s mode the rig does not "
+                     "move it there; move it by hand (drive disabled)",
+                     angle, angle - start, start, config_.start_tolerance_rad,
+                     safety::SetpointKindName(j.kind)));
+      return Progress::kFailed;
+    } else {
+      AddItem(phase, reachable, true,
+              Format("the joint is %.4f rad from the controller's start angle", angle - start));
+    }
+    if (NextJointReads({SdoSequence::Read(epos2::object::kPositionActual, true)}, now))
+      return Progress::kContinue;
   }
   preflight_passed_ = true;
   return Progress::kDone;
@@ -691,39 +756,54 @@ JointRig::Progress JointRig::StepJointPosition(Clock::time_point now) {
 
 JointRig::Progress JointRig::FinishEnable(Clock::time_point now) {
   enabled_ = true;
-  AddEvent(-1, "drive enabled (operation enabled), holding its position");
-  supervisor_.SetReference(HoldSetpoint());
+  AddEvent(-1, joints_.size() == 1
+                   ? std::string("drive enabled (operation enabled), holding its position")
+                   : "every drive enabled (operation enabled), holding its position");
   master_->Poll(now);
   DrainMasterEvents(-1);
   // Events of the start-up (the boot-up after NMT reset, the fault reset's EMCY 0x0000) are not
   // the run's.
-  emcy_count_ = 0;
-  heartbeat_losses_ = 0;
-  boot_up_seen_ = false;
   seen_count_ = 0;
-  missed_cycles_at_start_ = drive_->missed_cycles();
-  rejected_at_start_ = drive_->rejected_setpoints();
+  for (std::size_t k = 0; k < joints_.size(); ++k) {
+    RigJoint& j = joints_[k];
+    mechanics_->SetReference(static_cast<int>(k), HoldSetpoint(j));
+    j.last_sent = HoldSetpoint(j);
+    j.emcy_count = 0;
+    j.heartbeat_losses = 0;
+    j.boot_up_seen = false;
+    j.missed_cycles_at_start = j.drive->missed_cycles();
+    j.rejected_at_start = j.drive->rejected_setpoints();
+  }
   return Progress::kDone;
 }
 
 JointRig::Progress JointRig::EnterApproach() {
-  // Position mode: move to the controller's start angle unless the first command is a step the
-  // setpoint rate allows anyway.
-  if (config_.SetpointKind() != safety::SetpointKind::kPosition) return Progress::kSkipped;
+  // Position mode: move to the controller's start angles unless every first command is a step
+  // the setpoint rate allows anyway. The joints move together, over the longest joint's time.
+  if (joints_[0].kind != safety::SetpointKind::kPosition) return Progress::kSkipped;
   const double T = config_.period_s;
-  const double from = drive_->feedback().position_rad;
-  const double distance = std::abs(start_angle_rad_ - from);
-  if (distance <= 0.5 * config_.limits.setpoint_rate * T) {
-    AddEvent(-1, Format("no approach: the joint is %.6f rad from the start angle %.4f rad",
-                        distance, start_angle_rad_));
+  bool far = false;
+  double longest = 0.0;
+  for (std::size_t k = 0; k < joints_.size(); ++k) {
+    RigJoint& j = joints_[k];
+    j.phase_start_value = j.drive->feedback().position_rad;
+    j.phase_end_value = j.start_rad;
+    const double distance = std::abs(j.start_rad - j.phase_start_value);
+    far = far || distance > 0.5 * mechanics_->joints()[k].limits.setpoint_rate * T;
+    longest = std::max(longest, distance);
+  }
+  if (!far) {
+    for (const RigJoint& j : joints_)
+      AddEvent(-1, Who(j.name) + Format("no approach: the joint is %.6f rad from the start angle "
+                                        "%.4f rad",
+                                        std::abs(j.start_rad - j.phase_start_value), j.start_rad));
     return Progress::kSkipped;
   }
   // Minimum jerk peaks at 1.875 × the mean speed.
-  phase_duration_s_ = std::max(0.2, 1.875 * distance / config_.approach_speed_rad_s);
-  phase_start_value_ = from;
-  phase_end_value_ = start_angle_rad_;
-  AddEvent(-1, Format("approach: %.4f -> %.4f rad over %.3f s", from, start_angle_rad_,
-                      phase_duration_s_));
+  phase_duration_s_ = std::max(0.2, 1.875 * longest / config_.approach_speed_rad_s);
+  for (const RigJoint& j : joints_)
+    AddEvent(-1, Who(j.name) + Format("approach: %.4f -> %.4f rad over %.3f s", j.phase_start_value,
+                                      j.start_rad, phase_duration_s_));
   phase_ticks_ = static_cast<long>(std::llround((phase_duration_s_ + 0.1) / T)) + 1;
   return Progress::kContinue;
 }
@@ -739,20 +819,28 @@ JointRig::PhaseEnd JointRig::FinishTare(PhaseEnd end) {
         "the joint moved at up to %.4f rad/s during the tare, above tare.max_velocity = %.4f "
         "rad/s: it was not held still",
         tare_max_velocity_, config_.tare_max_velocity_rad_s);
-  const double bias_torque = world::TorqueAboutJointAxis(config_.mapping, report_.tare_bias);
-  report_.tare_joint_torque_nm = bias_torque;
+  double angles[8] = {};
+  for (std::size_t k = 0; k < joints_.size() && k < 8; ++k)
+    angles[k] = joints_[k].drive->feedback().position_rad;
+  double bias_at_controller = 0.0;
+  const std::string bias_text = mechanics_->DescribeTareBias(
+      report_.tare_bias, std::span<const double>(angles, std::min<std::size_t>(joints_.size(), 8)),
+      &bias_at_controller);
+  report_.tare_joint_torque_nm = bias_at_controller;
   if (!problem.empty()) {
     AddItem(RigPhase::kTare, "tare", false, problem);
     return PhaseEnd::kFailed;
   }
   AddItem(RigPhase::kTare, "tare", true,
-          Format("drive %s; bias F = [%.3f, %.3f, %.3f] N, T = [%.4f, %.4f, %.4f] N m (%.5f N m "
-                 "about the joint) from %ld records (spread %.4f)",
-                 tare_powered_ ? "holding the joint" : "disabled", report_.tare_bias.force_N[0],
-                 report_.tare_bias.force_N[1], report_.tare_bias.force_N[2],
-                 report_.tare_bias.torque_Nm[0], report_.tare_bias.torque_Nm[1],
-                 report_.tare_bias.torque_Nm[2], bias_torque, report_.tare_samples,
-                 report_.tare_spread));
+          Format("%s; bias F = [%.3f, %.3f, %.3f] N, T = [%.4f, %.4f, %.4f] N m (%s) from %ld "
+                 "records (spread %.4f)",
+                 tare_powered_ ? (joints_.size() == 1 ? "drive holding the joint"
+                                                      : "drives holding the joints")
+                               : (joints_.size() == 1 ? "drive disabled" : "drives disabled"),
+                 report_.tare_bias.force_N[0], report_.tare_bias.force_N[1],
+                 report_.tare_bias.force_N[2], report_.tare_bias.torque_Nm[0],
+                 report_.tare_bias.torque_Nm[1], report_.tare_bias.torque_Nm[2], bias_text.c_str(),
+                 report_.tare_samples, report_.tare_spread));
   sensor_->SetBias(report_.tare_bias);
   sensor_->Update(Clock::now());
   return PhaseEnd::kDone;
@@ -760,16 +848,23 @@ JointRig::PhaseEnd JointRig::FinishTare(PhaseEnd end) {
 
 JointRig::Progress JointRig::StepStop(Clock::time_point now) {
   if (watch_stop_) {
-    // The drive brakes on its quick stop ramp and switches off; watch it (SYNCs keep its TPDO2
-    // coming) for at most a second, then leave it as it is: no fault reset, no re-enable.
-    drive_->Update(now);
-    const epos2::Cia402State s = drive_->state();
-    if (s == epos2::Cia402State::kSwitchOnDisabled || s == epos2::Cia402State::kFault ||
-        now - phase_start_ >= std::chrono::seconds(1)) {
-      AddEvent(ControlTime(now),
-               "the drive reached \"" + std::string(Text(epos2::Cia402StateName(s))) + "\" " +
-                   Format("%.0f ms after the quick stop",
-                          std::chrono::duration<double, std::milli>(now - phase_start_).count()));
+    // The drives brake on their quick stop ramps and switch off; watch them (SYNCs keep their
+    // TPDO2 coming) for at most a second, then leave them as they are: no fault reset, no
+    // re-enable.
+    bool all_off = true;
+    for (RigJoint& j : joints_) {
+      j.drive->Update(now);
+      const epos2::Cia402State s = j.drive->state();
+      all_off = all_off &&
+                (s == epos2::Cia402State::kSwitchOnDisabled || s == epos2::Cia402State::kFault);
+    }
+    if (all_off || now - phase_start_ >= std::chrono::seconds(1)) {
+      for (const RigJoint& j : joints_)
+        AddEvent(ControlTime(now),
+                 (j.name.empty() ? std::string("the drive") : j.name) + " reached \"" +
+                     std::string(Text(epos2::Cia402StateName(j.drive->state()))) + "\" " +
+                     Format("%.0f ms after the quick stop",
+                            std::chrono::duration<double, std::milli>(now - phase_start_).count()));
       enabled_ = false;
       return Progress::kDone;
     }
@@ -782,9 +877,11 @@ JointRig::Progress JointRig::StepStop(Clock::time_point now) {
   }
   const Progress p = StepDrives(Epos2Operation::Kind::kDisable, now);
   if (p == Progress::kContinue) return p;
-  AddEvent(ControlTime(now), p == Progress::kDone
-                                 ? std::string("drive disabled (switch on disabled)")
-                                 : "disable failed: " + drive_error_);
+  AddEvent(ControlTime(now),
+           p == Progress::kDone
+               ? std::string(joints_.size() == 1 ? "drive disabled (switch on disabled)"
+                                                 : "every drive disabled (switch on disabled)")
+               : "disable failed: " + drive_error_);
   enabled_ = false;
   return Progress::kDone;  // a disable that failed is recorded, not a failure of the run
 }
@@ -812,35 +909,40 @@ void JointRig::Failure(RigRunOutcome outcome, std::string message) {
 void JointRig::DrainMasterEvents(double time_s) {
   canopen::MasterEvent e;
   while (master_->PopEvent(&e)) {
-    if (e.node != config_.drive.node_id) continue;
+    RigJoint* j = nullptr;
+    for (RigJoint& candidate : joints_)
+      if (candidate.node_id == e.node) j = &candidate;
+    if (j == nullptr) continue;
     std::uint16_t code = 0;
     switch (e.kind) {
       case canopen::MasterEventKind::kEmcy:
         code = e.emcy.error_code;
         if (code == 0) continue;  // "error reset or no error"
-        ++emcy_count_;
-        last_emcy_code_ = code;
+        ++j->emcy_count;
+        j->last_emcy_code = code;
         break;
       case canopen::MasterEventKind::kHeartbeatLost:
-        ++heartbeat_losses_;
+        ++j->heartbeat_losses;
         break;
       case canopen::MasterEventKind::kBootUp:
-        boot_up_seen_ = true;
+        j->boot_up_seen = true;
         break;
       case canopen::MasterEventKind::kNmtStateChanged:
       case canopen::MasterEventKind::kHeartbeatResumed:
         break;
     }
-    if (seen_count_ < seen_.size()) seen_[seen_count_++] = {time_s, e.kind, code};
+    if (seen_count_ < seen_.size()) seen_[seen_count_++] = {time_s, e.kind, code, j->node_id};
   }
 }
 
-safety::SafetySample JointRig::Sample(double time_s, double setpoint, Clock::time_point now) const {
-  safety::SafetySample s;
+void JointRig::FillSample(const RigJoint& j, double time_s, double setpoint, Clock::time_point now,
+                          safety::SafetySample* out) const {
+  safety::SafetySample& s = *out;
+  s = safety::SafetySample{};
   s.tick = tick_;
   s.time_s = time_s;
   s.setpoint = setpoint;
-  const epos2::Epos2Feedback& f = drive_->feedback();
+  const epos2::Epos2Feedback& f = j.drive->feedback();
   s.angle_rad = f.position_rad;
   s.velocity_rad_s = f.velocity_rad_s;
   s.current_a = f.current_a;
@@ -853,43 +955,48 @@ safety::SafetySample JointRig::Sample(double time_s, double setpoint, Clock::tim
   s.drive_feedback_age_s =
       f.motion_count > 0 ? std::max(0.0, std::chrono::duration<double>(now - f.motion_time).count())
                          : 0.0;
-  s.drive_operation_enabled = f.state == epos2::Cia402State::kOperationEnabled && !boot_up_seen_;
+  s.drive_operation_enabled = f.state == epos2::Cia402State::kOperationEnabled && !j.boot_up_seen;
   s.drive_state =
-      boot_up_seen_ ? "boot-up (the drive restarted)" : Text(epos2::Cia402StateName(f.state));
-  s.drive_heartbeat_lost = master_->node_status(config_.drive.node_id).heartbeat_lost;
-  s.drive_emcy_count = emcy_count_;
-  s.drive_emcy_code = last_emcy_code_;
-  s.drive_emcy_text = Text(epos2::Epos2ErrorCodeText(last_emcy_code_));
+      j.boot_up_seen ? "boot-up (the drive restarted)" : Text(epos2::Cia402StateName(f.state));
+  s.drive_heartbeat_lost = master_->node_status(j.node_id).heartbeat_lost;
+  s.drive_emcy_count = j.emcy_count;
+  s.drive_emcy_code = j.last_emcy_code;
+  s.drive_emcy_text = Text(epos2::Epos2ErrorCodeText(j.last_emcy_code));
   s.consecutive_deadline_misses = consecutive_misses_;
-  return s;
 }
 
 void JointRig::QuickStop(double time_s) {
   if (quick_stop_sent_) return;
-  drive_->RequestQuickStop(Clock::now());  // RPDO2, flushed at once
+  for (RigJoint& j : joints_) j.drive->RequestQuickStop(Clock::now());  // RPDO2, flushed at once
   quick_stop_sent_ = true;
   quick_stop_tick_ = tick_;
   quick_stop_time_s_ = time_s;
 }
 
-CommandDecision JointRig::Review(double time_s, double setpoint) {
-  if (supervisor_.tripped()) return {CommandDecision::Action::kNone, 0.0};
-  if (supervisor_.Check(Sample(time_s, setpoint, Clock::now())))
-    return {CommandDecision::Action::kSend, setpoint};
-  return {CommandDecision::Action::kQuickStop, 0.0};
+CommandDecision JointRig::Review(double time_s, std::span<const double> setpoints) {
+  if (mechanics_->tripped()) return {CommandDecision::Action::kNone};
+  if (setpoints.size() != joints_.size())
+    throw std::logic_error("JointRig::Review: one setpoint per joint expected");
+  const Clock::time_point now = Clock::now();
+  for (std::size_t k = 0; k < joints_.size(); ++k)
+    FillSample(joints_[k], time_s, setpoints[k], now, &samples_[k]);
+  if (mechanics_->Check(samples_)) return {CommandDecision::Action::kSend};
+  return {CommandDecision::Action::kQuickStop};
 }
 
-void JointRig::Sent(const CommandDecision& decision, bool accepted) {
+void JointRig::Sent(const CommandDecision& decision, std::span<const double> setpoints,
+                    bool accepted) {
   switch (decision.action) {
     case CommandDecision::Action::kSend:
       if (accepted) {
-        last_sent_setpoint_ = decision.value;
+        for (std::size_t k = 0; k < joints_.size() && k < setpoints.size(); ++k)
+          joints_[k].last_sent = setpoints[k];
       } else {
         command_refused_ = true;
-        supervisor_.Trip(safety::SafetyFaultCause::kRunError, tick_, tick_time_s_,
+        mechanics_->Trip(safety::SafetyFaultCause::kRunError, tick_, tick_time_s_,
                          "the drive class or the bus refused the command (a value its object "
                          "cannot hold, or a full transmit queue)",
-                         decision.value);
+                         -1, setpoints.empty() ? 0.0 : setpoints[0]);
         QuickStop(tick_time_s_);
       }
       break;
@@ -913,7 +1020,13 @@ void JointRig::BeginCycle(const TickTiming& timing, Clock::time_point now) {
     const Clock::time_point until =
         timing.deadline + std::chrono::duration_cast<Clock::duration>(
                               std::chrono::duration<double>(config_.sync_timeout_s));
-    const bool fresh = master_->RunUntil([&] { return drive_->feedback_fresh(); }, until);
+    const bool fresh = master_->RunUntil(
+        [&] {
+          for (const RigJoint& j : joints_)
+            if (!j.drive->feedback_fresh()) return false;
+          return true;
+        },
+        until);
     if (!fresh) {
       sync_missed_ = true;
       ++sync_timeouts_;
@@ -922,7 +1035,7 @@ void JointRig::BeginCycle(const TickTiming& timing, Clock::time_point now) {
   } else {
     master_->Poll(now);
   }
-  drive_->Update(now);
+  for (RigJoint& j : joints_) j.drive->Update(now);
   DrainMasterEvents(tick_time_s_);
   sensor_->Update(now);
   // The deadline-miss limit is the control loop's: there the controller's discrete time is
@@ -936,10 +1049,12 @@ void JointRig::BeginCycle(const TickTiming& timing, Clock::time_point now) {
           : timing.consecutive_misses + (sync_missed_ && !timing.deadline_missed ? 1 : 0);
   const double age = sensor_->reading().age_s;
   if (age > max_sensor_age_s_) max_sensor_age_s_ = age;
-  const auto& f = drive_->feedback();
-  if (f.motion_count > 0) {
-    const double fa = std::chrono::duration<double>(now - f.motion_time).count();
-    if (fa > max_feedback_age_s_) max_feedback_age_s_ = fa;
+  for (const RigJoint& j : joints_) {
+    const auto& f = j.drive->feedback();
+    if (f.motion_count > 0) {
+      const double fa = std::chrono::duration<double>(now - f.motion_time).count();
+      if (fa > max_feedback_age_s_) max_feedback_age_s_ = fa;
+    }
   }
 }
 
@@ -950,27 +1065,36 @@ void JointRig::EndCycle() {
     master_->Flush();
 }
 
-void JointRig::SendPhaseSetpoint(double time_s, double setpoint) {
-  const CommandDecision d = Review(time_s, setpoint);
+void JointRig::SendPhaseSetpoints(double time_s) {
+  const CommandDecision d = Review(time_s, setpoints_);
   bool accepted = true;
   if (d.action == CommandDecision::Action::kSend)
-    accepted = config_.drive.mode == epos2::Epos2Mode::kCurrent
-                   ? drive_->SendCurrentSetpoint(d.value)
-                   : drive_->SendSetpoint(d.value);
+    for (std::size_t k = 0; k < joints_.size(); ++k)
+      accepted = (joints_[k].mode == epos2::Epos2Mode::kCurrent
+                      ? joints_[k].drive->SendCurrentSetpoint(setpoints_[k])
+                      : joints_[k].drive->SendSetpoint(setpoints_[k])) &&
+                 accepted;
   else if (d.action == CommandDecision::Action::kQuickStop)
     QuickStop(time_s);
-  Sent(d, accepted);
+  Sent(d, setpoints_, accepted);
 }
 
 void JointRig::Fill(RigRunReport* r) {
-  r->fault = supervisor_.fault();
+  r->fault = mechanics_->fault();
   r->fault_phase = fault_phase_;
+  r->fault_node_id = mechanics_->tripped() ? mechanics_->fault_node_id() : 0;
   r->quick_stop_sent = quick_stop_sent_;
   r->quick_stop_tick = quick_stop_tick_;
-  r->drive_missed_cycles = drive_->missed_cycles() - missed_cycles_at_start_;
-  r->drive_rejected_setpoints = drive_->rejected_setpoints() - rejected_at_start_;
-  r->drive_emcys = emcy_count_;
-  r->drive_heartbeat_losses = heartbeat_losses_;
+  r->drive_missed_cycles = 0;
+  r->drive_rejected_setpoints = 0;
+  r->drive_emcys = 0;
+  r->drive_heartbeat_losses = 0;
+  for (const RigJoint& j : joints_) {
+    r->drive_missed_cycles += j.drive->missed_cycles() - j.missed_cycles_at_start;
+    r->drive_rejected_setpoints += j.drive->rejected_setpoints() - j.rejected_at_start;
+    r->drive_emcys += j.emcy_count;
+    r->drive_heartbeat_losses += j.heartbeat_losses;
+  }
   r->sync_timeouts = sync_timeouts_;
   r->sensor = client_->stats();
   r->max_sensor_age_s = max_sensor_age_s_;
@@ -978,7 +1102,7 @@ void JointRig::Fill(RigRunReport* r) {
   for (std::size_t i = 0; i < seen_count_; ++i) {
     const SeenEvent& e = seen_[i];
     std::string what = std::string("master: ") + std::string(canopen::MasterEventKindName(e.kind)) +
-                       " from node " + std::to_string(config_.drive.node_id);
+                       " from node " + std::to_string(e.node);
     if (e.kind == canopen::MasterEventKind::kEmcy)
       what += Format(" (EMCY 0x%04X %s)", e.code, Text(epos2::Epos2ErrorCodeText(e.code)));
     r->events.push_back({e.time_s, std::move(what)});
@@ -1016,10 +1140,10 @@ TickResult JointRig::Tick(const TickTiming& timing) {
   }
   EndCycle();
   if (phase_ == RigPhase::kControl && observer_ != nullptr)
-    observer_->OnSupervisor(tick_time_s_, supervisor_.fault());
+    observer_->OnSupervisor(tick_time_s_, mechanics_->fault());
   TickResult result;
   result.finished = true;
-  if (supervisor_.tripped()) {
+  if (mechanics_->tripped()) {
     if (fault_phase_[0] == '\0') fault_phase_ = RigPhaseName(phase_).data();
     tick_end_ = PhaseEnd::kFault;
   } else if (StopRequested(phase_)) {
@@ -1041,12 +1165,12 @@ JointRig::Progress JointRig::TickControl() {
   try {
     const systems::EventStatus status = executor_->Tick(tick_time_s_);
     if (!status.ok) {
-      supervisor_.Trip(safety::SafetyFaultCause::kNonFinite, tick_, tick_time_s_,
+      mechanics_->Trip(safety::SafetyFaultCause::kNonFinite, tick_, tick_time_s_,
                        status.message.c_str());
       QuickStop(tick_time_s_);
     }
   } catch (const std::exception& e) {
-    supervisor_.Trip(safety::SafetyFaultCause::kRunError, tick_, tick_time_s_, e.what());
+    mechanics_->Trip(safety::SafetyFaultCause::kRunError, tick_, tick_time_s_, e.what());
     QuickStop(tick_time_s_);
   }
   if (observer_ != nullptr) observer_->OnTick(*context_);
@@ -1057,25 +1181,36 @@ JointRig::Progress JointRig::TickControl() {
 JointRig::Progress JointRig::TickProfile() {
   const double s = phase_duration_s_ > 0 ? tick_time_s_ / phase_duration_s_ : 1.0;
   const double blend = phase_ == RigPhase::kApproach ? MinimumJerk(s) : std::clamp(s, 0.0, 1.0);
-  SendPhaseSetpoint(tick_time_s_,
-                    phase_start_value_ + (phase_end_value_ - phase_start_value_) * blend);
+  for (std::size_t k = 0; k < joints_.size(); ++k)
+    setpoints_[k] = joints_[k].phase_start_value +
+                    (joints_[k].phase_end_value - joints_[k].phase_start_value) * blend;
+  SendPhaseSetpoints(tick_time_s_);
   return tick_ + 1 >= phase_ticks_ ? Progress::kDone : Progress::kContinue;
 }
 
 JointRig::Progress JointRig::TickTare() {
-  if (tare_powered_) SendPhaseSetpoint(tick_time_s_, phase_end_value_);
+  if (tare_powered_) {
+    for (std::size_t k = 0; k < joints_.size(); ++k) setpoints_[k] = joints_[k].phase_end_value;
+    SendPhaseSetpoints(tick_time_s_);
+  }
   const world::JointTorqueReading& r = sensor_->reading();
   if (r.has_sample && r.rdt_sequence != tare_last_sequence_) {
     tare_.Add(sensor_->raw());
     tare_last_sequence_ = r.rdt_sequence;
   }
-  tare_max_velocity_ = std::max(tare_max_velocity_, std::abs(drive_->feedback().velocity_rad_s));
+  for (const RigJoint& j : joints_)
+    tare_max_velocity_ = std::max(tare_max_velocity_, std::abs(j.drive->feedback().velocity_rad_s));
   return tick_ + 1 >= phase_ticks_ ? Progress::kDone : Progress::kContinue;
 }
 
 // ------------------------------------------------------------------------------ the run
 
-void JointRig::BeginRun(realtime::StopRequest* stop, double start_angle_rad, bool reset_fault) {
+void JointRig::BeginRun(realtime::StopRequest* stop, std::span<const double> start_angles_rad,
+                        bool reset_fault) {
+  if (start_angles_rad.size() != joints_.size())
+    throw std::invalid_argument("JointRig: " + std::to_string(start_angles_rad.size()) +
+                                " start angles for " + std::to_string(joints_.size()) + " joints");
+  for (std::size_t k = 0; k < joints_.size(); ++k) joints_[k].start_rad = start_angles_rad[k];
   report_ = RigRunReport{};
   failed_ = false;
   failure_outcome_ = RigRunOutcome::kError;
@@ -1086,7 +1221,6 @@ void JointRig::BeginRun(realtime::StopRequest* stop, double start_angle_rad, boo
   record_.reset();
   control_start_ = Clock::time_point{};
   stop_ = stop;
-  start_angle_rad_ = start_angle_rad;
   reset_fault_ = reset_fault;
   run_start_ = Clock::now();
 }
@@ -1103,14 +1237,14 @@ void JointRig::PrepareLoop() {
   }
 }
 
-PreflightReport JointRig::Preflight(double start_angle_rad, bool reset_fault,
+PreflightReport JointRig::Preflight(std::span<const double> start_angles_rad, bool reset_fault,
                                     realtime::StopRequest* stop) {
   if (!is_open()) {
     PreflightReport report;
     report.items.push_back({"rig open", false, "JointRig::Open() was not called", ""});
     return report;
   }
-  BeginRun(stop, start_angle_rad, reset_fault);
+  BeginRun(stop, start_angles_rad, reset_fault);
   loop_ = nullptr;
   RunPhases(RigPhase::kLimits, RigPhase::kJointPosition);
   PreflightReport report = report_.preflight;
@@ -1119,13 +1253,13 @@ PreflightReport JointRig::Preflight(double start_angle_rad, bool reset_fault,
   return report;
 }
 
-RigRunReport JointRig::Run(const systems::Diagram& loop, double start_angle_rad, double duration_s,
-                           bool reset_fault, RigTickObserver* observer,
+RigRunReport JointRig::Run(const systems::Diagram& loop, std::span<const double> start_angles_rad,
+                           double duration_s, bool reset_fault, RigTickObserver* observer,
                            realtime::StopRequest* stop) {
   if (!is_open()) throw std::logic_error("JointRig::Run() before Open()");
   if (!(duration_s >= 0 && std::isfinite(duration_s)))
     throw std::invalid_argument("JointRig::Run(): duration must be finite and >= 0");
-  BeginRun(stop, start_angle_rad, reset_fault);
+  BeginRun(stop, start_angles_rad, reset_fault);
   loop_ = &loop;
   observer_ = observer;
   duration_s_ = duration_s;
@@ -1146,8 +1280,8 @@ void JointRig::Conclude() {
     r.compute_ns = record_->compute_ns();
     r.command_ns = record_->command_ns();
   }
-  if (supervisor_.tripped()) {
-    const safety::SafetyFault& f = supervisor_.fault();
+  if (mechanics_->tripped()) {
+    const safety::SafetyFault& f = mechanics_->fault();
     const bool in_ramp = std::string_view(fault_phase_) == RigPhaseName(RigPhase::kRamp);
     r.outcome = RigRunOutcome::kFault;
     r.message =
@@ -1172,14 +1306,20 @@ void JointRig::Conclude() {
     r.phase = r.stop.phase;
   } else {
     r.outcome = RigRunOutcome::kCompleted;
-    r.message =
-        Format("completed %.3f s: setpoint ramped to hold, drive disabled", r.controller_time_s);
+    r.message = Format(joints_.size() == 1
+                           ? "completed %.3f s: setpoint ramped to hold, drive disabled"
+                           : "completed %.3f s: setpoints ramped to hold, every drive disabled",
+                       r.controller_time_s);
     r.phase = std::string(RigPhaseName(last_phase_));
   }
   if (past_preflight) {
     Fill(&r);
-    r.final_drive_state = Text(epos2::Cia402StateName(drive_->state()));
-    master_->SendNmt(canopen::NmtCommand::kEnterPreOperational, config_.drive.node_id);
+    r.final_drive_state.clear();
+    for (const RigJoint& j : joints_) {
+      r.final_drive_state += (r.final_drive_state.empty() ? "" : "; ") + Who(j.name) +
+                             Text(epos2::Cia402StateName(j.drive->state()));
+      master_->SendNmt(canopen::NmtCommand::kEnterPreOperational, j.node_id);
+    }
     try {
       client_->StopStreaming();
     } catch (const std::exception&) {
@@ -1193,30 +1333,36 @@ void JointRig::Close() {
     client_->StopStreaming();
   } catch (const std::exception&) {
   }
-  try {
-    const epos2::Cia402State s = drive_->state();
-    if (!InFault(s) && !supervisor_.tripped() && preflight_passed_) {
-      if (enabled_) drive_->Disable();
-      enabled_ = false;
-      // A clean end: the drive stops watching our heartbeat (0x1016:01 = 0), or it faults with
-      // 0x8130 as soon as this process exits and every next start would need --reset-fault —
-      // which would make the reset a habit instead of an act. The next start writes it again.
-      // After a fault the watch stays: if this process dies, the drive stops by itself.
-      master_->WriteSdo(config_.drive.node_id, epos2::object::kConsumerHeartbeatTime, 0, 4);
-      master_->SendNmt(canopen::NmtCommand::kEnterPreOperational, config_.drive.node_id);
-    } else if (!preflight_passed_ && configuration_begun_ && !supervisor_.tripped()) {
-      // A pre-flight that began the configuration and did not pass (it failed, or a stop request
-      // ended it): the configuration written so far — the watch of our heartbeat among it — goes
-      // back to the drive's own values by one NMT command, with nothing to wait for. The 402 state
-      // stays as it was (a drive in fault stays in fault).
-      master_->SendNmt(canopen::NmtCommand::kResetCommunication, config_.drive.node_id);
-      configuration_begun_ = false;
-    } else {
-      master_->SendNmt(canopen::NmtCommand::kEnterPreOperational, config_.drive.node_id);
+  bool any_in_fault = false;
+  for (const RigJoint& j : joints_) any_in_fault = any_in_fault || InFault(j.drive->state());
+  const bool clean = !any_in_fault && !mechanics_->tripped() && preflight_passed_;
+  const bool undo_configuration =
+      !preflight_passed_ && configuration_begun_ && !mechanics_->tripped();
+  for (RigJoint& j : joints_) {
+    try {
+      if (clean) {
+        if (enabled_) j.drive->Disable();
+        // A clean end: the drive stops watching our heartbeat (0x1016:01 = 0), or it faults with
+        // 0x8130 as soon as this process exits and every next start would need --reset-fault —
+        // which would make the reset a habit instead of an act. The next start writes it again.
+        // After a fault the watch stays: if this process dies, the drive stops by itself.
+        master_->WriteSdo(j.node_id, epos2::object::kConsumerHeartbeatTime, 0, 4);
+        master_->SendNmt(canopen::NmtCommand::kEnterPreOperational, j.node_id);
+      } else if (undo_configuration) {
+        // A pre-flight that began the configuration and did not pass (it failed, or a stop
+        // request ended it): the configuration written so far — the watch of our heartbeat among
+        // it — goes back to the drive's own values by one NMT command, with nothing to wait for.
+        // The 402 state stays as it was (a drive in fault stays in fault).
+        master_->SendNmt(canopen::NmtCommand::kResetCommunication, j.node_id);
+      } else {
+        master_->SendNmt(canopen::NmtCommand::kEnterPreOperational, j.node_id);
+      }
+      master_->Flush();
+    } catch (const std::exception&) {
     }
-    master_->Flush();
-  } catch (const std::exception&) {
   }
+  enabled_ = false;
+  if (undo_configuration) configuration_begun_ = false;
 }
 
 }  // namespace forcesync::hardware::rig

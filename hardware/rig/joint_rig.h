@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -18,8 +19,8 @@
 #include "hardware/realtime/tick_latency_record.h"
 #include "hardware/rig/joint_rig_config.h"
 #include "hardware/rig/joint_rig_report.h"
+#include "hardware/rig/rig_mechanics.h"
 #include "hardware/rig/rig_phase.h"
-#include "hardware/safety/safety_supervisor.h"
 #include "hardware/world/command_gate.h"
 #include "hardware/world/joint_torque_sensor.h"
 #include "hardware/world/wrench_tare.h"
@@ -49,13 +50,16 @@ class RigTickObserver {
   virtual void OnSupervisor(double /*time_s*/, const safety::SafetyFault& /*fault*/) {}
 };
 
-/// One joint of a robot in the loop: an EPOS2 on a CANopen bus and an ATI Net F/T at the joint,
-/// with the safety supervisor between the controller and the motor, run in real time.
+/// A robot in the loop: its EPOS2 joints on one CANopen bus and an ATI Net F/T, with the safety
+/// supervisor between the controller and the motors, run in real time. What the robot is — how
+/// many joints, where the sensor sits, which world its controller sees, what the supervisor checks
+/// — is its RigMechanics: JointMechanics for one joint with the sensor at it (the wrist; the
+/// one-argument constructor), ArmMechanics for the two-link arm with the sensor at the hand.
 ///
-///   JointRig rig(config);
+///   JointRig rig(config);                         // or JointRig(config, std::move(mechanics))
 ///   rig.Open();                                   // transports; nothing sent on the bus
 ///   auto loop = BuildFeedbackLoop("loop", BuildController(), rig.BuildWorld());
-///   RigRunReport r = rig.Run(*loop, start_angle, duration, false, &logger_observer, &stop);
+///   RigRunReport r = rig.Run(*loop, start_angles, duration, false, &logger_observer, &stop);
 ///
 /// A run is a sequence of named phases (RigPhase; docs/running_on_the_robot.md, "The phases of a
 /// run"), driven by one loop (RunPhases): each phase has its entry (Enter), its work (Step — on
@@ -69,25 +73,30 @@ class RigTickObserver {
 /// deadline, their own (a SYNC cycle, a timeout, a re-sent request), a frame — or kLongestWait;
 /// periodic ones tick at the control period on the RealTimeRunner, against absolute deadlines.
 ///
+/// Every joint: the drives' start-up and shut-down work (the boot wait, the configuration with
+/// its PDO mapping written and read back, NMT start with the heartbeat consumed per node, a fault
+/// reset of the drives found in fault, enable, disable) is done inside its phase for every joint
+/// (StepDrives), a phase being done when every joint is; the pre-flight's reads (the last error
+/// before the reset, the device name, the 402 state, the position) go to each node in turn. One
+/// SYNC per tick serves all nodes; in sync pacing the tick waits for every node's answer. A
+/// breach of any joint's check, either node's EMCY, heartbeat loss or restart, or a stale sensor
+/// latches one fault and quick-stops every drive within the tick; the stop phase watches them all
+/// and the report names the node (fault_node_id).
+///
 /// A stop request (StopRequest: Ctrl-C, SIGTERM) is seen within a wake-up or a tick of whatever
-/// wait is in progress, and ends the phase it came in: before the drive is enabled the run ends
-/// there (nothing was enabled, so nothing is to be stopped: the drive is left as the reset left
-/// it); once enabled, the controlled stop follows (stop ramp, then disable); a further request
+/// wait is in progress, and ends the phase it came in: before the drives are enabled the run ends
+/// there (nothing was enabled, so nothing is to be stopped: the drives are left as the reset left
+/// them); once enabled, the controlled stop follows (stop ramp, then disable); a further request
 /// during the stop ramp cuts it short with a quick stop, one during the stop's wait ends the wait.
 /// A stop request is the operator's, never a safety fault; the report names the phase
 /// (report.stop). The supervisor watches the approach, the tare, the control loop and the stop
 /// ramp alike, but for the consecutive deadline-miss limit: that is the control loop's, where the
 /// controller's discrete time is real time; the other phases' misses are counted (sync_timeouts in
 /// the report), not held against it. A fault latches, quick-stops in the tick of detection and
-/// ends the run after the drive's stop was watched (the stop phase). Every end — done, skipped,
+/// ends the run after the drives' stop was watched (the stop phase). Every end — done, skipped,
 /// failed, stopped, fault — is recorded with its phase (report.phases, report.phase,
 /// report.fault_phase, the pre-flight items' phase); Run() throws only for misuse
 /// (std::logic_error).
-///
-/// Per joint: the drive's start-up and shut-down work (the boot wait, the configuration, the PDO
-/// mapping, NMT start, a fault reset, enable, disable) is done inside its phase for every joint of
-/// the rig (StepDrives), a phase being done when every joint is — one joint here; a rig of several
-/// drives on one bus reuses the phases as they are.
 ///
 /// The control loop allocates nothing per tick (tests/hardware/rig). One thread.
 class JointRig final : public world::CommandGate, public realtime::TickTask {
@@ -96,38 +105,56 @@ class JointRig final : public world::CommandGate, public realtime::TickTask {
   /// The longest an event-driven phase sleeps between two looks at the stop request.
   static constexpr std::chrono::milliseconds kLongestWait{10};
 
-  /// std::invalid_argument listing every problem of `config`. Opens nothing.
+  /// One joint with the sensor at it (JointMechanics of config.drive, config.limits,
+  /// config.mapping). std::invalid_argument listing every problem of `config`. Opens nothing.
   explicit JointRig(const JointRigConfig& config);
+  /// The robot `mechanics` describes, on the bus, sensor and run settings of `config` (its drive,
+  /// limits and mapping are not read: the mechanics' joints are the rig's).
+  /// std::invalid_argument listing every problem of those settings
+  /// (JointRigConfig::CommonProblems). Opens nothing.
+  JointRig(const JointRigConfig& config, std::unique_ptr<RigMechanics> mechanics);
   ~JointRig() override;
   JointRig(const JointRig&) = delete;
   JointRig& operator=(const JointRig&) = delete;
 
-  /// Opens the CAN transport (can::OpenCanTransport), makes the CANopen master and the drive
-  /// class, and the Net F/T client's socket. Sends nothing on the CAN bus. Throws can::CanError,
-  /// netft::NetFtError or std::invalid_argument naming the device.
+  /// Opens the CAN transport (can::OpenCanTransport), makes the CANopen master and each joint's
+  /// drive class, and the Net F/T client's socket. Sends nothing on the CAN bus. Throws
+  /// can::CanError, netft::NetFtError or std::invalid_argument naming the device.
   void Open();
   /// The same on a transport opened elsewhere (an in-process VirtualCanBus endpoint, a transport
   /// of the caller's own); can.uri is then only a label.
   void Open(std::unique_ptr<can::CanTransport> transport);
   bool is_open() const { return transport_ != nullptr; }
 
-  /// The robot's world diagram (hardware/world: "joint" and "torque_sensor", the ports of the
-  /// simulated wrist world), bound to this rig; after Open().
+  /// The robot's world diagram (RigMechanics::BuildWorld: the ports of the rig's simulated world),
+  /// bound to this rig; after Open().
   std::unique_ptr<systems::Diagram> BuildWorld();
 
-  /// The pre-flight phases on their own: what `forcesync hardware --dry-run` runs. Leaves the
-  /// drive configured, operational and disabled when it passes. A stop request (`stop` may be
-  /// null) ends it in the phase it came in (report.stop). Never throws for a failed check.
-  PreflightReport Preflight(double start_angle_rad, bool reset_fault,
+  /// The pre-flight phases on their own: what `forcesync hardware --dry-run` runs, with the
+  /// controller's start angle of each joint [rad]. Leaves the drives configured, operational and
+  /// disabled when it passes. A stop request (`stop` may be null) ends it in the phase it came in
+  /// (report.stop). Never throws for a failed check (std::invalid_argument for a wrong number of
+  /// start angles).
+  PreflightReport Preflight(std::span<const double> start_angles_rad, bool reset_fault,
                             realtime::StopRequest* stop = nullptr);
+  PreflightReport Preflight(double start_angle_rad, bool reset_fault,
+                            realtime::StopRequest* stop = nullptr) {
+    return Preflight(std::span<const double>(&start_angle_rad, 1), reset_fault, stop);
+  }
 
   /// Every phase on `loop`, a diagram without continuous state that contains the world
   /// BuildWorld() made (closed with the controller), for `duration_s` of controller time (ticks
   /// at t = k · period, k = 0 .. round(duration / period)). `observer` and `stop` may be null.
+  RigRunReport Run(const systems::Diagram& loop, std::span<const double> start_angles_rad,
+                   double duration_s, bool reset_fault, RigTickObserver* observer,
+                   realtime::StopRequest* stop);
   RigRunReport Run(const systems::Diagram& loop, double start_angle_rad, double duration_s,
-                   bool reset_fault, RigTickObserver* observer, realtime::StopRequest* stop);
+                   bool reset_fault, RigTickObserver* observer, realtime::StopRequest* stop) {
+    return Run(loop, std::span<const double>(&start_angle_rad, 1), duration_s, reset_fault,
+               observer, stop);
+  }
 
-  /// Stops the sensor's stream and leaves the drive: after a clean end (the pre-flight passed,
+  /// Stops the sensor's stream and leaves each drive: after a clean end (the pre-flight passed,
   /// no fault) disabled, its watch of our heartbeat off (0x1016:01 = 0, so that a clean exit
   /// does not fault it) and NMT pre-operational; after a pre-flight that began the drive's
   /// configuration but did not pass, an NMT reset communication (the configuration written so
@@ -137,15 +164,18 @@ class JointRig final : public world::CommandGate, public realtime::TickTask {
   void Close();
 
   // world::CommandGate: the supervisor, in the joint block's publish.
-  world::CommandDecision Review(double time_s, double setpoint) override;
-  void Sent(const world::CommandDecision& decision, bool accepted) override;
+  world::CommandDecision Review(double time_s, std::span<const double> setpoints) override;
+  void Sent(const world::CommandDecision& decision, std::span<const double> setpoints,
+            bool accepted) override;
   // realtime::TickTask: one tick of the current (periodic) phase.
   realtime::TickResult Tick(const realtime::TickTiming& timing) override;
 
   const JointRigConfig& config() const { return config_; }
-  const safety::SafetySupervisor& supervisor() const { return supervisor_; }
+  const RigMechanics& mechanics() const { return *mechanics_; }
+  int num_joints() const { return static_cast<int>(mechanics_->joints().size()); }
   canopen::CanOpenMaster& master() { return *master_; }
-  epos2::Epos2Drive& drive() { return *drive_; }
+  /// Joint j's drive; after Open().
+  epos2::Epos2Drive& drive(int j = 0) { return *drives_.at(j); }
   world::JointTorqueSensor& sensor() { return *sensor_; }
 
  private:
@@ -157,11 +187,32 @@ class JointRig final : public world::CommandGate, public realtime::TickTask {
     double time_s;
     canopen::MasterEventKind kind;
     std::uint16_t code;
+    std::uint8_t node;
   };
-  // One joint of the rig: its drive and the start-up or shut-down operation in flight.
+  // One joint of the rig: its drive, the start-up or shut-down operation in flight, and what the
+  // run found and did on it.
   struct RigJoint {
     epos2::Epos2Drive* drive = nullptr;
     std::unique_ptr<epos2::Epos2Operation> operation;
+    std::uint8_t node_id = 0;
+    epos2::Epos2Mode mode = epos2::Epos2Mode::kPosition;
+    safety::SetpointKind kind = safety::SetpointKind::kPosition;
+    std::string name;  // "" for a one-joint rig, else "joint J (node N)"
+    double start_rad = 0.0;
+    double last_sent = 0.0;
+    double phase_start_value = 0.0, phase_end_value = 0.0;
+    // The pre-flight's reads.
+    std::uint16_t error_before_reset = 0;
+    bool in_fault = false;
+    std::uint16_t statusword = 0;
+    std::string last_error;
+    std::string device_name;
+    // What the master told us during the run.
+    std::uint64_t emcy_count = 0;
+    std::uint16_t last_emcy_code = 0;
+    std::uint64_t heartbeat_losses = 0;
+    bool boot_up_seen = false;
+    std::uint64_t missed_cycles_at_start = 0, rejected_at_start = 0;
   };
 
   // ---- the loop of phases
@@ -178,14 +229,17 @@ class JointRig final : public world::CommandGate, public realtime::TickTask {
   double SinceRunStart(Clock::time_point t) const;
   // The time of an event: since the control loop's start, or −1 before it.
   double ControlTime(Clock::time_point now) const;
-  void BeginRun(realtime::StopRequest* stop, double start_angle_rad, bool reset_fault);
+  void BeginRun(realtime::StopRequest* stop, std::span<const double> start_angles_rad,
+                bool reset_fault);
   // After the pre-flight passed: the loop's context, its executor, the latency record.
   void PrepareLoop();
 
   // ---- the phases' entries and work (event-driven: after every master poll)
   Progress Enter(RigPhase phase, Clock::time_point now);
   Progress Step(RigPhase phase, Clock::time_point now);
-  Progress StepDrives(epos2::Epos2Operation::Kind kind, Clock::time_point now);
+  // `only_in_fault`: the joints the fault check found in fault.
+  Progress StepDrives(epos2::Epos2Operation::Kind kind, Clock::time_point now,
+                      bool only_in_fault = false);
   Progress StepBootWait(Clock::time_point now);
   Progress StepSdoConfiguration(Clock::time_point now);
   Progress StepFaultCheck(Clock::time_point now);
@@ -204,29 +258,32 @@ class JointRig final : public world::CommandGate, public realtime::TickTask {
   // ---- pre-flight items and failures
   bool AddItem(RigPhase phase, std::string name, bool ok, std::string detail);
   void Failure(RigRunOutcome outcome, std::string message);
-  // Starts `steps` for the drive's node (the phase's SDO reads).
+  // Starts `steps` for the node of joint read_joint_ (the phase's SDO reads).
   void StartReads(std::vector<canopen::SdoSequence::Item> steps, Clock::time_point now);
+  // Moves the phase's reads to the next joint; false when every joint was read.
+  bool NextJointReads(std::vector<canopen::SdoSequence::Item> steps, Clock::time_point now);
 
   // ---- the tick
   void AddEvent(double time_s, std::string what);
-  double HoldSetpoint() const;
+  double HoldSetpoint(const RigJoint& j) const;
   void DrainMasterEvents(double time_s);
-  safety::SafetySample Sample(double time_s, double setpoint, Clock::time_point now) const;
+  void FillSample(const RigJoint& j, double time_s, double setpoint, Clock::time_point now,
+                  safety::SafetySample* s) const;
   // The bus part of a tick before the work (clock: poll; sync: SYNC, then wait for the answer).
   void BeginCycle(const realtime::TickTiming& timing, Clock::time_point now);
   // After the work (clock: the SYNC; sync: flush the command).
   void EndCycle();
   void QuickStop(double time_s);
-  // Sends the phase's own setpoint (approach, tare, ramp) through the supervisor.
-  void SendPhaseSetpoint(double time_s, double setpoint);
+  // Sends the phase's own setpoints (approach, tare, ramp: setpoints_) through the supervisor.
+  void SendPhaseSetpoints(double time_s);
   void Fill(RigRunReport* report);
   void Conclude();
 
   JointRigConfig config_;
-  safety::SafetySupervisor supervisor_;
+  std::unique_ptr<RigMechanics> mechanics_;
   std::unique_ptr<can::CanTransport> transport_;
   std::unique_ptr<canopen::CanOpenMaster> master_;
-  std::unique_ptr<epos2::Epos2Drive> drive_;
+  std::vector<std::unique_ptr<epos2::Epos2Drive>> drives_;
   std::unique_ptr<netft::NetFtClient> client_;
   std::unique_ptr<world::JointTorqueSensor> sensor_;
   std::vector<RigJoint> joints_;
@@ -240,7 +297,6 @@ class JointRig final : public world::CommandGate, public realtime::TickTask {
   Clock::time_point run_start_{};
   Clock::time_point phase_start_{};
   Clock::time_point wake_at_ = Clock::time_point::max();  // an event-driven phase's own time
-  double start_angle_rad_ = 0.0;
   double duration_s_ = 0.0;
   bool reset_fault_ = false;
   bool failed_ = false;
@@ -260,10 +316,7 @@ class JointRig final : public world::CommandGate, public realtime::TickTask {
   // The pre-flight's reads and what they found.
   std::unique_ptr<canopen::SdoSequence> reads_;
   int read_stage_ = 0;
-  std::uint16_t error_before_reset_ = 0;
-  std::uint16_t fault_statusword_ = 0;
-  std::string fault_last_error_;
-  std::string device_name_;
+  std::size_t read_joint_ = 0;
   std::string drive_error_;  // the failing joint's operation's sentence
   Clock::time_point sensor_deadline_{}, sensor_next_request_{}, sensor_settled_at_{};
   // The stop phase: disable, or (after a fault or an operator's quick stop) watch the drive stop.
@@ -272,9 +325,11 @@ class JointRig final : public world::CommandGate, public realtime::TickTask {
 
   // The current periodic phase.
   long phase_ticks_ = 0;  // ticks the phase runs (control: the controller's ticks)
-  double phase_start_value_ = 0.0;
-  double phase_end_value_ = 0.0;
   double phase_duration_s_ = 0.0;
+  // Per tick, fixed size from Open(): each joint's setpoint and sample (the tick allocates
+  // nothing).
+  std::vector<double> setpoints_;
+  std::vector<safety::SafetySample> samples_;
   PhaseEnd tick_end_ = PhaseEnd::kDone;
   world::WrenchTare tare_;
   std::uint32_t tare_last_sequence_ = 0;
@@ -287,7 +342,6 @@ class JointRig final : public world::CommandGate, public realtime::TickTask {
   long consecutive_misses_ = 0;
   bool sync_missed_ = false;
   Clock::time_point control_start_{};
-  double last_sent_setpoint_ = 0.0;
   bool command_refused_ = false;
   bool quick_stop_sent_ = false;
   long quick_stop_tick_ = -1;
@@ -295,17 +349,11 @@ class JointRig final : public world::CommandGate, public realtime::TickTask {
   const char* fault_phase_ = "";
 
   // What the master told us during the run (fixed storage: the tick allocates nothing).
-  std::uint64_t emcy_count_ = 0;
-  std::uint16_t last_emcy_code_ = 0;
-  std::uint64_t heartbeat_losses_ = 0;
-  bool boot_up_seen_ = false;
   std::array<SeenEvent, 64> seen_{};
   std::size_t seen_count_ = 0;
   std::uint64_t sync_timeouts_ = 0;
   double max_sensor_age_s_ = 0.0;
   double max_feedback_age_s_ = 0.0;
-  std::uint64_t missed_cycles_at_start_ = 0;
-  std::uint64_t rejected_at_start_ = 0;
 };
 
 }  // namespace forcesync::hardware::rig

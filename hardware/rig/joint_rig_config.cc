@@ -17,6 +17,7 @@
 #include <stdexcept>
 
 #include "hardware/can/can_uri.h"
+#include "hardware/rig/rig_mechanics.h"
 
 namespace forcesync::hardware::rig {
 
@@ -354,18 +355,7 @@ world::SensorToJointMapping JointRigConfig::UnsetMapping() {
   return m;
 }
 
-safety::SetpointKind JointRigConfig::SetpointKind() const {
-  switch (drive.mode) {
-    case epos2::Epos2Mode::kVelocity:
-      return safety::SetpointKind::kVelocity;
-    case epos2::Epos2Mode::kCurrent:
-      return safety::SetpointKind::kCurrent;
-    case epos2::Epos2Mode::kPosition:
-    case epos2::Epos2Mode::kProfilePosition:
-      break;
-  }
-  return safety::SetpointKind::kPosition;
-}
+safety::SetpointKind JointRigConfig::SetpointKind() const { return SetpointKindOf(drive.mode); }
 
 const config::KeyTable<JointRigConfig>& JointRigConfig::Table() {
   static const config::KeyTable<JointRigConfig> table = BuildTable();
@@ -385,34 +375,19 @@ std::vector<std::string> JointRigConfig::Sections() {
 
 std::vector<config::KeyInfo> JointRigConfig::Keys() const { return Table().Infos(*this); }
 
-std::vector<std::string> JointRigConfig::Problems() const {
+bool JointRigConfig::IsCommonKey(std::string_view key) {
+  for (const char* section : {"can.", "netft.", "tare.", "realtime.", "start.", "stop."})
+    if (key.rfind(section, 0) == 0) return true;
+  return false;
+}
+
+std::vector<std::string> JointRigConfig::KeyProblems(bool common_only) const {
+  return config::KeyTableProblems(
+      Table(), *this, [&](const std::string& key) { return !common_only || IsCommonKey(key); });
+}
+
+std::vector<std::string> JointRigConfig::CommonRules() const {
   std::vector<std::string> out;
-  for (const config::KeyEntry<C>& e : Table().entries()) {
-    const std::string value = e.get(*this);
-    if (value.empty()) {
-      if (e.required) out.push_back(e.key + " is missing: " + e.help);
-      continue;
-    }
-    // A value given but outside what the key alone allows (the rules between keys follow).
-    if (e.number && e.interval && !e.interval->Contains(e.number(*this)))
-      out.push_back(e.key + " = " + value + " is out of range; allowed: " + e.allowed);
-  }
-  // Values given but wrong (missing ones were named above).
-  epos2::Epos2Config d = drive;
-  if (std::isnan(d.profile_velocity_rad_s)) d.profile_velocity_rad_s = d.max_velocity_rad_s / 2;
-  bool drive_complete = d.units.encoder_lines_per_revolution > 0;
-  for (double v :
-       {d.units.gear_ratio, d.units.torque_constant_nm_per_a, d.units.gear_efficiency,
-        d.continuous_current_limit_a, d.output_current_limit_a, d.max_following_error_rad,
-        d.max_velocity_rad_s, d.quick_stop_deceleration_rad_s2})
-    drive_complete = drive_complete && !std::isnan(v);
-  if (drive_complete)
-    for (const std::string& p : epos2::Problems(d)) out.push_back("epos2: " + p);
-  if (drive.node_id == master_node_id)
-    out.push_back("epos2.node_id = " + std::to_string(drive.node_id) +
-                  " is not allowed: it is can.master_node_id, the master's own node id on the "
-                  "bus; give the drive its own (its DIP switches), 1..127 other than " +
-                  std::to_string(master_node_id));
   if (const std::string why = NotADeviceAddress(netft_address); !why.empty())
     out.push_back("netft.address = " + netft_address + " is not allowed: " + why +
                   " cannot be the Net F/T box; give the box's own unicast IPv4 address");
@@ -425,14 +400,6 @@ std::vector<std::string> JointRigConfig::Problems() const {
                       ", not a cannelloni gateway; give the gateway's own unicast IPv4 "
                       "address");
   }
-  if (d.master_heartbeat_timeout <= master_heartbeat_period)
-    out.push_back("epos2.master_heartbeat_timeout = " + Seconds(d.master_heartbeat_timeout) +
-                  " s is not allowed: it must exceed can.master_heartbeat_period = " +
-                  Seconds(master_heartbeat_period) + " s");
-  if (!std::isnan(mapping.sign))
-    for (const std::string& p : world::Problems(mapping, "sensor_to_joint.")) out.push_back(p);
-  for (const std::string& p : safety::Problems(limits, "limits."))
-    if (p.find("is missing") == std::string::npos) out.push_back(p);
   if (sync_timeout_s > 0 && !(sync_timeout_s < period_s))
     out.push_back("realtime.sync_timeout = " + FormatNumber(sync_timeout_s) +
                   " s is not allowed: it must be below the controller period (" +
@@ -441,26 +408,94 @@ std::vector<std::string> JointRigConfig::Problems() const {
     out.push_back("tare.duration = " + FormatNumber(tare_duration_s) +
                   " s gives fewer ticks than " +
                   "tare.min_samples = " + std::to_string(tare.min_samples));
+  return out;
+}
+
+std::vector<std::string> JointRigConfig::CommonProblems() const {
+  std::vector<std::string> out = KeyProblems(true);
+  for (std::string& p : CommonRules()) out.push_back(std::move(p));
+  return out;
+}
+
+std::vector<std::string> JointRigConfig::JointRules(const epos2::Epos2Config& joint_drive,
+                                                    const safety::SafetyLimits& joint_limits,
+                                                    const std::string& prefix) const {
+  std::vector<std::string> out;
+  const std::string E = prefix + "epos2", L = prefix + "limits.";
+  epos2::Epos2Config d = joint_drive;
+  if (std::isnan(d.profile_velocity_rad_s)) d.profile_velocity_rad_s = d.max_velocity_rad_s / 2;
+  bool drive_complete = d.units.encoder_lines_per_revolution > 0;
+  for (double v :
+       {d.units.gear_ratio, d.units.torque_constant_nm_per_a, d.units.gear_efficiency,
+        d.continuous_current_limit_a, d.output_current_limit_a, d.max_following_error_rad,
+        d.max_velocity_rad_s, d.quick_stop_deceleration_rad_s2})
+    drive_complete = drive_complete && !std::isnan(v);
+  if (drive_complete)
+    for (const std::string& p : epos2::Problems(d)) out.push_back(E + ": " + p);
+  if (joint_drive.node_id == master_node_id)
+    out.push_back(E + ".node_id = " + std::to_string(joint_drive.node_id) +
+                  " is not allowed: it is can.master_node_id, the master's own node id on the "
+                  "bus; give the drive its own (its DIP switches), 1..127 other than " +
+                  std::to_string(master_node_id));
+  if (d.master_heartbeat_timeout <= master_heartbeat_period)
+    out.push_back(E + ".master_heartbeat_timeout = " + Seconds(d.master_heartbeat_timeout) +
+                  " s is not allowed: it must exceed can.master_heartbeat_period = " +
+                  Seconds(master_heartbeat_period) + " s");
+  for (const std::string& p : safety::Problems(joint_limits, L))
+    if (p.find("is missing") == std::string::npos) out.push_back(p);
   // The braking distance is computed with limits.braking_deceleration: the drive must brake at
   // least that hard, or the supervisor's stopping point is too optimistic.
-  if (std::isfinite(limits.braking_deceleration_rad_s2) &&
-      std::isfinite(drive.quick_stop_deceleration_rad_s2) &&
-      limits.braking_deceleration_rad_s2 > drive.quick_stop_deceleration_rad_s2)
+  if (std::isfinite(joint_limits.braking_deceleration_rad_s2) &&
+      std::isfinite(joint_drive.quick_stop_deceleration_rad_s2) &&
+      joint_limits.braking_deceleration_rad_s2 > joint_drive.quick_stop_deceleration_rad_s2)
     out.push_back(
-        "limits.braking_deceleration = " + FormatNumber(limits.braking_deceleration_rad_s2) +
-        " rad/s^2 is above epos2.quick_stop_deceleration = " +
-        FormatNumber(drive.quick_stop_deceleration_rad_s2) +
+        L + "braking_deceleration = " + FormatNumber(joint_limits.braking_deceleration_rad_s2) +
+        " rad/s^2 is above " + E +
+        ".quick_stop_deceleration = " + FormatNumber(joint_drive.quick_stop_deceleration_rad_s2) +
         " rad/s^2: the drive brakes with the latter, so the braking distance would be "
         "underestimated; make it <= the drive's");
-  if (SetpointKind() == safety::SetpointKind::kPosition && std::isfinite(limits.setpoint_rate) &&
-      approach_speed_rad_s > limits.setpoint_rate)
+  if (SetpointKindOf(joint_drive.mode) == safety::SetpointKind::kPosition &&
+      std::isfinite(joint_limits.setpoint_rate) &&
+      approach_speed_rad_s > joint_limits.setpoint_rate)
     out.push_back("start.approach_speed = " + FormatNumber(approach_speed_rad_s) +
-                  " rad/s is above limits.setpoint_rate = " + FormatNumber(limits.setpoint_rate) +
+                  " rad/s is above " + L +
+                  "setpoint_rate = " + FormatNumber(joint_limits.setpoint_rate) +
                   " rad/s: the approach would trip the supervisor");
-  if (std::isfinite(limits.velocity_rad_s) && approach_speed_rad_s > limits.velocity_rad_s)
+  if (std::isfinite(joint_limits.velocity_rad_s) &&
+      approach_speed_rad_s > joint_limits.velocity_rad_s)
     out.push_back("start.approach_speed = " + FormatNumber(approach_speed_rad_s) +
-                  " rad/s is above limits.velocity = " + FormatNumber(limits.velocity_rad_s) +
-                  " rad/s");
+                  " rad/s is above " + L +
+                  "velocity = " + FormatNumber(joint_limits.velocity_rad_s) + " rad/s");
+  return out;
+}
+
+std::vector<std::string> JointRigConfig::Problems() const {
+  // Values given but wrong follow the missing ones.
+  std::vector<std::string> out = KeyProblems(false);
+  std::vector<std::string> common = CommonRules();
+  std::vector<std::string> joint = JointRules(drive, limits, "");
+  // The order of the sentences the wrist's users know: the drive's, the addresses, then the rest.
+  auto move_if = [&](std::vector<std::string>& from, auto&& test) {
+    for (std::string& p : from)
+      if (!p.empty() && test(p)) {
+        out.push_back(std::move(p));
+        p.clear();
+      }
+  };
+  move_if(joint, [](const std::string& p) {
+    return p.rfind("epos2: ", 0) == 0 || p.rfind("epos2.node_id", 0) == 0;
+  });
+  move_if(common, [](const std::string& p) {
+    return p.rfind("netft.address", 0) == 0 || p.rfind("can.uri", 0) == 0;
+  });
+  move_if(joint, [](const std::string& p) { return p.rfind("epos2.master_heartbeat", 0) == 0; });
+  if (!std::isnan(mapping.sign))
+    for (const std::string& p : world::Problems(mapping, "sensor_to_joint.")) out.push_back(p);
+  move_if(joint, [](const std::string& p) {
+    return p.rfind("limits.", 0) == 0 && p.find("braking_deceleration =") == std::string::npos;
+  });
+  move_if(common, [](const std::string&) { return true; });
+  move_if(joint, [](const std::string&) { return true; });
   return out;
 }
 

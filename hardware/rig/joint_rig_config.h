@@ -113,6 +113,23 @@ struct JointRigConfig {
   /// cannelloni host) that is unspecified (0.0.0.0/8), broadcast (255.255.255.255), multicast
   /// (224.0.0.0/4) or reserved (240.0.0.0/4).
   std::vector<std::string> Problems() const;
+  /// The problems of what every robot's rig shares — the bus, the sensor, the tare, real time,
+  /// start and stop (the sections can, netft, tare, realtime, start, stop) — leaving the drive,
+  /// the limits and the sensor's mapping to the robot's own config (an arm's two joints).
+  std::vector<std::string> CommonProblems() const;
+  /// Whether `key` is in one of the common sections (can, netft, tare, realtime, start, stop).
+  static bool IsCommonKey(std::string_view key);
+  /// The rules of one joint's drive and limits against these settings (the master's node id and
+  /// heartbeat, the approach speed), each sentence naming its key with `prefix` ("joint1.":
+  /// "joint1.epos2.node_id"); the limits' missing values are left to the key table.
+  std::vector<std::string> JointRules(const epos2::Epos2Config& joint_drive,
+                                      const safety::SafetyLimits& joint_limits,
+                                      const std::string& prefix) const;
+  /// The key table's part of Problems(): required keys unset, values outside their key's range
+  /// (`common_only`: of the common sections alone).
+  std::vector<std::string> KeyProblems(bool common_only) const;
+  /// CommonProblems()'s rules between keys (addresses, the sync timeout, the tare's length).
+  std::vector<std::string> CommonRules() const;
   /// The NetFtClient's options (host, ports, calibration). Throws std::invalid_argument for a bad
   /// calibration.
   netft::NetFtClient::Options SensorOptions() const;

@@ -75,14 +75,19 @@ struct RigRunReport {
   /// The phase it was detected in: "approach", "tare", "control" or "stop ramp"; the fault's time
   /// counts from that phase's start (the control loop's is the controller's time).
   std::string fault_phase;
+  /// The node whose drive or check latched the fault (its EMCY, lost heartbeat, restart, a
+  /// breach of its limits); 0 for the robot's own causes (the sensor, the hand, the loop) or none.
+  int fault_node_id = 0;
   /// The phase the run ended in: the one a failure, a fault or a stop request ended, or the last
   /// one ("stop") of a completed run.
   std::string phase;
   RigStopRecord stop;                  ///< a stop request, if one came (stop.requested)
   std::vector<RigPhaseRecord> phases;  ///< every phase the run went through, in order
   bool quick_stop_sent = false;
-  long quick_stop_tick = -1;      ///< the tick the quick stop went out in
-  std::string final_drive_state;  ///< the drive's state after the stop
+  long quick_stop_tick = -1;  ///< the tick the quick stop went out in
+  /// The drive's state after the stop; with several, "joint J (node N): state" of each, ";
+  /// "-joined.
+  std::string final_drive_state;
   PreflightReport preflight;
   realtime::RealTimePrivilegeReport privileges;
   realtime::TickLatencySummary latency;  ///< of the control loop

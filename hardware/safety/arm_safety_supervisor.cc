@@ -8,12 +8,7 @@
 #include <string>
 
 namespace forcesync::hardware::safety {
-namespace {
-
-// A joint's limits as its supervisor checks them inside the arm's: the interaction, the sensor
-// and the deadlines are the arm's (its sample carries neutral values there), so their limits are
-// set to values those neutral samples pass, and only the joint's own limits can be wrong.
-SafetyLimits JointLimits(SafetyLimits l) {
+SafetyLimits ArmJointLimits(SafetyLimits l) {
   l.contact_force_n = 1.0;
   l.contact_lever_arm_m = 1.0;
   l.external_torque_nm = std::numeric_limits<double>::max();
@@ -21,8 +16,6 @@ SafetyLimits JointLimits(SafetyLimits l) {
   l.deadline_misses = std::numeric_limits<int>::max();
   return l;
 }
-
-}  // namespace
 
 ArmSafetySupervisor::ArmSafetySupervisor(const std::vector<Joint>& joints,
                                          const WorkspaceLimits& workspace, double period_s)
@@ -39,7 +32,7 @@ ArmSafetySupervisor::ArmSafetySupervisor(const std::vector<Joint>& joints,
       if (joints[k].node_id == id)
         problems.push_back(who + "node id " + std::to_string(id) + " is joint " +
                            std::to_string(k + 1) + "'s too: the nodes on one bus need their own");
-    for (const std::string& p : Problems(JointLimits(joints[j].limits), "limits."))
+    for (const std::string& p : Problems(ArmJointLimits(joints[j].limits), "limits."))
       problems.push_back(who + p);
   }
   for (const std::string& p : Problems(workspace, "workspace.")) problems.push_back(p);
@@ -53,7 +46,7 @@ ArmSafetySupervisor::ArmSafetySupervisor(const std::vector<Joint>& joints,
   }
   joints_.reserve(joints.size());
   for (const Joint& j : joints) {
-    joints_.emplace_back(JointLimits(j.limits), j.kind, period_s);
+    joints_.emplace_back(ArmJointLimits(j.limits), j.kind, period_s);
     node_ids_.push_back(j.node_id);
   }
   scratch_.resize(joints.size());

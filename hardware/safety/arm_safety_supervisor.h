@@ -31,6 +31,11 @@ struct ArmSafetySample {
   long consecutive_deadline_misses = 0;
 };
 
+/// A joint's limits as its supervisor checks them inside an arm's: the interaction, the sensor and
+/// the deadlines are the arm's (the joint's sample carries neutral values there), so their limits
+/// are set to values those neutral samples pass, and only the joint's own limits can be wrong.
+SafetyLimits ArmJointLimits(SafetyLimits limits);
+
 /// The safety supervisor of an arm driven in real time: one SafetySupervisor per joint (its
 /// drive's health, its angle with the braking distance, velocity, current, its command's limits
 /// and rate; SafetySupervisor's checks 1, 2, 4 and 6) and the arm's own checks, in this order (the

@@ -7,6 +7,11 @@
 namespace forcesync::hardware::safety {
 
 std::vector<std::string> Problems(const WorkspaceLimits& l, const std::string& prefix) {
+  return Problems(l, prefix, prefix);
+}
+
+std::vector<std::string> Problems(const WorkspaceLimits& l, const std::string& prefix,
+                                  const std::string& interaction_prefix) {
   std::vector<std::string> out;
   auto edges = [&](const char* low_name, double low, const char* high_name, double high) {
     bool both = true;
@@ -27,9 +32,9 @@ std::vector<std::string> Problems(const WorkspaceLimits& l, const std::string& p
   };
   edges("x_min", l.x_min_m, "x_max", l.x_max_m);
   edges("y_min", l.y_min_m, "y_max", l.y_max_m);
-  AddPositiveLimitProblem(&out, prefix + "contact_force", l.contact_force_n, "N");
-  AddPositiveLimitProblem(&out, prefix + "sensor_age", l.sensor_age_s, "s");
-  AddAtLeastOneProblem(&out, prefix + "deadline_misses", l.deadline_misses);
+  AddPositiveLimitProblem(&out, interaction_prefix + "contact_force", l.contact_force_n, "N");
+  AddPositiveLimitProblem(&out, interaction_prefix + "sensor_age", l.sensor_age_s, "s");
+  AddAtLeastOneProblem(&out, interaction_prefix + "deadline_misses", l.deadline_misses);
   return out;
 }
 

@@ -41,5 +41,9 @@ struct WorkspaceLimits {
 /// Every violated rule of `limits`, one sentence each naming the field (`prefix` + field, e.g.
 /// "workspace.x_min"), its value and what is allowed; a region edge not set is "missing".
 std::vector<std::string> Problems(const WorkspaceLimits& limits, const std::string& prefix = "");
+/// The same with the region's fields named by `prefix` ("workspace.") and the others
+/// (contact_force, sensor_age, deadline_misses) by `interaction_prefix` ("limits.").
+std::vector<std::string> Problems(const WorkspaceLimits& limits, const std::string& prefix,
+                                  const std::string& interaction_prefix);
 
 }  // namespace forcesync::hardware::safety

@@ -1,30 +1,35 @@
 #pragma once
 
+#include <span>
+
 namespace forcesync::hardware::world {
 
-/// What the joint block does with this tick's command.
+/// What the joint blocks do with this tick's commands: one decision for every joint of the
+/// robot, so that no joint moves on a command its neighbour's check refused.
 struct CommandDecision {
   enum class Action {
-    kSend,       ///< send `value` (the controller's setpoint, or a value the gate put in its place)
-    kQuickStop,  ///< send the drive's quick stop instead (the gate latched a fault)
-    kNone,       ///< send nothing (the drive is already stopping)
+    kSend,       ///< send every joint's setpoint as reviewed
+    kQuickStop,  ///< send every drive's quick stop instead (the gate latched a fault)
+    kNone,       ///< send nothing (the drives are already stopping)
   };
   Action action = Action::kSend;
-  double value = 0.0;
 };
 
-/// Reviews the command of every tick in the joint block's publish, just before it goes to the
-/// drive: the place where the safety supervisor stands between the controller and the motor (the
-/// rig implements it). Review() must not block or allocate; Sent() reports what happened.
+/// Reviews the commands of every tick in the joint block's publish, just before they go to the
+/// drives: the place where the safety supervisor stands between the controller and the motors
+/// (the rig implements it). A block drives one joint (the wrist) or all of a robot's joints (the
+/// arm) and hands the gate every command of the tick at once. Review() must not block or
+/// allocate; Sent() reports what happened.
 class CommandGate {
  public:
   virtual ~CommandGate() = default;
-  /// `time_s`: the tick's time [s] from the start of the run; `setpoint`: the controller's
-  /// command in the drive's unit (rad, rad/s or A).
-  virtual CommandDecision Review(double time_s, double setpoint) = 0;
-  /// After the block acted on the decision: `accepted` false if the drive class refused the
-  /// value or the bus refused the frame.
-  virtual void Sent(const CommandDecision& decision, bool accepted) = 0;
+  /// `time_s`: the tick's time [s] from the start of the run; `setpoints`: the controller's
+  /// command of each joint in its drive's unit (rad, rad/s or A), in the rig's joint order.
+  virtual CommandDecision Review(double time_s, std::span<const double> setpoints) = 0;
+  /// After the block acted on the decision: `accepted` false if a drive class refused its value
+  /// or the bus refused a frame.
+  virtual void Sent(const CommandDecision& decision, std::span<const double> setpoints,
+                    bool accepted) = 0;
 };
 
 }  // namespace forcesync::hardware::world

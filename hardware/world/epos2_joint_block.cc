@@ -36,13 +36,14 @@ void Epos2JointBlock::Latch(const Context& c, std::span<double>) const {
 }
 
 void Epos2JointBlock::Publish(const Context& c) const {
-  const CommandDecision decision = gate_.Review(c.time(), EvalInput(c, setpoint_));
+  const double setpoint[1] = {EvalInput(c, setpoint_)};
+  const CommandDecision decision = gate_.Review(c.time(), setpoint);
   bool accepted = true;
   switch (decision.action) {
     case CommandDecision::Action::kSend:
       accepted = drive_.config().mode == epos2::Epos2Mode::kCurrent
-                     ? drive_.SendCurrentSetpoint(decision.value)
-                     : drive_.SendSetpoint(decision.value);
+                     ? drive_.SendCurrentSetpoint(setpoint[0])
+                     : drive_.SendSetpoint(setpoint[0]);
       break;
     case CommandDecision::Action::kQuickStop:
       drive_.RequestQuickStop(epos2::Epos2Drive::Clock::now());
@@ -50,7 +51,7 @@ void Epos2JointBlock::Publish(const Context& c) const {
     case CommandDecision::Action::kNone:
       break;
   }
-  gate_.Sent(decision, accepted);
+  gate_.Sent(decision, setpoint, accepted);
 }
 
 }  // namespace forcesync::hardware::world

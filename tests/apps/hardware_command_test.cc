@@ -253,14 +253,14 @@ TEST_F(HardwareCommand, AMissingUsbCanAdapterIsOneLineAndStatus2) {
       << o.err;
 }
 
-TEST_F(HardwareCommand, ARigWithoutHardwareIsRefusedNamingTheRigsThatHaveOne) {
+// The wrist's rig file is not the arm's: every key the arm's robot needs is named, nothing written.
+// (A rig without hardware is refused naming the rigs that have one: ThirdRigTest.)
+TEST_F(HardwareCommand, TheWristsRigFileForTheArmIsRefusedNamingTheArmsKeys) {
   const fs::path out = dir_ / "out";
   const Outcome o = Run({"hardware", "--rig", "arm", "--config", rig_file_.string(), "--out",
                          out.string(), "--no-plots"});
   EXPECT_EQ(o.status, 2) << o.err;
-  EXPECT_EQ(CountLines(o.err), 1) << o.err;
-  EXPECT_NE(o.err.find("--rig arm: this rig has no robot to run on"), std::string::npos) << o.err;
-  EXPECT_NE(o.err.find("rigs with hardware: wrist"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("unknown key 'drive.mode'"), std::string::npos) << o.err;
   EXPECT_FALSE(fs::exists(out));
 }
 

@@ -16,6 +16,7 @@
 #include "diagrams/loop_keys.h"
 #include "diagrams/outer_loop.h"
 #include "plants/joint_human_limb.h"
+#include "study/hardware_run.h"
 #include "study/loop_linearization.h"
 #include "study/loop_run.h"
 #include "study/mpi_session.h"
@@ -249,6 +250,20 @@ TEST(ThirdRigTest, WhatTheRigDoesNotDefineIsRefusedNamingTheRig) {
     FAIL() << "planned a study the rig does not have";
   } catch (const study::UsageError& e) {
     EXPECT_NE(std::string(e.what()).find("mass-spring"), std::string::npos) << e.what();
+  }
+  // No robot: a hardware run is refused before anything is read, naming the rigs that have one.
+  EXPECT_EQ(Mass().hardware(), nullptr);
+  try {
+    study::HardwareRequest request;
+    request.config_file = "rig.yaml";
+    request.out = "out";
+    study::PlanHardwareRun(Mass(), request);
+    FAIL() << "planned a hardware run of a rig without hardware";
+  } catch (const study::UsageError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("--rig mass-spring: this rig has no robot to run on"), std::string::npos)
+        << what;
+    EXPECT_NE(what.find("rigs with hardware: arm, wrist"), std::string::npos) << what;
   }
   // A key of another rig is not one of its keys.
   std::unique_ptr<RigConfig> config = Mass().NewConfig();

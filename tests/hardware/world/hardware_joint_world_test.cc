@@ -44,14 +44,15 @@ epos2::Epos2UnitConfig Units() {
 /// A gate that records what it was asked and answers as told.
 class RecordingGate final : public CommandGate {
  public:
-  CommandDecision Review(double t, double setpoint) override {
+  CommandDecision Review(double t, std::span<const double> setpoint) override {
     times.push_back(t);
-    setpoints.push_back(setpoint);
-    if (quick_stop_from >= 0 && t >= quick_stop_from)
-      return {CommandDecision::Action::kQuickStop, 0};
-    return {CommandDecision::Action::kSend, setpoint};
+    setpoints.push_back(setpoint[0]);
+    if (quick_stop_from >= 0 && t >= quick_stop_from) return {CommandDecision::Action::kQuickStop};
+    return {CommandDecision::Action::kSend};
   }
-  void Sent(const CommandDecision&, bool a) override { accepted.push_back(a); }
+  void Sent(const CommandDecision&, std::span<const double>, bool a) override {
+    accepted.push_back(a);
+  }
   std::vector<double> times, setpoints;
   std::vector<bool> accepted;
   double quick_stop_from = -1;
