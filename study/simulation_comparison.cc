@@ -18,12 +18,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// t, θ and τ of a trajectory.csv, by their header names.
+// t, the position and the force of a trajectory.csv, by their header names.
 struct Series {
-  std::vector<double> t, theta, tau;
+  std::vector<double> t, position, force;
 };
 
-Series ReadSeries(const fs::path& file) {
+Series ReadSeries(const fs::path& file, const ComparedSignals& signals) {
   std::optional<config::CsvRows> rows;
   try {
     rows.emplace(file);
@@ -39,13 +39,13 @@ Series ReadSeries(const fs::path& file) {
   };
   if (!next()) throw std::runtime_error(file.string() + ": empty");
   const std::vector<std::string> names(rows->fields().begin(), rows->fields().end());
-  auto column = [&](const char* name) {
+  auto column = [&](const std::string& name) {
     const auto it = std::find(names.begin(), names.end(), name);
     if (it == names.end())
       throw std::runtime_error(file.string() + ": no column '" + name + "' in its header");
     return static_cast<std::size_t>(it - names.begin());
   };
-  const std::size_t ct = column("t"), cth = column("theta"), ctau = column("tau");
+  const std::size_t ct = column("t"), cth = column(signals.position), ctau = column(signals.force);
   Series s;
   std::vector<double> row;
   while (next()) {
@@ -61,8 +61,8 @@ Series ReadSeries(const fs::path& file) {
       row.push_back(*v);
     }
     s.t.push_back(row[ct]);
-    s.theta.push_back(row[cth]);
-    s.tau.push_back(row[ctau]);
+    s.position.push_back(row[cth]);
+    s.force.push_back(row[ctau]);
   }
   if (s.t.size() < 2) throw std::runtime_error(file.string() + ": fewer than two rows");
   return s;
@@ -161,19 +161,34 @@ SimulationComparison CompareWithSimulation(const fs::path& hardware_dir,
                                            const fs::path& emulator_log, double angle_resolution,
                                            double torque_resolution, double averaging_window_s,
                                            double loop_gain, bool timing_modelled) {
+  ComparedSignals wrist;
+  wrist.position_resolution = angle_resolution;
+  wrist.force_resolution = torque_resolution;
+  return CompareWithSimulation(hardware_dir, simulation_dir, emulator_log, wrist,
+                               averaging_window_s, loop_gain, timing_modelled);
+}
+
+SimulationComparison CompareWithSimulation(const fs::path& hardware_dir,
+                                           const fs::path& simulation_dir,
+                                           const fs::path& emulator_log,
+                                           const ComparedSignals& signals,
+                                           double averaging_window_s, double loop_gain,
+                                           bool timing_modelled) {
+  const double angle_resolution = signals.position_resolution;
+  const double torque_resolution = signals.force_resolution;
   auto check = [](double v, const char* name) {
     if (!std::isfinite(v) || v < 0)
       throw std::invalid_argument(std::string(name) + " = " + std::to_string(v) +
                                   ": must be finite and >= 0");
   };
-  check(angle_resolution, "angle_resolution");
-  check(torque_resolution, "torque_resolution");
+  check(angle_resolution, "the position's resolution");
+  check(torque_resolution, "the force's resolution");
   check(averaging_window_s, "averaging_window_s");
   if (!std::isfinite(loop_gain) || loop_gain < 1)
     throw std::invalid_argument("loop_gain = " + std::to_string(loop_gain) +
                                 ": must be finite and >= 1");
-  const Series hw = ReadSeries(hardware_dir / "trajectory.csv");
-  const Series sim = ReadSeries(simulation_dir / "trajectory.csv");
+  const Series hw = ReadSeries(hardware_dir / "trajectory.csv", signals);
+  const Series sim = ReadSeries(simulation_dir / "trajectory.csv", signals);
   const nlohmann::json summary = ReadJson(hardware_dir / "summary.json");
   std::optional<nlohmann::json> stop, world_start;
   if (!emulator_log.empty()) {
@@ -195,6 +210,7 @@ SimulationComparison CompareWithSimulation(const fs::path& hardware_dir,
       throw std::runtime_error(emulator_log.string() + ": no stop line (has the emulator ended?)");
   }
   SimulationComparison c;
+  c.signals = signals;
   c.timing =
       TimingDifferencesOf(summary, stop ? &*stop : nullptr, world_start ? &*world_start : nullptr);
   const double period_hw = hw.t[1] - hw.t[0], period_sim = sim.t[1] - sim.t[0];
@@ -211,25 +227,29 @@ SimulationComparison CompareWithSimulation(const fs::path& hardware_dir,
   const double delta = c.timing.Total();
   c.window_ticks = std::max(1, static_cast<int>(std::lround(averaging_window_s / period_sim)));
   c.loop_gain = loop_gain;
-  c.angle =
-      Agree(sim.t, hw.theta, sim.theta, n, c.window_ticks, delta, angle_resolution, loop_gain);
-  c.torque = Agree(sim.t, hw.tau, sim.tau, n, c.window_ticks, delta, torque_resolution, loop_gain);
+  c.position = Agree(sim.t, hw.position, sim.position, n, c.window_ticks, delta, angle_resolution,
+                     loop_gain);
+  c.force =
+      Agree(sim.t, hw.force, sim.force, n, c.window_ticks, delta, torque_resolution, loop_gain);
   return c;
 }
 
 std::string SimulationComparison::Describe() const {
-  char text[1024];
+  const ComparedSignals& n = signals;
+  const char *x = n.position.c_str(), *xu = n.position_unit.c_str(), *f = n.force.c_str(),
+             *fu = n.force_unit.c_str();
+  char text[1400];
   std::snprintf(
       text, sizeof text,
-      "%ld ticks (hardware %.3f s of %.3f s), means over %d ticks: max |dtheta| %.3g rad at %.3f s "
-      "(tolerance %.3g rad = %.3g x (max|thetadot| %.3g rad/s x delta + 1 count)), max |dtau| "
-      "%.3g N m at %.3f s (tolerance %.3g N m = %.3g x (max|taudot| %.3g N m/s x delta + 1 "
-      "count)); delta %.2f ms = "
-      "period %.2f + sample age %.2f + command latency %.2f + emulator stall %.2f + start "
-      "offset %.2f ms%s: %s",
-      ticks_compared, hardware_duration_s, simulated_duration_s, window_ticks, angle.max_error,
-      angle.at_s, angle.tolerance, loop_gain, angle.max_rate, torque.max_error, torque.at_s,
-      torque.tolerance, loop_gain, torque.max_rate, 1e3 * timing.Total(), 1e3 * timing.period_s,
+      "%ld ticks (hardware %.3f s of %.3f s), means over %d ticks: max |d%s| %.3g %s at %.3f s "
+      "(tolerance %.3g %s = %.3g x (max|%sdot| %.3g %s/s x delta + 1 count)), max |d%s| %.3g %s "
+      "at %.3f s (tolerance %.3g %s = %.3g x (max|%sdot| %.3g %s/s x delta + 1 count)); delta "
+      "%.2f ms = period %.2f + sample age %.2f + command latency %.2f + emulator stall %.2f + "
+      "start offset %.2f ms%s: %s",
+      ticks_compared, hardware_duration_s, simulated_duration_s, window_ticks, x,
+      position.max_error, xu, position.at_s, position.tolerance, xu, loop_gain, x,
+      position.max_rate, xu, f, force.max_error, fu, force.at_s, force.tolerance, fu, loop_gain, f,
+      force.max_rate, fu, 1e3 * timing.Total(), 1e3 * timing.period_s,
       1e3 * timing.max_sample_age_s, 1e3 * timing.max_command_latency_s,
       1e3 * timing.emulator_stall_s, 1e3 * timing.start_offset_s,
       timing.modelled ? " (the period and the latency within it modelled: not in delta)" : "",
@@ -256,8 +276,8 @@ nlohmann::json SimulationComparison::ToJson() const {
             {"emulator_stall", timing.emulator_stall_s},
             {"start_offset", timing.start_offset_s},
             {"modelled", timing.modelled}}},
-          {"theta", signal(angle)},
-          {"tau", signal(torque)},
+          {signals.position, signal(position)},
+          {signals.force, signal(force)},
           {"pass", pass()}};
 }
 

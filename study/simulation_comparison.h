@@ -61,31 +61,44 @@ struct SignalAgreement {
   bool pass() const { return max_error <= tolerance; }
 };
 
+/// The two signals a comparison holds the runs to: the rig's position and interaction force, by
+/// their trajectory.csv columns (the rig's TrajectoryRoles::position and ::force: the wrist's
+/// `theta` [rad] and `tau` [N m], the arm's `x` [m] and `f` [N]), each with what one count of its
+/// measurement is worth (the wrist: one encoder count, one Net F/T torque count; the arm: the tip's
+/// move for one count of each joint, one Net F/T force count).
+struct ComparedSignals {
+  std::string position = "theta", force = "tau";
+  std::string position_unit = "rad", force_unit = "N m";
+  double position_resolution = 0.0, force_resolution = 0.0;
+};
+
 /// A hardware run (on the robot or against `forcesync emulate`) compared with
-/// `forcesync simulate --rig wrist` of the same configuration, tick by tick, in the angle θ [rad]
-/// and the external torque τ [N m] (trajectory.csv's `theta` and `tau`).
+/// `forcesync simulate` of the same rig and configuration, tick by tick, in the rig's position
+/// and interaction force (ComparedSignals: the wrist's angle θ [rad] and external torque τ [N m],
+/// the arm's tip x [m] and force f [N]).
 ///
 /// The tolerance (docs/running_on_the_robot.md, "Comparing with the simulation"): the two runs
 /// are the same controller against the same world model whose signals are shifted in time by at
 /// most δ = HardwareTimingDifferences::Total(). A signal s shifted by ≤ δ differs by
 /// ≤ max|ṡ|·δ; the loop carries the difference on with a gain G, so the runs differ by at most
 ///   tolerance(s) = G·(max|ṡ|·δ + one count of s),
-/// one count being 2π/(4·lines·gear) for θ and one Net F/T count for τ. G = 2 for a loop
-/// without memory (the shift enters twice, through the angle and through the torque feedback,
-/// and the loop is stable); the learning law (20) adds each period's difference to the next
-/// one's with the contraction ρ = 1/(1 + γ k_h) per period, so G = 2/(1 − ρ) =
-/// 2(1 + γ k_h)/(γ k_h) for it (4.78 for the wrist's γ = 0.36, k_h = 2).
-/// Both signals are compared as trailing means over `averaging_window_s` (the shift argument
-/// holds for the means as for the samples): on the rig the drive's position loop takes each
-/// setpoint up at a phase of its own cycle and acts on one-count steps of its encoder, which
-/// makes the joint dither by a few counts at the drive's rate and the human's damping turn that
-/// into torque ripple the simulation, ticked in phase, does not have. A window of the impedance
-/// model's time constant M_d/C_d (12.5 ms for the wrist) keeps everything the controller can
-/// respond to; the comparison starts at the first full window. It is not a fit: nothing of the
-/// hardware run enters the tolerance except its measured timing.
+/// one count being 2π/(4·lines·gear) for θ and one Net F/T count for τ (for the arm's x the tip's
+/// move for one count of each joint, (2 l1 + … ) bounded by Σ|∂x/∂q_j|, and one count for f). G = 2
+/// for a loop without memory (the shift enters twice, through the angle and through the torque
+/// feedback, and the loop is stable); the learning law (20) adds each period's difference to the
+/// next one's with the contraction ρ = 1/(1 + γ k_h) per period, so G = 2/(1 − ρ) = 2(1 + γ k_h)/(γ
+/// k_h) for it (4.78 for the wrist's γ = 0.36, k_h = 2). Both signals are compared as trailing
+/// means over `averaging_window_s` (the shift argument holds for the means as for the samples): on
+/// the rig the drive's position loop takes each setpoint up at a phase of its own cycle and acts on
+/// one-count steps of its encoder, which makes the joint dither by a few counts at the drive's rate
+/// and the human's damping turn that into torque ripple the simulation, ticked in phase, does not
+/// have. A window of the impedance model's time constant M_d/C_d (12.5 ms for the wrist) keeps
+/// everything the controller can respond to; the comparison starts at the first full window. It is
+/// not a fit: nothing of the hardware run enters the tolerance except its measured timing.
 struct SimulationComparison {
   HardwareTimingDifferences timing;
-  SignalAgreement angle, torque;
+  ComparedSignals signals;
+  SignalAgreement position, force;
   double hardware_duration_s = 0.0;  ///< the hardware trajectory's last t
   double simulated_duration_s = 0.0;
   long ticks_compared = 0;
@@ -93,7 +106,7 @@ struct SimulationComparison {
   double loop_gain = 2;  ///< G
   /// Both signals within tolerance over the whole simulated length.
   bool pass() const {
-    return angle.pass() && torque.pass() && hardware_duration_s >= simulated_duration_s - 1e-9;
+    return position.pass() && force.pass() && hardware_duration_s >= simulated_duration_s - 1e-9;
   }
   /// One paragraph: the figures, the tolerances, δ and its parts.
   std::string Describe() const;
@@ -103,13 +116,20 @@ struct SimulationComparison {
 /// Compares `hardware_dir` (trajectory.csv + summary.json of `forcesync hardware`) with
 /// `simulation_dir` (trajectory.csv of `forcesync simulate --rig wrist`). `emulator_log`, if not
 /// empty, is `forcesync emulate`'s JSON-lines log (its "stop" and world "start" lines).
-/// `angle_resolution` [rad] and `torque_resolution` [N m] are one count of each measurement;
+/// `signals` names the columns and one count of each measurement (resolutions ≥ 0);
 /// `averaging_window_s` ≥ 0 (0 or less than a period: sample by sample); `loop_gain` G ≥ 1 (2,
 /// or the learning law's 2(1 + γ k_h)/(γ k_h)). `timing_modelled`: the simulation ran with the
 /// hardware run's timing (HardwareTimingDifferences::modelled; δ without the parts it models).
 /// Throws std::runtime_error naming the file and
 /// what is wrong (missing, no such column, a different period), std::invalid_argument for a
 /// negative or non-finite window or resolution, or a gain below 1.
+SimulationComparison CompareWithSimulation(const std::filesystem::path& hardware_dir,
+                                           const std::filesystem::path& simulation_dir,
+                                           const std::filesystem::path& emulator_log,
+                                           const ComparedSignals& signals,
+                                           double averaging_window_s, double loop_gain,
+                                           bool timing_modelled = false);
+/// The wrist's signals (theta, tau) with these resolutions.
 SimulationComparison CompareWithSimulation(const std::filesystem::path& hardware_dir,
                                            const std::filesystem::path& simulation_dir,
                                            const std::filesystem::path& emulator_log,

@@ -215,8 +215,8 @@ class HardwareAgainstEmulate : public ::testing::Test {
               << " (rate " << l["miss_rate"] << ")\n";
     const std::string key = transport + "_" + scenario;
     ::testing::Test::RecordProperty(key + "_delta_ms", std::to_string(1e3 * c.timing.Total()));
-    ::testing::Test::RecordProperty(key + "_max_dtheta", std::to_string(c.angle.max_error));
-    ::testing::Test::RecordProperty(key + "_max_dtau", std::to_string(c.torque.max_error));
+    ::testing::Test::RecordProperty(key + "_max_dtheta", std::to_string(c.position.max_error));
+    ::testing::Test::RecordProperty(key + "_max_dtau", std::to_string(c.force.max_error));
     ::testing::Test::RecordProperty(key + "_wake_up_p99_us", l["wake_up"]["p99"].dump());
     ::testing::Test::RecordProperty(key + "_miss_rate", l["miss_rate"].dump());
     EXPECT_EQ(c.ticks_compared, l["ticks"].get<long>());
@@ -290,23 +290,24 @@ TEST_F(HardwareAgainstEmulate, SlowCannelloniTheRunsOwnTimingInTheModelTightensT
       "(x%.2f), tolerance %.3g -> %.3g rad; max |dtau| %.3g -> %.3g N m (x%.2f), tolerance "
       "%.3g -> %.3g N m\n",
       1e3 * plain.timing.Total(), 1e3 * model.timing.Total(),
-      plain.timing.Total() / model.timing.Total(), plain.angle.max_error, model.angle.max_error,
-      plain.angle.max_error / model.angle.max_error, plain.angle.tolerance, model.angle.tolerance,
-      plain.torque.max_error, model.torque.max_error,
-      plain.torque.max_error / model.torque.max_error, plain.torque.tolerance,
-      model.torque.tolerance);
+      plain.timing.Total() / model.timing.Total(), plain.position.max_error,
+      model.position.max_error, plain.position.max_error / model.position.max_error,
+      plain.position.tolerance, model.position.tolerance, plain.force.max_error,
+      model.force.max_error, plain.force.max_error / model.force.max_error, plain.force.tolerance,
+      model.force.tolerance);
   ::testing::Test::RecordProperty("modelled_delta_ms", std::to_string(1e3 * model.timing.Total()));
-  ::testing::Test::RecordProperty("modelled_max_dtheta", std::to_string(model.angle.max_error));
-  ::testing::Test::RecordProperty("modelled_max_dtau", std::to_string(model.torque.max_error));
-  ::testing::Test::RecordProperty("modelled_theta_inside_tolerance_x",
-                                  std::to_string(model.angle.tolerance / model.angle.max_error));
+  ::testing::Test::RecordProperty("modelled_max_dtheta", std::to_string(model.position.max_error));
+  ::testing::Test::RecordProperty("modelled_max_dtau", std::to_string(model.force.max_error));
+  ::testing::Test::RecordProperty(
+      "modelled_theta_inside_tolerance_x",
+      std::to_string(model.position.tolerance / model.position.max_error));
   ::testing::Test::RecordProperty("modelled_tau_inside_tolerance_x",
-                                  std::to_string(model.torque.tolerance / model.torque.max_error));
+                                  std::to_string(model.force.tolerance / model.force.max_error));
   std::printf(
       "[ figures  ] with the run's timing: max |dtheta| %.3g of its tolerance, max |dtau| "
       "%.3g of its tolerance\n",
-      model.angle.max_error / model.angle.tolerance,
-      model.torque.max_error / model.torque.tolerance);
+      model.position.max_error / model.position.tolerance,
+      model.force.max_error / model.force.tolerance);
   EXPECT_LT(model.timing.Total(), plain.timing.Total());
   EXPECT_TRUE(model.pass()) << model.Describe();
   // Whether θ itself gets closer is not asserted: with a δ of ~10 ms both runs differ by about

@@ -79,11 +79,11 @@ TEST_F(SimulationComparisonTest, TheTimingDifferencesAddUpFromTheSummary) {
   EXPECT_DOUBLE_EQ(c.timing.emulator_stall_s, 0.0);
   EXPECT_NEAR(c.timing.Total(), 0.005, 1e-15);
   // max|θ̇| = 0.2 rad/s and max|τ̇| = 1 N m/s (differenced at 1 ms: within 1e-6 of them).
-  EXPECT_NEAR(c.angle.max_rate, 0.2, 1e-6);
-  EXPECT_NEAR(c.torque.max_rate, 1.0, 1e-6);
-  EXPECT_NEAR(c.angle.tolerance, 2 * (c.angle.max_rate * 0.005 + kAngleCount), 1e-15);
-  EXPECT_NEAR(c.torque.tolerance, 2 * (c.torque.max_rate * 0.005 + kTorqueCount), 1e-15);
-  EXPECT_EQ(c.angle.max_error, 0.0);
+  EXPECT_NEAR(c.position.max_rate, 0.2, 1e-6);
+  EXPECT_NEAR(c.force.max_rate, 1.0, 1e-6);
+  EXPECT_NEAR(c.position.tolerance, 2 * (c.position.max_rate * 0.005 + kAngleCount), 1e-15);
+  EXPECT_NEAR(c.force.tolerance, 2 * (c.force.max_rate * 0.005 + kTorqueCount), 1e-15);
+  EXPECT_EQ(c.position.max_error, 0.0);
   EXPECT_EQ(c.ticks_compared, 2001);
   EXPECT_TRUE(c.pass()) << c.Describe();
 }
@@ -98,7 +98,8 @@ TEST_F(SimulationComparisonTest, TheModelledTimingLeavesDeltaButALatencyBeyondTh
       dir_ / "hw", dir_ / "sim", {}, kAngleCount, kTorqueCount, 0.0, 2.0, true);
   EXPECT_TRUE(modelled.timing.modelled);
   EXPECT_NEAR(modelled.timing.Total(), 0.003, 1e-15);
-  EXPECT_NEAR(modelled.angle.tolerance, 2 * (modelled.angle.max_rate * 0.003 + kAngleCount), 1e-15);
+  EXPECT_NEAR(modelled.position.tolerance, 2 * (modelled.position.max_rate * 0.003 + kAngleCount),
+              1e-15);
   EXPECT_NE(modelled.Describe().find("modelled"), std::string::npos) << modelled.Describe();
   EXPECT_EQ(modelled.ToJson()["timing"]["modelled"], true);
   WriteSummary(0.003, 0.002, 3500.0);  // a tick 2.5 ms late
@@ -116,8 +117,8 @@ TEST_F(SimulationComparisonTest, AHardwareRunLateByLessThanDeltaAgrees) {
       [&](double t) { return Torque(t - late); });
   const SimulationComparison c = Compare();
   EXPECT_TRUE(c.pass()) << c.Describe();
-  EXPECT_GT(c.angle.max_error, 0.9 * 0.2 * late);  // the shift is seen, not lost
-  EXPECT_LE(c.torque.max_error, 1.0 * late + 1e-12);
+  EXPECT_GT(c.position.max_error, 0.9 * 0.2 * late);  // the shift is seen, not lost
+  EXPECT_LE(c.force.max_error, 1.0 * late + 1e-12);
 }
 
 TEST_F(SimulationComparisonTest, LateByMoreThanTwiceDeltaOrOffsetDisagrees) {
@@ -126,20 +127,20 @@ TEST_F(SimulationComparisonTest, LateByMoreThanTwiceDeltaOrOffsetDisagrees) {
   WriteTrajectory(
       dir_ / "hw", 2001, kPeriod, [&](double t) { return Angle(t - late); }, Torque);
   SimulationComparison c = Compare();
-  EXPECT_FALSE(c.angle.pass()) << c.Describe();
-  EXPECT_TRUE(c.torque.pass());
+  EXPECT_FALSE(c.position.pass()) << c.Describe();
+  EXPECT_TRUE(c.force.pass());
   EXPECT_FALSE(c.pass());
   EXPECT_NE(c.Describe().find("DISAGREE"), std::string::npos);
   // The learning law's gain 2(1 + γ k_h)/(γ k_h) = 4.78 (γ = 0.36, k_h = 2) holds 12 ms.
   c = Compare({}, 0.0, 2 * (1 + 0.36 * 2) / (0.36 * 2));
-  EXPECT_TRUE(c.angle.pass()) << c.Describe();
-  EXPECT_NEAR(c.angle.tolerance, 4.7778 * (0.2 * 0.005 + kAngleCount), 1e-4);
+  EXPECT_TRUE(c.position.pass()) << c.Describe();
+  EXPECT_NEAR(c.position.tolerance, 4.7778 * (0.2 * 0.005 + kAngleCount), 1e-4);
   EXPECT_THROW(Compare({}, 0.0, 0.5), std::invalid_argument);
 
   WriteTrajectory(dir_ / "hw", 2001, kPeriod, Angle, [](double t) { return Torque(t) + 0.02; });
   c = Compare();
-  EXPECT_FALSE(c.torque.pass());
-  EXPECT_NEAR(c.torque.max_error, 0.02, 1e-12);
+  EXPECT_FALSE(c.force.pass());
+  EXPECT_NEAR(c.force.max_error, 0.02, 1e-12);
 }
 
 TEST_F(SimulationComparisonTest, TheEmulatorsStallAndStartOffsetWidenDelta) {
@@ -168,15 +169,15 @@ TEST_F(SimulationComparisonTest, TheMeansRemoveTheDitherNotAnOffset) {
                   [&](double t) { return Torque(t) + dither(t); });
   SimulationComparison c = Compare({}, 0.0);
   EXPECT_EQ(c.window_ticks, 1);
-  EXPECT_FALSE(c.torque.pass()) << c.Describe();    // 0.03 > 2 × 1 N m/s × 5 ms
+  EXPECT_FALSE(c.force.pass()) << c.Describe();     // 0.03 > 2 × 1 N m/s × 5 ms
   EXPECT_EQ(Compare({}, 0.0126).window_ticks, 13);  // 12.6 ms at 1 ms, rounded
   c = Compare({}, 0.012);
   EXPECT_EQ(c.window_ticks, 12);
-  EXPECT_TRUE(c.torque.pass()) << c.Describe();
+  EXPECT_TRUE(c.force.pass()) << c.Describe();
   EXPECT_NE(c.Describe().find("means over 12 ticks"), std::string::npos);
 
   WriteTrajectory(dir_ / "hw", 2001, kPeriod, Angle, [](double t) { return Torque(t) + 0.02; });
-  EXPECT_FALSE(Compare({}, 0.012).torque.pass());
+  EXPECT_FALSE(Compare({}, 0.012).force.pass());
   EXPECT_THROW(Compare({}, -1.0), std::invalid_argument);
 }
 
@@ -184,8 +185,8 @@ TEST_F(SimulationComparisonTest, ARunCutShortDoesNotAgree) {
   WriteSummary();
   WriteTrajectory(dir_ / "hw", 1500, kPeriod, Angle, Torque);
   const SimulationComparison c = Compare();
-  EXPECT_TRUE(c.angle.pass());
-  EXPECT_TRUE(c.torque.pass());
+  EXPECT_TRUE(c.position.pass());
+  EXPECT_TRUE(c.force.pass());
   EXPECT_EQ(c.ticks_compared, 1500);
   EXPECT_FALSE(c.pass()) << c.Describe();
   EXPECT_NE(c.Describe().find("hardware 1.499 s of 2.000 s"), std::string::npos) << c.Describe();
@@ -196,7 +197,7 @@ TEST_F(SimulationComparisonTest, ANanInTheHardwareRunIsTheLargestError) {
   WriteTrajectory(
       dir_ / "hw", 2001, kPeriod, [](double t) { return t > 1.0 ? NAN : Angle(t); }, Torque);
   const SimulationComparison c = Compare();
-  EXPECT_TRUE(std::isinf(c.angle.max_error));
+  EXPECT_TRUE(std::isinf(c.position.max_error));
   EXPECT_FALSE(c.pass());
 }
 
