@@ -152,6 +152,12 @@ MeasuredLatency ReadMeasuredLatency(const std::string& path, const std::string& 
   return m;
 }
 
+namespace {
+// The finite differences with h and 4h of a column that jumps (∝ 1/h) disagree by 3/4; a smooth
+// column's disagree by O(h). Above this, the column is a jump.
+constexpr double kJumpDisagreement = 0.5;
+}  // namespace
+
 StabilityMargin PredictStabilityMargin(const RigDefinition& rig,
                                        const diagrams::RigConfig& controller,
                                        const MeasuredLatency* measured) {
@@ -223,6 +229,23 @@ StabilityMargin PredictStabilityMargin(const RigDefinition& rig,
   std::optional<Eigen::VectorXd> reference;
   try {
     const LoopLinearization own = LinearizeLoop(rig, *c, linearization);
+    // A map that jumps at the operating point (a column of the finite differences growing as
+    // 1/h: with h and 4h they disagree by 3/4 — a sgn term of the laws switching at f = 0) has
+    // no derivative there; an instability its linearisation shows comes through the jump and
+    // says nothing about the loop (the arm's network law at rest: radius 407, its run settles).
+    const Eigen::VectorXd& rough = own.map.column_disagreement;
+    Eigen::Index jump = 0;
+    if (!own.stable() && rough.size() > 0 && rough.maxCoeff(&jump) > kJumpDisagreement) {
+      m.predicted = false;
+      m.not_predicted = Printf(
+          "the tick map jumps at the equilibrium (the finite differences with h and 4h disagree "
+          "by %.2f in the column of %s: a sgn term switching at rest), where its linearisation "
+          "(transversal radius %.3g) cannot judge the loop; robust.boundary_layer > 0 makes the "
+          "laws smooth there",
+          rough[jump], own.map.names[static_cast<size_t>(jump)].c_str(),
+          own.modes.transversal_radius);
+      return done();
+    }
     reference = own.map.x0;
     m.stable = own.stable();
     m.transversal_radius = own.modes.transversal_radius;

@@ -22,6 +22,12 @@
 # ---------------------------------------------------------------- the controller (as `simulate --rig arm`)
 controller:
   period: 0.001
+robust:                             # the combination docs/stability_analysis.md chose ("The learning
+  boundary_layer: 0.05              # case for 600 s"): on the emulated robot the paper's leak-free
+  inner_sigma: 0.1                  # inner loop (7) drifts on the drives' quantised measurements
+                                    # (periodic/learning: Y^_1 4x the simulation's by 15 s, then the
+                                    # joints ring at the current limit, measured); give `simulate`
+                                    # the same two keys to compare (docs/running_on_the_robot.md §9)
 
 # ---------------------------------------------------------------- the CAN bus (set from what the emulator printed)
 can:

@@ -1,7 +1,8 @@
 // `forcesync hardware` against `forcesync emulate`, both as a user runs them (two real processes,
 // the CAN bus on the emulator's pseudo-terminal (slcan) or on UDP loopback (cannelloni), the
-// Net F/T box on UDP loopback), at 1 kHz for each wrist case's full length, compared tick by
-// tick with `forcesync simulate --rig wrist` of the same configuration (study::
+// Net F/T box on UDP loopback), at 1 kHz for each case's full length of each rig with a robot
+// (the wrist: one EPOS2; the arm: two EPOS2 on one bus in current mode, the Net F/T at the hand),
+// compared tick by tick with `forcesync simulate` of the same rig and configuration (study::
 // CompareWithSimulation: the tolerance follows from the timing each run measured). And: the
 // drive faults by itself when our heartbeat stops (the hardware process held by SIGSTOP), in the
 // emulator's log, and the run ends in a fault with its data kept.
@@ -49,12 +50,42 @@ constexpr double kTorqueCount = 1e-6;
 // The wrist's impedance model's time constant M_d/C_d = 0.01/0.8 s: the means the comparison
 // holds the two runs to (study/simulation_comparison.h).
 constexpr double kWindow = 0.01 / 0.8;
+
+// A rig with a robot, as these tests run it: its emulator and rig file, the signals compared and
+// one count of each, the comparison's window and the learning law's γ k_h (both runs' defaults).
+struct RigUnderTest {
+  std::string name, rig_file;
+  study::ComparedSignals signals;
+  double window_s = 0.0;
+  double gamma_k_h = 0.0;
+  /// The rig file's controller keys that differ from the defaults, for `simulate` to run the
+  /// same configuration ("--set", "key=value", …).
+  std::vector<std::string> controller_sets = {};
+};
+
+RigUnderTest Wrist() {
+  RigUnderTest r{"wrist", "examples/rigs/emulated_wrist.yaml", {}, kWindow, 0.36 * 2.0};
+  r.signals.position_resolution = kAngleCount;
+  r.signals.force_resolution = kTorqueCount;
+  return r;
+}
+
+// The arm of examples/rigs/emulated_arm.yaml: x moves by at most (|∂x/∂q1| + |∂x/∂q2|) · one
+// count ≤ (l1 + 2 l2) · 2π/(4·500·50) for one count of each joint (l1 = l2 = 0.2 m); one Net F/T
+// force count (counts_per_force 1e6); M_d/C_d = 1.5/150 s; γ k_h = 0.01 · 50 N/m.
+RigUnderTest Arm() {
+  RigUnderTest r{"arm", "examples/rigs/emulated_arm.yaml", {}, 1.5 / 150.0, 0.01 * 50.0};
+  r.signals = {"x", "f", "m", "N", (0.2 + 2 * 0.2) * kAngleCount, 1e-6};
+  // The robust combination emulated_arm.yaml runs (docs/stability_analysis.md's chosen one).
+  r.controller_sets = {"--set", "robust.boundary_layer=0.05", "--set", "robust.inner_sigma=0.1"};
+  return r;
+}
+
 // The loop's gain on a timing difference (study/simulation_comparison.h): 2, and for the
-// learning law 2/(1 − ρ), ρ = 1/(1 + γ k_h) its contraction per period (γ = 0.36 learning.gamma,
-// k_h = 2 N m/rad human.k_h, the defaults both runs use).
-double LoopGain(const std::string& controller) {
-  const double gamma_k_h = 0.36 * 2.0;
-  return controller == "learning" ? 2.0 * (1.0 + gamma_k_h) / gamma_k_h : 2.0;
+// learning law 2/(1 − ρ), ρ = 1/(1 + γ k_h) its contraction per period (the wrist: γ = 0.36,
+// k_h = 2 N m/rad, G = 4.78; the arm: γ = 0.01, k_h = 50 N/m, G = 6).
+double LoopGain(const RigUnderTest& rig, const std::string& controller) {
+  return controller == "learning" ? 2.0 * (1.0 + rig.gamma_k_h) / rig.gamma_k_h : 2.0;
 }
 
 class HardwareAgainstEmulate : public ::testing::Test {
@@ -74,7 +105,7 @@ class HardwareAgainstEmulate : public ::testing::Test {
     const std::string can =
         transport == "slcan" ? std::string("slcan:pty")
                              : "cannelloni:127.0.0.1:" + std::to_string(master_port) + "?local=0";
-    std::vector<std::string> args{"--rig",      "wrist",
+    std::vector<std::string> args{"--rig",      rig_.name,
                                   "--can",      can,
                                   "--netft",    "127.0.0.1:0",
                                   "--log",      (dir / "emulate.jsonl").string(),
@@ -96,17 +127,18 @@ class HardwareAgainstEmulate : public ::testing::Test {
   std::vector<std::string> HardwareArgs(const fs::path& out, const std::string& scenario,
                                         const std::string& controller,
                                         const std::vector<std::string>& endpoints) {
-    std::vector<std::string> args{
-        "hardware",
-        "--config",
-        std::string(FORCESYNC_SOURCE_DIR) + "/examples/rigs/emulated_wrist.yaml",
-        "--scenario",
-        scenario,
-        "--controller",
-        controller,
-        "--no-plots",
-        "--out",
-        out.string()};
+    std::vector<std::string> args{"hardware",
+                                  "--rig",
+                                  rig_.name,
+                                  "--config",
+                                  std::string(FORCESYNC_SOURCE_DIR) + "/" + rig_.rig_file,
+                                  "--scenario",
+                                  scenario,
+                                  "--controller",
+                                  controller,
+                                  "--no-plots",
+                                  "--out",
+                                  out.string()};
     args.insert(args.end(), endpoints.begin(), endpoints.end());
     return args;
   }
@@ -143,12 +175,13 @@ class HardwareAgainstEmulate : public ::testing::Test {
            std::to_string(static_cast<int>(std::lround(1e3 * feedback_age))) + " ms old";
   }
   // A simulation of the case (`extra`: more simulate arguments) into `dir`/out.
-  static void Simulate(const fs::path& dir, const std::string& scenario,
-                       const std::string& controller, std::vector<std::string> extra = {}) {
+  void Simulate(const fs::path& dir, const std::string& scenario, const std::string& controller,
+                std::vector<std::string> extra = {}) {
     fs::create_directories(dir);
     std::vector<std::string> args{
-        "simulate",     "--rig",    "wrist",      "--scenario", scenario,
+        "simulate",     "--rig",    rig_.name,    "--scenario", scenario,
         "--controller", controller, "--no-plots", "--out",      (dir / "out").string()};
+    args.insert(args.end(), rig_.controller_sets.begin(), rig_.controller_sets.end());
     args.insert(args.end(), extra.begin(), extra.end());
     const test::ProcessOutcome s = test::RunToEnd(FORCESYNC_BINARY, args, dir);
     ASSERT_EQ(s.status, 0) << s.err;
@@ -190,12 +223,13 @@ class HardwareAgainstEmulate : public ::testing::Test {
       }
       EXPECT_EQ(hw["outcome"], "completed") << hw["message"];
       const study::SimulationComparison c =
-          study::CompareWithSimulation(run / "hw", sim / "out", e.process->log_path(), kAngleCount,
-                                       kTorqueCount, kWindow, LoopGain(controller));
+          study::CompareWithSimulation(run / "hw", sim / "out", e.process->log_path(), rig_.signals,
+                                       rig_.window_s, LoopGain(rig_, controller));
       std::cout << "[ attempt  ] " << attempt << ": delta " << 1e3 * c.timing.Total() << " ms\n";
       if (!best || c.timing.Total() < best->comparison.timing.Total())
         best = Judged{c, hw, run, e.process->log_path()};
-      if (c.timing.Total() <= kTightDelta || scenario == "periodic") break;
+      if (c.timing.Total() <= kTightDelta || (scenario == "periodic" && rig_.name == "wrist"))
+        break;
     }
     if (!best) {
       ADD_FAILURE() << "every run ended in a timing fault or after a stall of the host: the "
@@ -208,15 +242,21 @@ class HardwareAgainstEmulate : public ::testing::Test {
       std::cout << "[ warning  ] no run with delta <= " << 1e3 * kTightDelta
                 << " ms: the host held the processes back; judged with delta "
                 << 1e3 * c.timing.Total() << " ms\n";
-    std::cout << "[ figures  ] " << transport << " " << scenario << " / " << controller << ": "
-              << c.Describe() << "; wake-up jitter p50 " << l["wake_up"]["p50"] << " us, p99 "
-              << l["wake_up"]["p99"] << " us, max " << l["wake_up"]["max"]
-              << " us; missed deadlines " << l["missed_deadlines"] << " of " << l["ticks"]
-              << " (rate " << l["miss_rate"] << ")\n";
-    const std::string key = transport + "_" + scenario;
+    std::cout << "[ figures  ] " << rig_.name << " " << transport << " " << scenario << " / "
+              << controller << ": " << c.Describe() << "; wake-up jitter p50 "
+              << l["wake_up"]["p50"] << " us, p99 " << l["wake_up"]["p99"] << " us, max "
+              << l["wake_up"]["max"] << " us; missed deadlines " << l["missed_deadlines"] << " of "
+              << l["ticks"] << " (rate " << l["miss_rate"] << ")\n";
+    const std::string key = rig_.name + "_" + transport + "_" + scenario;
     ::testing::Test::RecordProperty(key + "_delta_ms", std::to_string(1e3 * c.timing.Total()));
-    ::testing::Test::RecordProperty(key + "_max_dtheta", std::to_string(c.position.max_error));
-    ::testing::Test::RecordProperty(key + "_max_dtau", std::to_string(c.force.max_error));
+    ::testing::Test::RecordProperty(key + "_max_d" + rig_.signals.position,
+                                    std::to_string(c.position.max_error));
+    ::testing::Test::RecordProperty(key + "_max_d" + rig_.signals.force,
+                                    std::to_string(c.force.max_error));
+    ::testing::Test::RecordProperty(key + "_position_inside_tolerance_x",
+                                    std::to_string(c.position.tolerance / c.position.max_error));
+    ::testing::Test::RecordProperty(key + "_force_inside_tolerance_x",
+                                    std::to_string(c.force.tolerance / c.force.max_error));
     ::testing::Test::RecordProperty(key + "_wake_up_p99_us", l["wake_up"]["p99"].dump());
     ::testing::Test::RecordProperty(key + "_miss_rate", l["miss_rate"].dump());
     EXPECT_EQ(c.ticks_compared, l["ticks"].get<long>());
@@ -236,6 +276,7 @@ class HardwareAgainstEmulate : public ::testing::Test {
 
   forcesync::test::TestDirectory scratch_{"forcesync_hw_emulate"};
   fs::path dir_;
+  RigUnderTest rig_ = Wrist();
 };
 
 // The paper's three cases (EQUATIONS §7 / docs/wrist_experiment.md), each with its proposed
@@ -256,6 +297,34 @@ TEST_F(HardwareAgainstEmulate, SlowCannelloniPeriodicLearning) {
   RunCaseAndCompare("cannelloni", "periodic", "learning");
 }
 TEST_F(HardwareAgainstEmulate, SlowCannelloniArbitraryNn) {
+  RunCaseAndCompare("cannelloni", "arbitrary", "nn");
+}
+
+// The arm's three cases (Section 5.1, docs/controller_recipe.md): point-to-point 15 s, periodic
+// 20 s, arbitrary 4 s, each with its proposed law, on two EPOS2 in current mode (the inner loop's
+// joint torques as motor currents) with the Net F/T at the hand.
+TEST_F(HardwareAgainstEmulate, SlowArmSlcanPointToPointAdaptive) {
+  rig_ = Arm();
+  RunCaseAndCompare("slcan", "point-to-point", "adaptive");
+}
+TEST_F(HardwareAgainstEmulate, SlowArmSlcanPeriodicLearning) {
+  rig_ = Arm();
+  RunCaseAndCompare("slcan", "periodic", "learning");
+}
+TEST_F(HardwareAgainstEmulate, SlowArmSlcanArbitraryNn) {
+  rig_ = Arm();
+  RunCaseAndCompare("slcan", "arbitrary", "nn");
+}
+TEST_F(HardwareAgainstEmulate, SlowArmCannelloniPointToPointAdaptive) {
+  rig_ = Arm();
+  RunCaseAndCompare("cannelloni", "point-to-point", "adaptive");
+}
+TEST_F(HardwareAgainstEmulate, SlowArmCannelloniPeriodicLearning) {
+  rig_ = Arm();
+  RunCaseAndCompare("cannelloni", "periodic", "learning");
+}
+TEST_F(HardwareAgainstEmulate, SlowArmCannelloniArbitraryNn) {
+  rig_ = Arm();
   RunCaseAndCompare("cannelloni", "arbitrary", "nn");
 }
 
@@ -282,8 +351,8 @@ TEST_F(HardwareAgainstEmulate, SlowCannelloniTheRunsOwnTimingInTheModelTightensT
            {"--set", "timing.angle_delay=1", "--set",
             "timing.from=" + (best->run / "hw/latency.csv").string()});
   const study::SimulationComparison model =
-      study::CompareWithSimulation(best->run / "hw", timed / "out", best->emulator_log, kAngleCount,
-                                   kTorqueCount, kWindow, LoopGain("adaptive"), true);
+      study::CompareWithSimulation(best->run / "hw", timed / "out", best->emulator_log,
+                                   rig_.signals, rig_.window_s, LoopGain(rig_, "adaptive"), true);
   std::cout << "[ figures  ] with the run's timing in the model: " << model.Describe() << "\n";
   std::printf(
       "[ figures  ] delta %.2f -> %.2f ms (x%.2f tighter); max |dtheta| %.3g -> %.3g rad "
