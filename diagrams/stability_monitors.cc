@@ -407,7 +407,8 @@ StabilityReport StabilityMonitors::Report() const {
     r.measured_basis = "measured";
     r.model_basis = "model";
     r.basis_note =
-        "on the robot the interaction torque is measured and the intention is unknown: f, e = x - "
+        "on the robot the interaction force (the wrist's torque) is measured and the intention is "
+        "unknown: f, e = x - "
         "x_d, their integrals, e -> 0, f -> 0, the states and the estimates are as measured; V, "
         "its inequalities and the L2 budget use the model's intention x_h(t) and human "
         "parameters (c_h, k1, k2, k_h of the config), so they hold for the robot only as far as "

@@ -81,6 +81,21 @@ std::unique_ptr<study::HardwareSetup> ArmHardware::NewSetup() const {
   return std::make_unique<ArmRigSetup>();
 }
 
+std::vector<std::string> ArmHardware::SetModelTiming(diagrams::RigConfig* config,
+                                                     std::optional<double> command_latency,
+                                                     const std::string& flag) const {
+  if (command_latency)
+    throw study::UsageError(flag +
+                            ": the arm's simulated model has no command latency to set (its "
+                            "controller commands the joint torques at the tick)");
+  diagrams::ArmConfig& c = diagrams::AsArm(*config);
+  if (c.arm.backend == plants::ArmBackend::kClosedForm) return {};
+  c.arm.backend = plants::ArmBackend::kClosedForm;
+  return {
+      "arm.backend = analytic: the prediction linearises the closed-form arm (the Simbody "
+      "arm's equations, to ~1e-13, and the arm the emulator plays)"};
+}
+
 bool ArmHardware::IsWorldKey(std::string_view key) const {
   for (const char* prefix : {"human.", "sensor.", "integrator."})
     if (key.rfind(prefix, 0) == 0) return true;

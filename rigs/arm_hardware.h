@@ -15,6 +15,12 @@ class ArmHardware final : public study::RigHardware {
   std::unique_ptr<study::HardwareSetup> NewSetup() const override;
   /// human.*, sensor.*, integrator.* and arm.backend: the simulated world's alone.
   bool IsWorldKey(std::string_view key) const override;
+  /// The prediction's model is the closed-form arm (arm.backend = analytic: the Simbody arm's
+  /// equations, to ~1e-13; 30x faster to linearise, and the arm the emulator plays);
+  /// the arm's model has no command latency, so a measured one is refused naming `flag`.
+  std::vector<std::string> SetModelTiming(diagrams::RigConfig* config,
+                                          std::optional<double> command_latency,
+                                          const std::string& flag) const override;
 };
 
 }  // namespace forcesync::rigs

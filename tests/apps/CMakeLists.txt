@@ -15,7 +15,7 @@ if(TARGET forcesync)
   # separate property arguments. "cli" comes from the directory property instead.
   set_property(DIRECTORY APPEND PROPERTY LABELS cli)
   gtest_discover_tests(apps_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
-    TEST_FILTER "-*Slow*:HardwareAgainstEmulate.*:HardwareStop.*:HardwareCommandWithEmulate.*:*ArmHardwareFaults*"
+    TEST_FILTER "-*Slow*:HardwareAgainstEmulate.*:HardwareStop.*:HardwareCommandWithEmulate.*:*ArmHardware*"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
     PROPERTIES LABELS unit TIMEOUT 120)
   gtest_discover_tests(apps_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
@@ -34,10 +34,11 @@ if(TARGET forcesync)
     TEST_FILTER "HardwareCommandWithEmulate.*"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
     PROPERTIES LABELS unit TIMEOUT 180 RUN_SERIAL TRUE)
-  # Each fault of either node of the arm against `forcesync emulate --rig arm` (a few seconds
-  # each): 1 kHz deadlines against the wall clock, so each runs alone.
+  # The arm against `forcesync emulate --rig arm` (each fault of either node, the dry run, the
+  # monitors, position mode; a few seconds each): 1 kHz deadlines against the wall clock, so each
+  # runs alone.
   gtest_discover_tests(apps_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
-    TEST_FILTER "*ArmHardwareFaults*"
+    TEST_FILTER "*ArmHardware*"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
     PROPERTIES LABELS unit TIMEOUT 180 RUN_SERIAL TRUE)
   # `forcesync hardware` against `forcesync emulate` at 1 kHz for each case's full length (≈ 15,

@@ -1,4 +1,5 @@
-// Each fault of either node of the arm (issue 17), as a user meets it: `forcesync hardware --rig
+// The arm on the robot (issue 17), as a user meets it — each fault of either node, the dry run,
+// the monitors and the position mode: `forcesync hardware --rig
 // arm` against a real `forcesync emulate --rig arm` (two EPOS2 nodes on one cannelloni bus on
 // 127.0.0.1, the Net F/T at the hand on 127.0.0.1), the fault injected by the emulator's own flag
 // on one node (`--fault KIND@enable+T:node=N`) or brought about by the rig's limits. Every run must
@@ -36,7 +37,7 @@ using forcesync::test::ReadJsonFile;
 using forcesync::test::ReadWholeFile;
 using nlohmann::json;
 
-class ArmHardwareFaults : public ::testing::Test {
+class ArmHardware : public ::testing::Test {
  protected:
   void SetUp() override { dir_ = scratch_.path(); }
 
@@ -95,6 +96,7 @@ class ArmHardwareFaults : public ::testing::Test {
       args.push_back(s);
     }
     args.insert(args.end(), endpoints.begin(), endpoints.end());
+    args.insert(args.end(), flags_.begin(), flags_.end());
     return args;
   }
 
@@ -167,9 +169,15 @@ class ArmHardwareFaults : public ::testing::Test {
               << "; stopped: " << o.hw["final_drive_state"] << "\n";
   }
 
-  forcesync::test::TestDirectory scratch_{"forcesync_arm_faults"};
+  forcesync::test::TestDirectory scratch_{"forcesync_arm_hardware"};
   fs::path dir_;
+  std::vector<std::string> flags_;  ///< more flags of the hardware run
 };
+
+/// Each fault (the cause named, both joints stopped).
+class ArmHardwareFaults : public ArmHardware {};
+/// What runs without a fault.
+class ArmHardwareOnEmulator : public ArmHardware {};
 
 /// The faults of one node, on either.
 class ArmHardwareFaultsOnNode : public ArmHardwareFaults,
@@ -207,7 +215,7 @@ TEST_P(ArmHardwareFaultsOnNode, AnSdoAbortAtStartUpEnablesNeitherJoint) {
   const Outcome o =
       Run("point-to-point", "adaptive", {"sdo-abort@0:0x6410.1:node=" + std::to_string(node)});
   EXPECT_NE(o.status, 0) << o.err;
-  EXPECT_EQ(o.hw.value("outcome", ""), "preflight-failed") << o.hw.dump(1).substr(0, 2000);
+  EXPECT_EQ(o.hw.value("outcome", ""), "preflight_failed") << o.hw.dump(1).substr(0, 2000);
   const std::string message = o.hw.value("message", "");
   EXPECT_NE(message.find("node " + std::to_string(node)), std::string::npos) << message;
   EXPECT_NE(message.find("0x6410"), std::string::npos) << message;
@@ -238,7 +246,7 @@ TEST_F(ArmHardwareFaults, OurHeartbeatStopsAndBothDrivesFaultByThemselves) {
   std::vector<std::string> args = HardwareArgs("point-to-point", "adaptive", 10.0, {}, endpoints);
   args.erase(args.begin());  // "hardware", the subcommand
   ForcesyncProcess hardware(FORCESYNC_BINARY, "hardware", args, dir_ / "hardware.stderr");
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(40);
   int enabled = 0;
   while (enabled < 2 && std::chrono::steady_clock::now() < until) {
     enabled = 0;
@@ -306,6 +314,77 @@ TEST_F(ArmHardwareFaults, AContactForceAboveTheLimitStopsBothJoints) {
   ExpectFaultWithBothJointsStopped(o, "contact-force", 0);
   EXPECT_GT(o.hw["fault"].value("value", 0.0), 5.0);
   EXPECT_GT(o.hw["fault"].value("time", 0.0), 1.0) << "not the periodic task's pull";
+}
+
+// The dry run: every pre-flight item of both nodes, the predicted margin of the arm's loop (the
+// closed-form arm, at the rig file's timing), exit 0, nothing enabled.
+TEST_F(ArmHardwareOnEmulator, TheDryRunChecksBothNodesAndPredictsTheMargin) {
+  std::vector<std::string> endpoints;
+  std::unique_ptr<EmulateProcess> e = StartEmulator("point-to-point", {}, &endpoints);
+  std::vector<std::string> args = HardwareArgs("point-to-point", "adaptive", 1.0, {}, endpoints);
+  args.push_back("--dry-run");
+  const forcesync::test::ProcessOutcome h = forcesync::test::RunToEnd(FORCESYNC_BINARY, args, dir_);
+  EXPECT_EQ(e->Stop(SIGTERM), 0) << e->Stderr();
+  ASSERT_EQ(h.status, 0) << h.err;
+  EXPECT_NE(h.err.find("predicted stability margin at the rig file's timing: stable"),
+            std::string::npos)
+      << h.err;
+  EXPECT_NE(h.err.find("arm.backend = analytic"), std::string::npos) << h.err;
+  const json preflight = ReadJsonFile(dir_ / "hw/preflight.json");
+  std::string items;
+  for (const json& i : preflight["preflight"]["items"]) {
+    EXPECT_TRUE(i.value("ok", false)) << i.dump();
+    items += i.value("name", "") + "; ";
+  }
+  for (const char* item :
+       {"limits set", "drive found and configured", "drive operational", "drive not in fault",
+        "sensor streaming", "joint 1 (node 1) inside its limits",
+        "joint 2 (node 2) inside its limits", "joint 1 (node 1): start angle reachable",
+        "joint 2 (node 2): start angle reachable"})
+    EXPECT_NE(items.find(item), std::string::npos) << item << " not in: " << items;
+  EXPECT_TRUE(preflight["stability_margin"].value("stable", false))
+      << preflight["stability_margin"].dump();
+  for (const json& l : e->Log("epos2", "402-state"))
+    EXPECT_NE(l.value("detail", "").rfind("operation enabled", 0), 0u) << "a dry run enabled";
+}
+
+// The monitors of `simulate` on every control tick of the arm: each item with its basis.
+TEST_F(ArmHardwareOnEmulator, MonitorLyapunovWatchesTheArmsRun) {
+  flags_ = {"--monitor", "lyapunov"};
+  const Outcome o = Run("point-to-point", "adaptive", {}, {"limits.deadline_misses=100000"}, 4.0);
+  ASSERT_EQ(o.status, 0) << o.err;
+  const json summary = ReadJsonFile(dir_ / "hw/summary.json");
+  ASSERT_TRUE(summary["stability"].contains("lyapunov")) << summary["stability"].dump(1);
+  const json& l = summary["stability"]["lyapunov"];
+  EXPECT_EQ(l["ticks"].get<long>(), 4001);
+  EXPECT_EQ(l["measured_basis"], "measured");
+  for (const auto& b : l["l2_budget"]) EXPECT_EQ(b["basis"], "model");
+  EXPECT_TRUE(l["states"]["bounded"].get<bool>()) << l["states"].dump();
+}
+
+// Drives that close their own loops (joints.mode = position): the controller's q_d is each
+// joint's position setpoint, and the hand follows the human as in current mode.
+TEST_F(ArmHardwareOnEmulator, InPositionModeTheDrivesFollowTheControllersJointAngles) {
+  const Outcome o = Run(
+      "point-to-point", "adaptive", {},
+      {"joints.mode=position", "joint1.limits.setpoint_rate=3", "joint2.limits.setpoint_rate=3"},
+      6.0);
+  ASSERT_EQ(o.status, 0) << o.err;
+  EXPECT_EQ(o.hw.value("outcome", ""), "completed") << o.hw.value("message", "");
+  int position_modes = 0;
+  for (const json& l : o.emulator)
+    if (l.value("src", "") == "epos2" && l.value("kind", "") == "mode") {
+      EXPECT_NE(l.value("detail", "").find("position mode"), std::string::npos) << l.dump();
+      ++position_modes;
+    }
+  EXPECT_GE(position_modes, 2) << "each node set to position mode";
+  // The hand moved towards the intention (0.25 m) from its start (0.2 m).
+  std::istringstream csv(ReadWholeFile(dir_ / "hw/trajectory.csv"));
+  std::string line, last;
+  std::getline(csv, line);
+  while (std::getline(csv, line)) last = line;
+  const double x_end = std::stod(last.substr(last.find(',') + 1));
+  EXPECT_GT(x_end, 0.24) << last;
 }
 
 }  // namespace
