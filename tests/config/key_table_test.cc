@@ -154,5 +154,143 @@ TEST(KeyTableTest, AKeyDeclaredTwiceIsADeclarationSlip) {
                std::logic_error);
 }
 
+// A config embedded twice (an arm's two joints with the wrist's keys): every entry of the inner
+// table rebased under a prefix reaches its own part.
+struct TwoSettings {
+  Settings left, right;
+};
+
+KeyTable<TwoSettings> RebasedTable() {
+  KeyTable<TwoSettings> t;
+  const KeyTable<Settings> inner = Table();
+  for (const KeyEntry<Settings>& e : inner.entries()) {
+    if (!e.replaced_by.empty()) continue;
+    t.Add(Rebased<TwoSettings>(
+        e, "left." + e.key, [](auto& c) -> auto& { return c.left; }));
+    t.Add(Rebased<TwoSettings>(
+        e, "right." + e.key, [](auto& c) -> auto& { return c.right; }));
+  }
+  return t;
+}
+
+TEST(KeyTableTest, ARebasedKeySetsAndReadsItsOwnPart) {
+  const KeyTable<TwoSettings> t = RebasedTable();
+  TwoSettings s;
+  EXPECT_EQ(t.Set(s, "left.law.gain", "2").key, "left.law.gain");
+  EXPECT_EQ(s.left.gain, 2.0);
+  EXPECT_EQ(s.right.gain, 1.0);
+  t.Set(s, "right.drive.mode", "fast");
+  EXPECT_EQ(s.right.mode, Mode::kFast);
+  EXPECT_EQ(s.left.mode, Mode::kSlow);
+  EXPECT_EQ(t.Find("right.drive.mode")->get(s), "fast");
+  EXPECT_EQ(t.Find("left.drive.mode")->get(s), "slow");
+  t.Set(s, "right.epos2.heartbeat", "0.05");
+  EXPECT_EQ(s.right.heartbeat.count(), 50);
+  EXPECT_EQ(t.Find("right.epos2.heartbeat")->get(s), "0.05");
+  EXPECT_FALSE(t.Has("law.gain"));  // only the rebased names
+}
+
+TEST(KeyTableTest, ARebasedKeyKeepsItsRangeHelpAndWhoReadsItAndIsNamedByItsNewKey) {
+  const KeyTable<TwoSettings> t = RebasedTable();
+  TwoSettings s;
+  // The setter's refusal names the key as it was given.
+  try {
+    t.Set(s, "left.sensor.delay", "101");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("left.sensor.delay"));
+  }
+  EXPECT_EQ(s.left.ticks, 3);
+  // The range is checked against the part's value, under the new name.
+  t.Set(s, "right.law.gain", "-1");
+  try {
+    t.CheckRanges(s);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "right.law.gain = -1 is out of range; allowed: > 0");
+  }
+  // Who reads it and when: the part's own controller and mode decide.
+  EXPECT_FALSE(t.InEffect(s, "left.law.gain"));
+  s.left.controller = "learning";
+  EXPECT_TRUE(t.InEffect(s, "left.law.gain"));
+  EXPECT_FALSE(t.InEffect(s, "right.law.gain"));
+  s.right.mode = Mode::kFast;
+  EXPECT_TRUE(t.InEffect(s, "right.sensor.delay"));
+  EXPECT_FALSE(t.InEffect(s, "left.sensor.delay"));
+  const std::vector<KeyInfo> infos = t.Infos(s);
+  ASSERT_EQ(infos.size(), 16u);
+  const auto info = [&](const std::string& key) {
+    for (const KeyInfo& i : infos)
+      if (i.key == key) return i;
+    ADD_FAILURE() << key;
+    return KeyInfo{};
+  };
+  EXPECT_EQ(info("left.law.gain").help, "gain");
+  EXPECT_EQ(info("left.law.gain").allowed, "> 0");
+  EXPECT_EQ(info("left.law.gain").used_by, "learning");
+  EXPECT_EQ(info("right.sensor.delay").used_by, "all; mode = fast");
+  EXPECT_EQ(info("right.law.gain").number, -1.0);
+  EXPECT_TRUE(info("left.epos2.heartbeat").required);
+  EXPECT_FALSE(info("left.law.gain").required);
+}
+
+// Required values the user must give start unset (a NaN number, an empty text).
+struct Rig {
+  double velocity = std::nan("");
+  double gain = 1.0;
+  double lever = std::nan("");
+  std::string uri;
+};
+
+KeyTable<Rig> RigTable() {
+  KeyTable<Rig> t;
+  t.Add(NumberKey<Rig>("limits.velocity", "|velocity| limit [rad/s]",
+                       [](Rig& r) -> double& { return r.velocity; })
+            .Allowed(Positive("rad/s"))
+            .Required());
+  t.Add(NumberKey<Rig>("law.gain", "gain", [](Rig& r) -> double& {
+          return r.gain;
+        }).Allowed(Positive()));
+  t.Add(NumberKey<Rig>("limits.lever", "optional lever [m]", [](Rig& r) -> double& {
+          return r.lever;
+        }).Allowed(Positive("m")));
+  t.Add(TextKey<Rig>("can.uri", "the CAN bus", [](Rig& r) -> std::string& {
+          return r.uri;
+        }).Required());
+  return t;
+}
+
+TEST(KeyTableTest, KeyTableProblemsNameEachRequiredKeyUnsetAndEachValueOutOfRange) {
+  const KeyTable<Rig> t = RigTable();
+  const auto all = [](const std::string&) { return true; };
+  Rig r;
+  EXPECT_EQ(KeyTableProblems(t, r, all),
+            (std::vector<std::string>{"limits.velocity is missing: |velocity| limit [rad/s]",
+                                      "can.uri is missing: the CAN bus"}));
+  t.Set(r, "limits.velocity", "-2");
+  t.Set(r, "law.gain", "0");
+  t.Set(r, "can.uri", "slcan:/dev/ttyACM0");
+  const std::vector<std::string> p = KeyTableProblems(t, r, all);
+  ASSERT_EQ(p.size(), 2u);
+  EXPECT_THAT(p[0], HasSubstr("limits.velocity = -2 is out of range; allowed: "));
+  EXPECT_EQ(p[1], "law.gain = 0 is out of range; allowed: > 0");
+  // An optional value left unset is no problem; given, it is ranged.
+  t.Set(r, "limits.velocity", "2");
+  t.Set(r, "law.gain", "1");
+  EXPECT_TRUE(KeyTableProblems(t, r, all).empty());
+  t.Set(r, "limits.lever", "-0.1");
+  EXPECT_THAT(KeyTableProblems(t, r, all),
+              ::testing::ElementsAre(HasSubstr("limits.lever = -0.1 is out of range")));
+}
+
+TEST(KeyTableTest, KeyTableProblemsLookOnlyAtTheKeysSelected) {
+  const KeyTable<Rig> t = RigTable();
+  Rig r;
+  r.gain = -1;
+  EXPECT_EQ(KeyTableProblems(t, r, [](const std::string& k) { return k.rfind("can.", 0) == 0; }),
+            std::vector<std::string>{"can.uri is missing: the CAN bus"});
+  EXPECT_TRUE(KeyTableProblems(t, r, [](const std::string&) { return false; }).empty());
+}
+
 }  // namespace
 }  // namespace forcesync::config

@@ -233,5 +233,104 @@ TEST_F(SimulationComparisonTest, BadFilesAreNamedWithWhatIsWrong) {
   ExpectThrowWith([&] { Compare(dir_ / "emulate.jsonl"); }, "no stop line");
 }
 
+// The arm's signals: its tip x [m] and force f [N], by their own columns. Both files also carry
+// theta and tau columns that disagree, which a comparison of x and f must not read.
+constexpr double kTipCount = 1e-5;    // the tip's move for one count of each joint [m]
+constexpr double kForceCount = 1e-6;  // one Net F/T force count [N]
+
+double TipX(double t) { return 0.2 + 0.05 * std::sin(t); }  // max |ẋ| 0.05 m/s
+double Force(double t) { return 2.0 * std::cos(2 * t); }    // max |ḟ| 4 N/s
+
+void WriteArmTrajectory(const fs::path& d, int rows, double shift, double theta_offset,
+                        bool with_f = true) {
+  std::ofstream out(d / "trajectory.csv");
+  out << "t,theta,tau,x,xdot" << (with_f ? ",f" : "") << "\n";
+  char line[160];
+  for (int i = 0; i < rows; ++i) {
+    const double t = i * kPeriod;
+    std::snprintf(line, sizeof line, "%.17g,%.17g,%.17g,%.17g,0", t, theta_offset + std::sin(t),
+                  -theta_offset, TipX(t - shift));
+    out << line;
+    if (with_f) {
+      std::snprintf(line, sizeof line, ",%.17g", Force(t - shift));
+      out << line;
+    }
+    out << "\n";
+  }
+}
+
+ComparedSignals ArmSignals() {
+  ComparedSignals s;
+  s.position = "x";
+  s.force = "f";
+  s.position_unit = "m";
+  s.force_unit = "N";
+  s.position_resolution = kTipCount;
+  s.force_resolution = kForceCount;
+  return s;
+}
+
+TEST_F(SimulationComparisonTest, TheComparedSignalsColumnsAreReadByTheirNames) {
+  WriteSummary();  // δ = 5 ms
+  WriteArmTrajectory(dir_ / "sim", 2001, 0.0, 0.0);
+  WriteArmTrajectory(dir_ / "hw", 2001, 0.004, 1.0);  // x and f 4 ms late; theta, tau off by 1
+  const SimulationComparison c =
+      CompareWithSimulation(dir_ / "hw", dir_ / "sim", {}, ArmSignals(), 0.0, 2.0);
+  EXPECT_TRUE(c.pass()) << c.Describe();
+  EXPECT_EQ(c.signals.position, "x");
+  EXPECT_NEAR(c.position.max_rate, 0.05, 1e-6);
+  EXPECT_NEAR(c.force.max_rate, 4.0, 1e-5);
+  EXPECT_DOUBLE_EQ(c.position.resolution, kTipCount);
+  EXPECT_DOUBLE_EQ(c.force.resolution, kForceCount);
+  EXPECT_NEAR(c.position.tolerance, 2 * (c.position.max_rate * 0.005 + kTipCount), 1e-15);
+  EXPECT_NEAR(c.force.tolerance, 2 * (c.force.max_rate * 0.005 + kForceCount), 1e-15);
+  EXPECT_GT(c.position.max_error, 0.9 * 0.05 * 0.004);  // the shift is seen
+  EXPECT_GT(c.force.max_error, 0.9 * 4.0 * 0.004);
+  // The same files by the wrist's names: theta and tau, which disagree by 1.
+  const SimulationComparison wrist = Compare();
+  EXPECT_FALSE(wrist.pass());
+  EXPECT_NEAR(wrist.position.max_error, 1.0, 1e-9);
+}
+
+TEST_F(SimulationComparisonTest, DescribeAndToJsonUseTheSignalsNamesAndUnits) {
+  WriteSummary();
+  WriteArmTrajectory(dir_ / "sim", 2001, 0.0, 0.0);
+  WriteArmTrajectory(dir_ / "hw", 2001, 0.0, 0.0);
+  const SimulationComparison c =
+      CompareWithSimulation(dir_ / "hw", dir_ / "sim", {}, ArmSignals(), 0.0, 2.0);
+  const std::string text = c.Describe();
+  for (const char* part :
+       {"max |dx| 0 m at", "max|xdot| 0.05 m/s", "max |df| 0 N at", "max|fdot| 4 N/s", ": agree"})
+    EXPECT_NE(text.find(part), std::string::npos) << part << " in " << text;
+  EXPECT_EQ(text.find("theta"), std::string::npos) << text;
+  EXPECT_EQ(text.find("rad"), std::string::npos) << text;
+  const nlohmann::json j = c.ToJson();
+  ASSERT_TRUE(j.contains("x")) << j.dump();
+  ASSERT_TRUE(j.contains("f")) << j.dump();
+  EXPECT_FALSE(j.contains("theta"));
+  EXPECT_FALSE(j.contains("tau"));
+  EXPECT_EQ(j["x"]["resolution"], kTipCount);
+  EXPECT_EQ(j["f"]["pass"], true);
+  EXPECT_NEAR(j["f"]["max_rate"].get<double>(), 4.0, 1e-5);
+}
+
+TEST_F(SimulationComparisonTest, AMissingColumnOfTheComparedSignalsIsNamed) {
+  WriteSummary();
+  WriteArmTrajectory(dir_ / "sim", 100, 0.0, 0.0);
+  WriteArmTrajectory(dir_ / "hw", 100, 0.0, 0.0, /*with_f=*/false);
+  ExpectThrowWith(
+      [&] { CompareWithSimulation(dir_ / "hw", dir_ / "sim", {}, ArmSignals(), 0.0, 2.0); },
+      "no column 'f'");
+  ComparedSignals bad = ArmSignals();
+  bad.position = "y";
+  WriteArmTrajectory(dir_ / "hw", 100, 0.0, 0.0);
+  ExpectThrowWith([&] { CompareWithSimulation(dir_ / "hw", dir_ / "sim", {}, bad, 0.0, 2.0); },
+                  "no column 'y'");
+  bad = ArmSignals();
+  bad.force_resolution = -1.0;
+  EXPECT_THROW(CompareWithSimulation(dir_ / "hw", dir_ / "sim", {}, bad, 0.0, 2.0),
+               std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace forcesync::study

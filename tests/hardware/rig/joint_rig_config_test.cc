@@ -190,6 +190,38 @@ TEST(JointRigConfig, KeysListEveryKeyWithItsValue) {
   }
 }
 
+// What every robot's rig shares: a config whose drive, limits and mapping are unset (an arm's,
+// whose joints have their own) has no common problems once its bus and sensor are given; an
+// unset can.uri and the rules between the common keys are named.
+TEST(JointRigConfig, CommonProblemsIgnoreTheDriveTheLimitsAndTheMappingButNotTheBus) {
+  JointRigConfig c;
+  c.SetValue("can.uri", "cannelloni:127.0.0.1:20000");
+  c.SetValue("netft.address", "127.0.0.1");
+  EXPECT_TRUE(c.CommonProblems().empty()) << c.CommonProblems().front();
+  // The whole config still misses the drive's, the limits' and the mapping's values.
+  const std::vector<std::string> all = c.Problems();
+  EXPECT_TRUE(Mentions(all, "epos2.encoder_lines is missing"));
+  EXPECT_TRUE(Mentions(all, "limits.velocity is missing"));
+  EXPECT_TRUE(Mentions(all, "sensor_to_joint.sign is missing"));
+  // Wrong values there are not the common part's either.
+  c.SetValue("limits.velocity", "-2");
+  c.SetValue("sensor_to_joint.sign", "2");
+  EXPECT_TRUE(c.CommonProblems().empty()) << c.CommonProblems().front();
+
+  JointRigConfig no_bus;
+  no_bus.SetValue("netft.address", "127.0.0.1");
+  const std::vector<std::string> p = no_bus.CommonProblems();
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_NE(p[0].find("can.uri is missing"), std::string::npos) << p[0];
+
+  // A rule between the common keys: fewer tare ticks than the tare needs.
+  c.SetValue("tare.duration", "0.05");
+  c.SetValue("tare.min_samples", "100");
+  EXPECT_TRUE(Mentions(c.CommonProblems(),
+                       "tare.duration = 0.05 s gives fewer ticks than "
+                       "tare.min_samples = 100"));
+}
+
 TEST(ReachabilityProblems, AMissingSlcanDeviceIsNamedBeforeAnythingIsOpened) {
   JointRigConfig c = Complete();
   c.SetValue("can.uri", "slcan:/dev/no-such-adapter-for-forcesync?bitrate=1000000");
