@@ -20,7 +20,7 @@ class ArmRigSetup final : public study::HardwareSetup {
   std::vector<std::string> Problems(const diagrams::RigConfig& controller) override {
     const diagrams::ArmConfig& c = diagrams::AsArm(controller);
     config_.rig.period_s = c.loop.controller_period;
-    config_.geometry = c.arm.parameters;
+    config_.geometry = {c.arm.parameters.l1, c.arm.parameters.l2};
     start_ = {c.arm.initial_q[0], c.arm.initial_q[1]};
     return config_.Problems();
   }

@@ -24,7 +24,8 @@ world::JointDriveTrain TrainOf(const epos2::Epos2Config& d) {
 }
 
 const std::array<RigMechanics::Joint, 2>& Checked(const std::array<RigMechanics::Joint, 2>& j,
-                                                  const world::SensorToHandMapping& hand) {
+                                                  const world::SensorToHandMapping& hand,
+                                                  const world::TwoLinkKinematics& geometry) {
   std::vector<std::string> problems;
   auto position = [](epos2::Epos2Mode m) {
     return m == epos2::Epos2Mode::kPosition || m == epos2::Epos2Mode::kProfilePosition;
@@ -40,6 +41,7 @@ const std::array<RigMechanics::Joint, 2>& Checked(const std::array<RigMechanics:
          world::Problems(TrainOf(j[k].drive), "joint" + std::to_string(k + 1) + ".epos2."))
       problems.push_back(p);
   for (const std::string& p : world::Problems(hand, "sensor_to_hand.")) problems.push_back(p);
+  for (const std::string& p : world::Problems(geometry, "arm.")) problems.push_back(p);
   if (!problems.empty()) {
     std::string text = "ArmMechanics:";
     for (const std::string& p : problems) text += "\n  " + p;
@@ -51,10 +53,10 @@ const std::array<RigMechanics::Joint, 2>& Checked(const std::array<RigMechanics:
 }  // namespace
 
 ArmMechanics::ArmMechanics(const std::array<Joint, 2>& joints,
-                           const plants::TwoLinkArmParameters& geometry,
+                           const world::TwoLinkKinematics& geometry,
                            const world::SensorToHandMapping& hand,
                            const safety::WorkspaceLimits& workspace, double period_s)
-    : joints_(Checked(joints, hand).begin(), joints.end()),
+    : joints_(Checked(joints, hand, geometry).begin(), joints.end()),
       trains_{TrainOf(joints[0].drive), TrainOf(joints[1].drive)},
       arm_(geometry),
       hand_(hand),
@@ -73,8 +75,8 @@ std::unique_ptr<systems::Diagram> ArmMechanics::BuildWorld(
     world::CommandGate& gate, double period_s) const {
   if (drives.size() != 2 || drives[0] == nullptr || drives[1] == nullptr)
     throw std::logic_error("ArmMechanics::BuildWorld: two drives expected");
-  return world::BuildHardwareArmWorld({drives[0], drives[1]}, trains_, arm_.parameters(), sensor,
-                                      hand_, gate, period_s);
+  return world::BuildHardwareArmWorld({drives[0], drives[1]}, trains_, arm_, sensor, hand_, gate,
+                                      period_s);
 }
 
 bool ArmMechanics::Check(std::span<const safety::SafetySample> joints) {
@@ -83,7 +85,7 @@ bool ArmMechanics::Check(std::span<const safety::SafetySample> joints) {
   const safety::SafetySample& first = joints[0];
   const Eigen::Vector2d q(joints[0].angle_rad, joints[1].angle_rad);
   const Eigen::Vector2d qdot(joints[0].velocity_rad_s, joints[1].velocity_rad_s);
-  const Eigen::Vector2d x = arm_.ForwardKinematics(q);
+  const Eigen::Vector2d x = arm_.Tip(q);
   const Eigen::Vector2d v = arm_.TipVelocity(q, qdot);
   safety::ArmSafetySample s;
   s.tick = first.tick;

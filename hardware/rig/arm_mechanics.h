@@ -7,7 +7,7 @@
 #include "hardware/safety/workspace_limits.h"
 #include "hardware/world/joint_drive_train.h"
 #include "hardware/world/sensor_to_hand_mapping.h"
-#include "plants/two_link_arm_model.h"
+#include "hardware/world/two_link_kinematics.h"
 
 namespace forcesync::hardware::rig {
 
@@ -28,7 +28,7 @@ namespace forcesync::hardware::rig {
 /// sensor's z axis, for the log only: the arm's controller takes the force).
 class ArmMechanics final : public RigMechanics {
  public:
-  ArmMechanics(const std::array<Joint, 2>& joints, const plants::TwoLinkArmParameters& geometry,
+  ArmMechanics(const std::array<Joint, 2>& joints, const world::TwoLinkKinematics& geometry,
                const world::SensorToHandMapping& hand, const safety::WorkspaceLimits& workspace,
                double period_s);
 
@@ -58,7 +58,7 @@ class ArmMechanics final : public RigMechanics {
  private:
   std::vector<Joint> joints_;
   std::array<world::JointDriveTrain, 2> trains_;
-  plants::TwoLinkArmModel arm_;
+  world::TwoLinkKinematics arm_;
   world::SensorToHandMapping hand_;
   safety::ArmSafetySupervisor supervisor_;
 };

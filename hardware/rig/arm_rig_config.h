@@ -11,7 +11,7 @@
 #include "hardware/rig/joint_rig_config.h"
 #include "hardware/safety/workspace_limits.h"
 #include "hardware/world/sensor_to_hand_mapping.h"
-#include "plants/two_link_arm_parameters.h"
+#include "hardware/world/two_link_kinematics.h"
 
 namespace forcesync::hardware::rig {
 
@@ -41,7 +41,7 @@ struct ArmRigConfig {
   epos2::Epos2Mode mode = epos2::Epos2Mode::kCurrent;  ///< joints.mode
   world::SensorToHandMapping hand;
   safety::WorkspaceLimits workspace;
-  plants::TwoLinkArmParameters geometry;  ///< the controller's l1, l2 (not a key)
+  world::TwoLinkKinematics geometry;  ///< the controller's arm.l1, arm.l2 (not a key)
 
   static const config::KeyTable<ArmRigConfig>& Table();
   /// Sets one value by its dotted key. std::invalid_argument naming the key and, for an unknown

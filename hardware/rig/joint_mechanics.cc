@@ -10,10 +10,22 @@ namespace forcesync::hardware::rig {
 
 using safety::SafetyFaultCause;
 
+namespace {
+const world::SensorToJointMapping& Checked(const world::SensorToJointMapping& m) {
+  const std::vector<std::string> problems = world::Problems(m, "sensor_to_joint.");
+  if (!problems.empty()) {
+    std::string text = "JointMechanics:";
+    for (const std::string& p : problems) text += "\n  " + p;
+    throw std::invalid_argument(text);
+  }
+  return m;
+}
+}  // namespace
+
 JointMechanics::JointMechanics(const epos2::Epos2Config& drive, const safety::SafetyLimits& limits,
                                const world::SensorToJointMapping& mapping, double period_s)
     : joints_{{drive, limits}},
-      mapping_(mapping),
+      mapping_(Checked(mapping)),
       supervisor_(limits, SetpointKindOf(drive.mode), period_s) {}
 
 std::unique_ptr<systems::Diagram> JointMechanics::BuildWorld(

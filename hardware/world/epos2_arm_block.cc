@@ -28,6 +28,16 @@ bool CurrentMode(const std::array<epos2::Epos2Drive*, 2>& drives, const std::str
   return current;
 }
 
+const TwoLinkKinematics& Kinematics(const TwoLinkKinematics& geometry, const std::string& name) {
+  std::vector<std::string> problems = Problems(geometry, "arm.");
+  if (!problems.empty()) {
+    std::string text = "Epos2ArmBlock '" + name + "':";
+    for (const std::string& p : problems) text += "\n  " + p;
+    throw std::invalid_argument(text);
+  }
+  return geometry;
+}
+
 template <class Range>
 void Within(const Range& problems, const std::string& what) {
   if (problems.empty()) return;
@@ -40,17 +50,14 @@ void Within(const Range& problems, const std::string& what) {
 
 Epos2ArmBlock::Epos2ArmBlock(std::string name, std::array<epos2::Epos2Drive*, 2> drives,
                              const std::array<JointDriveTrain, 2>& trains,
-                             const plants::TwoLinkArmParameters& geometry, CommandGate& gate,
-                             double period)
+                             const TwoLinkKinematics& geometry, CommandGate& gate, double period)
     : LeafSystem(std::move(name)),
       drives_(drives),
       trains_(trains),
-      arm_(geometry),
+      arm_(Kinematics(geometry, this->name())),
       gate_(gate),
       current_mode_(CurrentMode(drives, this->name())) {
   systems::CheckPositive("Epos2ArmBlock '" + this->name() + "': period [s]", period);
-  systems::CheckPositive("Epos2ArmBlock '" + this->name() + "': l1 [m]", geometry.l1);
-  systems::CheckPositive("Epos2ArmBlock '" + this->name() + "': l2 [m]", geometry.l2);
   for (int j = 0; j < 2; ++j)
     Within(Problems(trains[j], "joint" + std::to_string(j + 1) + "."),
            "Epos2ArmBlock '" + this->name() + "'");
@@ -99,7 +106,7 @@ void Epos2ArmBlock::Latch(const Context& c, std::span<double>) const {
   const epos2::Epos2Feedback& b = drives_[1]->feedback();
   const Eigen::Vector2d q(a.position_rad, b.position_rad);
   const Eigen::Vector2d qdot(a.velocity_rad_s, b.velocity_rad_s);
-  const Eigen::Vector2d x = arm_.ForwardKinematics(q);
+  const Eigen::Vector2d x = arm_.Tip(q);
   const Eigen::Vector2d xdot = arm_.TipVelocity(q, qdot);
   std::span<double> held = mutable_cache(c);
   const double values[12] = {q[0],

@@ -7,7 +7,7 @@
 #include "hardware/epos2/epos2_drive.h"
 #include "hardware/world/command_gate.h"
 #include "hardware/world/joint_drive_train.h"
-#include "plants/two_link_arm_model.h"
+#include "hardware/world/two_link_kinematics.h"
 #include "systems/framework/leaf_system.h"
 
 namespace forcesync::hardware::world {
@@ -36,13 +36,13 @@ namespace forcesync::hardware::world {
 /// decision: every setpoint by each drive's RPDO1, or every drive's quick stop by RPDO2. State:
 /// none. Cache (12): [q (2), q̇ (2), X (2), Ẋ (2), i (2), state (2)]. Structural parameters: the
 /// two drives (in the joints' order, their mode current or position), their drive trains
-/// (Problems() empty), the arm's link lengths (geometry.l1, l2 > 0), the gate, the period > 0
-/// [s]; drives and gate must outlive the block.
+/// (Problems() empty), the arm's link lengths (TwoLinkKinematics, Problems() empty), the gate, the
+/// period > 0 [s]; drives and gate must outlive the block.
 class Epos2ArmBlock final : public systems::LeafSystem {
  public:
   Epos2ArmBlock(std::string name, std::array<epos2::Epos2Drive*, 2> drives,
-                const std::array<JointDriveTrain, 2>& trains,
-                const plants::TwoLinkArmParameters& geometry, CommandGate& gate, double period);
+                const std::array<JointDriveTrain, 2>& trains, const TwoLinkKinematics& geometry,
+                CommandGate& gate, double period);
 
   /// joint_torque [N m] (current mode) or q_d [rad] (position mode).
   const systems::InputPort<Eigen::Vector2d>& get_command_input() const { return command_; }
@@ -59,7 +59,7 @@ class Epos2ArmBlock final : public systems::LeafSystem {
 
   std::array<epos2::Epos2Drive*, 2> drives_;
   std::array<JointDriveTrain, 2> trains_;
-  plants::TwoLinkArmModel arm_;
+  TwoLinkKinematics arm_;
   CommandGate& gate_;
   bool current_mode_;
   systems::InputPort<Eigen::Vector2d> command_;

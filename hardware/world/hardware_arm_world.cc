@@ -8,7 +8,7 @@ namespace forcesync::hardware::world {
 
 std::unique_ptr<systems::Diagram> BuildHardwareArmWorld(
     std::array<epos2::Epos2Drive*, 2> drives, const std::array<JointDriveTrain, 2>& trains,
-    const plants::TwoLinkArmParameters& geometry, const JointTorqueSensor& sensor,
+    const TwoLinkKinematics& geometry, const JointTorqueSensor& sensor,
     const SensorToHandMapping& mapping, CommandGate& gate, double period) {
   systems::DiagramBuilder b("world");
   auto* arm = b.AddSystem<Epos2ArmBlock>("arm", drives, trains, geometry, gate, period);

@@ -8,7 +8,7 @@
 #include "hardware/world/joint_drive_train.h"
 #include "hardware/world/joint_torque_sensor.h"
 #include "hardware/world/sensor_to_hand_mapping.h"
-#include "plants/two_link_arm_parameters.h"
+#include "hardware/world/two_link_kinematics.h"
 #include "systems/framework/diagram.h"
 
 namespace forcesync::hardware::world {
@@ -31,7 +31,7 @@ namespace forcesync::hardware::world {
 /// outlive the diagram.
 std::unique_ptr<systems::Diagram> BuildHardwareArmWorld(
     std::array<epos2::Epos2Drive*, 2> drives, const std::array<JointDriveTrain, 2>& trains,
-    const plants::TwoLinkArmParameters& geometry, const JointTorqueSensor& sensor,
+    const TwoLinkKinematics& geometry, const JointTorqueSensor& sensor,
     const SensorToHandMapping& mapping, CommandGate& gate, double period);
 
 }  // namespace forcesync::hardware::world

@@ -62,7 +62,7 @@ std::array<RigMechanics::Joint, 2> Joints(epos2::Epos2Mode a = epos2::Epos2Mode:
 }
 
 ArmMechanics Arm(const world::SensorToHandMapping& hand = {}) {
-  return ArmMechanics(Joints(), plants::TwoLinkArmParameters{}, hand, Workspace(), kT);
+  return ArmMechanics(Joints(), world::TwoLinkKinematics{}, hand, Workspace(), kT);
 }
 
 std::array<safety::SafetySample, 2> At(double q1, double q2, double v1 = 0, double v2 = 0) {
@@ -208,7 +208,7 @@ std::string Refusal(const std::array<RigMechanics::Joint, 2>& joints,
                     const world::SensorToHandMapping& hand = {},
                     const safety::WorkspaceLimits& workspace = Workspace()) {
   try {
-    ArmMechanics arm(joints, plants::TwoLinkArmParameters{}, hand, workspace, kT);
+    ArmMechanics arm(joints, world::TwoLinkKinematics{}, hand, workspace, kT);
   } catch (const std::invalid_argument& e) {
     return e.what();
   }

@@ -142,7 +142,9 @@ TEST(ArmRigConfig, TheEmulatedArmsRigFileIsThisConfig) {
       from_file.SetValue(item.key, item.value);
       ++rig_keys;
     } else {
-      EXPECT_EQ(item.key.rfind("controller.", 0), 0u) << item.key << " (line " << item.line << ")";
+      // The controller's: its period and the robust combination the emulated arm runs.
+      EXPECT_TRUE(item.key.rfind("controller.", 0) == 0 || item.key.rfind("robust.", 0) == 0)
+          << item.key << " (line " << item.line << ")";
     }
   EXPECT_EQ(rig_keys, static_cast<int>(EmulatedArmKeys().size()));
   const std::vector<std::string> p = from_file.Problems();

@@ -161,11 +161,8 @@ TEST(JointMechanics, BadLimitsOrPeriodAreRefused) {
 }
 
 // The class comment: "the sensor's mapping to the joint axis (Problems() empty) ...;
-// std::invalid_argument otherwise". The constructor (joint_mechanics.cc, JointMechanics::
-// JointMechanics) copies the mapping without checking it, so a sign of 0 is accepted; the rig
-// only refuses it later, when the JointTorqueSensor is made. Disabled until the library checks
-// it (reported, not fixed here).
-TEST(JointMechanics, DISABLED_ABadMappingIsRefused) {
+// std::invalid_argument otherwise" — at construction, not later when the rig makes its sensor.
+TEST(JointMechanics, ABadMappingIsRefused) {
   world::SensorToJointMapping m = Mapping();
   m.sign = 0.0;
   ASSERT_FALSE(world::Problems(m).empty());

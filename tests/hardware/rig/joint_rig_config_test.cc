@@ -76,8 +76,9 @@ TEST(JointRigConfig, BadValuesAreRefusedNamingTheKeyAndWhatIsAllowed) {
     }
     return std::string("accepted");
   };
-  EXPECT_NE(message("limits.velocty", "1").find("unknown key 'limits.velocty'; known keys: can.uri"),
-            std::string::npos);
+  EXPECT_NE(
+      message("limits.velocty", "1").find("unknown key 'limits.velocty'; known keys: can.uri"),
+      std::string::npos);
   EXPECT_NE(message("can.uri", "can0").find("can.uri: CAN URI \"can0\""), std::string::npos);
   EXPECT_NE(message("netft.address", "localhost").find("not a numeric IPv4 address"),
             std::string::npos);
@@ -96,8 +97,9 @@ TEST(JointRigConfig, BadValuesAreRefusedNamingTheKeyAndWhatIsAllowed) {
             std::string::npos);
   // inf parses, as for every key, and the key's range refuses it where the value is checked.
   EXPECT_EQ(message("limits.velocity", "inf"), "accepted");
-  EXPECT_TRUE(Mentions(c.Problems(), "limits.velocity = inf is out of range; allowed: finite "
-                                     "rad/s"));
+  EXPECT_TRUE(Mentions(c.Problems(),
+                       "limits.velocity = inf is out of range; allowed: finite "
+                       "rad/s"));
   EXPECT_NE(message("sensor_to_joint.axis", "w").find("allowed: x, y, z"), std::string::npos);
 }
 

@@ -51,10 +51,13 @@ std::array<JointDriveTrain, 2> Trains() {
   return {JointDriveTrain{50, 0.8, 0.0259, 1.0}, JointDriveTrain{50, 0.8, 0.0259, 1.0}};
 }
 
-plants::TwoLinkArmParameters Geometry() {
+TwoLinkKinematics Geometry() { return {0.25, 0.2}; }
+
+// The simulated plant's model of the same arm, to check the robot side's kinematics against.
+plants::TwoLinkArmParameters PlantOf(const TwoLinkKinematics& k) {
   plants::TwoLinkArmParameters g;
-  g.l1 = 0.25;
-  g.l2 = 0.2;
+  g.l1 = k.l1_m;
+  g.l2 = k.l2_m;
   g.lc1 = 0.12;
   return g;
 }
@@ -105,7 +108,7 @@ TEST(Epos2ArmBlock, ItsOutputsAreTheDrivesFeedbackAndTheForwardKinematics) {
   auto context = block.CreateDefaultContext();
   context->FixInputPort(block.get_command_input(), Eigen::Vector2d(0.03, 0.02));
   systems::EventExecutor executor(context.get());
-  const plants::TwoLinkArmModel model(Geometry());
+  const plants::TwoLinkArmModel model(PlantOf(Geometry()));
   for (long k = 0; k < 150; ++k) {
     ASSERT_TRUE(arm.Tick(executor, k, nullptr));
     if (k % 10 != 9) continue;
@@ -195,8 +198,7 @@ class Epos2ArmBlockRefusals : public ::testing::Test {
   }
   std::string Refusal(std::array<epos2::Epos2Drive*, 2> drives,
                       const std::array<JointDriveTrain, 2>& trains = Trains(),
-                      const plants::TwoLinkArmParameters& geometry = Geometry(),
-                      double period = kT) {
+                      const TwoLinkKinematics& geometry = Geometry(), double period = kT) {
     try {
       Epos2ArmBlock block("arm", drives, trains, geometry, gate_, period);
     } catch (const std::invalid_argument& e) {
@@ -238,27 +240,26 @@ TEST_F(Epos2ArmBlockRefusals, VelocityMode) {
 TEST_F(Epos2ArmBlockRefusals, BadGeometryOrPeriod) {
   epos2::Epos2Drive& a = Drive(1, epos2::Epos2Mode::kCurrent);
   epos2::Epos2Drive& b = Drive(2, epos2::Epos2Mode::kCurrent);
-  plants::TwoLinkArmParameters g = Geometry();
-  g.l1 = 0.0;
+  TwoLinkKinematics g = Geometry();
+  g.l1_m = 0.0;
   EXPECT_THAT(Refusal({&a, &b}, Trains(), g), HasSubstr("l1"));
   g = Geometry();
-  g.l2 = -0.2;
+  g.l2_m = -0.2;
   EXPECT_THAT(Refusal({&a, &b}, Trains(), g), HasSubstr("l2"));
   EXPECT_THAT(Refusal({&a, &b}, Trains(), Geometry(), 0.0), HasSubstr("period"));
   EXPECT_EQ(Refusal({&a, &b}), "(accepted)");
 }
 
-// DESIGN.md ("Errors"): a refusal names the block, the parameter and the value. For the link
-// lengths the block's own check (epos2_arm_block.cc, the CheckPositive of "l1 [m]" / "l2 [m]")
-// is never reached: the member TwoLinkArmModel arm_(geometry) is made first in the constructor's
-// initialiser list and its Validate() throws "TwoLinkArmParameters: l1 = 0 is out of range; ..."
-// without the block's name. Disabled until the library names the block (reported, not fixed).
-TEST_F(Epos2ArmBlockRefusals, DISABLED_ABadLinkLengthIsRefusedNamingTheBlock) {
+// DESIGN.md ("Errors"): a refusal names the block, the parameter and the value — for the link
+// lengths too.
+TEST_F(Epos2ArmBlockRefusals, ABadLinkLengthIsRefusedNamingTheBlock) {
   epos2::Epos2Drive& a = Drive(1, epos2::Epos2Mode::kCurrent);
   epos2::Epos2Drive& b = Drive(2, epos2::Epos2Mode::kCurrent);
-  plants::TwoLinkArmParameters g = Geometry();
-  g.l1 = 0.0;
-  EXPECT_THAT(Refusal({&a, &b}, Trains(), g), HasSubstr("Epos2ArmBlock 'arm'"));
+  TwoLinkKinematics g = Geometry();
+  g.l1_m = 0.0;
+  const std::string m = Refusal({&a, &b}, Trains(), g);
+  EXPECT_THAT(m, HasSubstr("Epos2ArmBlock 'arm'"));
+  EXPECT_THAT(m, HasSubstr("arm.l1 = 0 m"));
 }
 
 TEST_F(Epos2ArmBlockRefusals, ABadDriveTrainNamedByItsJoint) {

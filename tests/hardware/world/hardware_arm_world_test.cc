@@ -48,7 +48,7 @@ TEST(BuildHardwareArmWorld, HasTheArmControllersPortsAndTheLogs) {
   test::EmulatedArmJoints arm(epos2::Epos2Mode::kCurrent);
   test::EmulatedHandSensor hand(kWrench);
   RecordingGate gate;
-  const auto world = BuildHardwareArmWorld(arm.drives(), Trains(), plants::TwoLinkArmParameters{},
+  const auto world = BuildHardwareArmWorld(arm.drives(), Trains(), TwoLinkKinematics{},
                                            hand.sensor(), SensorToHandMapping{}, gate, kT);
   EXPECT_EQ(world->name(), "world");
   ASSERT_EQ(world->num_input_ports(), 1);
@@ -71,7 +71,7 @@ TEST(BuildHardwareArmWorld, InPositionModeItsInputIsQd) {
   test::EmulatedArmJoints arm(epos2::Epos2Mode::kPosition);
   test::EmulatedHandSensor hand(kWrench);
   RecordingGate gate;
-  const auto world = BuildHardwareArmWorld(arm.drives(), Trains(), plants::TwoLinkArmParameters{},
+  const auto world = BuildHardwareArmWorld(arm.drives(), Trains(), TwoLinkKinematics{},
                                            hand.sensor(), SensorToHandMapping{}, gate, kT);
   ASSERT_EQ(world->num_input_ports(), 1);
   EXPECT_EQ(world->input_port(0).name(), "q_d");
@@ -84,7 +84,8 @@ TEST(BuildHardwareArmWorld, TheArmControllerClosesTheLoopAndItsTorquesReachTheGa
   const diagrams::ArmConfig config;  // the paper's arm, its start pose where the joints are
   auto loop = systems::BuildFeedbackLoop(
       "loop", diagrams::BuildArmController(config),
-      BuildHardwareArmWorld(arm.drives(), Trains(), config.arm.parameters, hand.sensor(),
+      BuildHardwareArmWorld(arm.drives(), Trains(),
+                            {config.arm.parameters.l1, config.arm.parameters.l2}, hand.sensor(),
                             SensorToHandMapping{}, gate, config.loop.controller_period));
   auto context = loop->CreateDefaultContext();
   systems::EventExecutor executor(context.get());
@@ -134,7 +135,8 @@ TEST(BuildHardwareArmWorld, InPositionModeTheControllersQdReachesTheGate) {
   const diagrams::ArmConfig config;
   auto loop = systems::BuildFeedbackLoop(
       "loop", diagrams::BuildArmController(config),
-      BuildHardwareArmWorld(arm.drives(), Trains(), config.arm.parameters, hand.sensor(),
+      BuildHardwareArmWorld(arm.drives(), Trains(),
+                            {config.arm.parameters.l1, config.arm.parameters.l2}, hand.sensor(),
                             SensorToHandMapping{}, gate, config.loop.controller_period));
   auto context = loop->CreateDefaultContext();
   systems::EventExecutor executor(context.get());
