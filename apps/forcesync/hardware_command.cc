@@ -18,9 +18,11 @@ Command AddHardwareCommand(CLI::App& app) {
   Command c;
   CLI::App* hw = c.app = app.add_subcommand(
       "hardware",
-      "Run a rig's controller on its robot (the wrist: EPOS2 + Net F/T, or the rig emulator) in "
-      "real time and write DIR/trajectory.csv, DIR/summary.json, DIR/latency.csv and PNG plots");
-  hw->add_option("--rig", o->rig, RigFlagHelp() + " (default here: wrist, the rig with a robot)")
+      "Run a rig's controller on its robot (the wrist: one EPOS2 + the Net F/T at the joint; the "
+      "arm: two EPOS2 on one bus + the Net F/T at the hand; or the rig emulator) in real time and "
+      "write DIR/trajectory.csv, DIR/summary.json, DIR/latency.csv and PNG plots");
+  hw->add_option("--rig", o->rig,
+                 RigFlagHelp() + " (default here: wrist; wrist and arm have a robot)")
       ->type_name("NAME");
   hw->add_option("--config", o->config_file,
                  "The rig YAML: the robot's keys (CAN bus, EPOS2, Net F/T, sensor mounting, "

@@ -61,7 +61,7 @@ netft:
   counts_per_torque: 1000000        # CHECK: "Counts per Torque", in N m
 sensor_to_joint:                    # tau = sign * e_axis . (T + r x F), r = lever_arm * e_lever_direction
   axis: z                           # CHECK: the sensor axis along the wrist's axis
-  sign: -1                          # CHECK with the procedure of docs/running_on_the_robot.md, "Sign"
+  sign: -1                          # CHECK with docs/running_on_the_robot.md §3, "Sign"
   lever_arm: 0.0                    # m: the sensor sits on the wrist's axis
   lever_direction: x
 tare:

@@ -54,6 +54,10 @@ inner:                      # the adaptive inner loop (6)-(8): K = diag(5, 7.5),
   Gamma3: 0.5
 shaper:
   omega: 25
+robust:                     # docs/stability_analysis.md's chosen combination: the paper's laws
+  boundary_layer: 0.05      # leave the leak-free inner loop (7) to drift on the drives' quantised
+  inner_sigma: 0.1          # angles and velocities (measured against the emulator: docs/
+                            # running_on_the_robot.md §9); 0 and 0 are the paper's laws exactly
 
 # ---------------------------------------------------------------- the CAN bus and the master
 can:
