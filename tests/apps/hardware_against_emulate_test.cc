@@ -153,13 +153,20 @@ class HardwareAgainstEmulate : public ::testing::Test {
   // the host had stalled the loop for kHostStall or more — as many missed deadlines in a row, or
   // the drive's feedback that old (seen once: a 25 ms stall of the emulator at the end of a dwell
   // left the controller 25 ms behind the world, its catch-up set the drive ringing at its current
-  // limit, and the joint passed 3 rad/s; the simulation of the same instant moves at 0.5 rad/s).
+  // limit, and the joint passed 3 rad/s; the simulation of the same instant moves at 0.5 rad/s),
+  // or after the host had held the loop back on more than kHostMissRate of its ticks (seen once:
+  // from 4.2 s on every 4th tick woke 1.7 ms late and sent its command 2.7 ms after its deadline,
+  // 12.6 % of the deadlines missed — a host busy at 250 Hz, against 0.1–0.4 % in the runs that
+  // complete — and the wrist's learning loop, each of those commands two ticks late, rang up at
+  // ≈ 10 Hz until the joint passed 3 rad/s in the second period; docs/running_on_the_robot.md §8).
   // Any other fault fails at once.
-  static constexpr double kTightDelta = 0.040;  // [s]
-  static constexpr double kHostStall = 0.010;   // [s], ten controller periods
+  static constexpr double kTightDelta = 0.040;   // [s]
+  static constexpr double kHostStall = 0.010;    // [s], ten controller periods
+  static constexpr double kHostMissRate = 0.02;  // of the control ticks
   static constexpr int kRuns = 2;
 
-  /// A description of the stall that the run records, if it lasted kHostStall or more ("" if not).
+  /// A description of the stall that the run records, if it lasted kHostStall or more, or of the
+  /// host's hold on the loop if it missed more than kHostMissRate of its deadlines ("" if not).
   static std::string HostStall(const json& hw) {
     const auto number = [&hw](const char* section, const char* key) {
       const auto s = hw.find(section);
@@ -169,6 +176,10 @@ class HardwareAgainstEmulate : public ::testing::Test {
     };
     const double misses = number("latency", "max_consecutive_misses");
     const double feedback_age = number("counters", "max_drive_feedback_age");
+    const double miss_rate = number("latency", "miss_rate");
+    if (miss_rate > kHostMissRate && misses * 1e-3 < kHostStall && feedback_age < kHostStall)
+      return std::to_string(static_cast<int>(std::lround(100 * miss_rate))) +
+             " % of the deadlines missed";
     if (misses * 1e-3 < kHostStall && feedback_age < kHostStall) return "";
     return std::to_string(static_cast<int>(misses)) +
            " deadlines missed in a row, drive feedback " +
