@@ -3,7 +3,10 @@
 // it is absent from; an adaptation gain far above the boundary is refused, naming the gain and
 // its boundary, and so is a damping below its boundary; the learning law cannot be linearised (not
 // predicted, not refused); a measured latency becomes the model's drive.latency, and one the model
-// cannot hold is refused naming the flag.
+// cannot hold is refused naming the flag. On the arm: the prediction linearises the closed-form
+// arm and says so; the network law without a boundary layer, whose map jumps at rest, is not
+// predicted (and not refused), with the boundary layer it is predicted stable; the arm's model has
+// no command latency, so a measured one is refused naming the flag.
 
 #include "study/stability_margin.h"
 
@@ -14,7 +17,9 @@
 #include <fstream>
 #include <string>
 
+#include "diagrams/arm_config.h"
 #include "diagrams/wrist_config.h"
+#include "rigs/arm_rig.h"
 #include "rigs/wrist_rig.h"
 #include "study/usage_error.h"
 #include "tests/support/test_directory.h"
@@ -23,6 +28,7 @@ namespace forcesync::study {
 namespace {
 
 const rigs::WristRig kWrist;
+const rigs::ArmRig kArm;
 
 diagrams::WristConfig Adaptive() {
   diagrams::WristConfig c;
@@ -182,6 +188,56 @@ TEST(StabilityMarginTest, ALatencyTheModelCannotHoldOrABadFileIsRefusedNamingThe
   } catch (const UsageError& e) {
     EXPECT_NE(std::string(e.what()).find("--flag"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("command_us"), std::string::npos) << e.what();
+  }
+}
+
+TEST(StabilityMarginTest, TheArmsMarginIsOfTheClosedFormArm) {
+  diagrams::ArmConfig c;
+  c.loop.law = "adaptive";
+  const StabilityMargin m = PredictStabilityMargin(kArm, c);
+  ASSERT_TRUE(m.predicted) << m.not_predicted;
+  EXPECT_TRUE(m.stable) << m.transversal_radius;
+  EXPECT_LT(m.transversal_radius, 1.0);
+  bool said = false;
+  for (const std::string& n : m.notes) said |= n.find("arm.backend = analytic") != n.npos;
+  EXPECT_TRUE(said);
+  // The arm adds no key of its own: the law's gain, the period and the damping are swept.
+  EXPECT_EQ(m.parameters.size(), 3u);
+  EXPECT_NE(Find(m, "adaptive.gamma"), nullptr);
+}
+
+// The network law's sgn term switches at f = 0: the map jumps at rest (its finite differences
+// with h and 4h disagree by 3/4) and the linearisation's radius (407) says nothing about a loop
+// whose run settles (docs/running_on_the_robot.md §9): not predicted, not refused. With the
+// boundary layer the map is smooth there and the prediction stands.
+TEST(StabilityMarginTest, TheArmsNetworkLawIsNotPredictedWhereItsMapJumpsAtRest) {
+  diagrams::ArmConfig c;
+  c.loop.law = "nn";
+  const StabilityMargin jump = PredictStabilityMargin(kArm, c);
+  EXPECT_FALSE(jump.predicted);
+  EXPECT_FALSE(jump.Refuses());
+  EXPECT_NE(jump.not_predicted.find("jumps at the equilibrium"), std::string::npos)
+      << jump.not_predicted;
+  EXPECT_NE(jump.not_predicted.find("robust.boundary_layer"), std::string::npos);
+  c.SetValue("robust.boundary_layer", "0.05");
+  const StabilityMargin smooth = PredictStabilityMargin(kArm, c);
+  ASSERT_TRUE(smooth.predicted) << smooth.not_predicted;
+  EXPECT_TRUE(smooth.stable) << smooth.transversal_radius;
+}
+
+TEST(StabilityMarginTest, TheArmsModelHasNoCommandLatencyToSet) {
+  const test::TestDirectory dir("stability_margin_test");
+  const MeasuredLatency l = ReadMeasuredLatency(LatencyFile(dir, "latency.csv", 250), "--flag");
+  diagrams::ArmConfig c;
+  c.loop.law = "adaptive";
+  try {
+    PredictStabilityMargin(kArm, c, &l);
+    FAIL() << "set a latency the arm's model does not have";
+  } catch (const UsageError& e) {
+    EXPECT_NE(
+        std::string(e.what()).find("--flag: the arm's simulated model has no command latency"),
+        std::string::npos)
+        << e.what();
   }
 }
 
