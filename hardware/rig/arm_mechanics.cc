@@ -130,6 +130,38 @@ std::string ArmMechanics::DescribeLimits() const {
   return out + text;
 }
 
+RigMechanics::StartCheck ArmMechanics::CheckStart(std::span<const double> angles,
+                                                  std::span<const double> start) const {
+  StartCheck c;
+  c.name = "hand inside the workspace";
+  if (angles.size() != 2 || start.size() != 2)
+    throw std::invalid_argument("ArmMechanics::CheckStart: two angles expected");
+  const safety::WorkspaceLimits& w = supervisor_.workspace();
+  const Eigen::Vector2d now = arm_.Tip({angles[0], angles[1]});
+  const Eigen::Vector2d at_start = arm_.Tip({start[0], start[1]});
+  char text[400];
+  if (!w.Contains(now[0], now[1]) || !w.Contains(at_start[0], at_start[1])) {
+    const bool here = !w.Contains(now[0], now[1]);
+    const Eigen::Vector2d& x = here ? now : at_start;
+    std::snprintf(text, sizeof text,
+                  "the hand %s (%.4f, %.4f) m, outside the workspace [%.4f, %.4f] x [%.4f, %.4f] "
+                  "m: %s",
+                  here ? "is at" : "would start at", x[0], x[1], w.x_min_m, w.x_max_m, w.y_min_m,
+                  w.y_max_m,
+                  here ? "move the arm inside by hand (drives disabled) before the run"
+                       : "the controller's start pose (arm.q1, arm.q2) or the workspace is wrong");
+    c.ok = false;
+  } else {
+    std::snprintf(text, sizeof text,
+                  "the hand at (%.4f, %.4f) m, starting at (%.4f, %.4f) m, inside [%.4f, %.4f] x "
+                  "[%.4f, %.4f] m",
+                  now[0], now[1], at_start[0], at_start[1], w.x_min_m, w.x_max_m, w.y_min_m,
+                  w.y_max_m);
+  }
+  c.detail = text;
+  return c;
+}
+
 std::string ArmMechanics::DescribeTareBias(const netft::NetFtWrench& bias,
                                            std::span<const double> q, double* at_controller) const {
   const double f = world::InteractionForceAlongX(hand_, q.size() > 0 ? q[0] : 0.0,

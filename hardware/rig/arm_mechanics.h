@@ -48,6 +48,10 @@ class ArmMechanics final : public RigMechanics {
     supervisor_.SetReference(joint, setpoint);
   }
   std::string DescribeLimits() const override;
+  /// "hand inside the workspace": the hand, by the forward kinematics, inside the workspace at
+  /// the angles read and at the start pose (else the first tick, or the approach, would trip).
+  StartCheck CheckStart(std::span<const double> angles,
+                        std::span<const double> start) const override;
   std::string DescribeTareBias(const netft::NetFtWrench& bias, std::span<const double> q,
                                double* at_controller) const override;
 

@@ -7,6 +7,7 @@
 #include <csignal>
 #include <cstdarg>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -104,6 +105,12 @@ bool InFault(epos2::Cia402State s) {
   return s == epos2::Cia402State::kFault || s == epos2::Cia402State::kFaultReactionActive;
 }
 
+// The states in which the drive's power stage may be on (CiA 402: switched on and after).
+bool Powered(epos2::Cia402State s) {
+  return s == epos2::Cia402State::kSwitchedOn || s == epos2::Cia402State::kOperationEnabled ||
+         s == epos2::Cia402State::kQuickStopActive;
+}
+
 std::string SignalName(int signal) {
   if (signal == SIGINT) return "SIGINT";
   if (signal == SIGTERM) return "SIGTERM";
@@ -162,6 +169,7 @@ void JointRig::Open(std::unique_ptr<can::CanTransport> transport) {
     joints_.push_back(std::move(j));
   }
   setpoints_.assign(joints_.size(), 0.0);
+  angles_.assign(joints_.size(), 0.0);
   samples_.assign(joints_.size(), safety::SafetySample{});
 }
 
@@ -516,8 +524,8 @@ JointRig::Progress JointRig::Step(RigPhase phase, Clock::time_point now) {
 }
 
 JointRig::Progress JointRig::StepDrives(Epos2Operation::Kind kind, Clock::time_point now,
-                                        bool only_in_fault) {
-  bool all_done = true;
+                                        bool only_in_fault, bool every_joint) {
+  bool all_done = true, failed = false;
   for (RigJoint& j : joints_) {
     if (only_in_fault && !j.in_fault) continue;
     if (!j.operation) {
@@ -526,8 +534,12 @@ JointRig::Progress JointRig::StepDrives(Epos2Operation::Kind kind, Clock::time_p
     }
     switch (j.operation->Step(now)) {
       case Epos2Operation::Status::kFailed:
-        drive_error_ = Who(j.name) + j.operation->error();
-        return Progress::kFailed;
+        if (!every_joint) {
+          drive_error_ = Who(j.name) + j.operation->error();
+          return Progress::kFailed;
+        }
+        failed = true;  // the others go on: each drive's own operation ends by itself
+        break;
       case Epos2Operation::Status::kDone:
         break;
       default:
@@ -536,8 +548,14 @@ JointRig::Progress JointRig::StepDrives(Epos2Operation::Kind kind, Clock::time_p
     }
   }
   if (!all_done) return Progress::kContinue;
+  if (failed) {
+    drive_error_.clear();
+    for (const RigJoint& j : joints_)
+      if (j.operation && j.operation->status() == Epos2Operation::Status::kFailed)
+        drive_error_ += (drive_error_.empty() ? "" : "; ") + Who(j.name) + j.operation->error();
+  }
   for (RigJoint& j : joints_) j.operation.reset();
-  return Progress::kDone;
+  return failed ? Progress::kFailed : Progress::kDone;
 }
 
 void JointRig::StartReads(std::vector<SdoSequence::Item> steps, Clock::time_point now) {
@@ -620,8 +638,10 @@ JointRig::Progress JointRig::StepFaultCheck(Clock::time_point now) {
         return Progress::kContinue;
       }
     } else if (s == SdoSequence::Status::kDone) {
+      // 0x0000: the history was cleared (an earlier start's NMT reset): the error is unknown.
       const auto code = static_cast<std::uint16_t>(reads_->value(0) & 0xFFFF);
-      j.last_error = Format("0x%04X %s", code, Text(epos2::Epos2ErrorCodeText(code)));
+      if (code != 0)
+        j.last_error = Format("0x%04X %s", code, Text(epos2::Epos2ErrorCodeText(code)));
     }
     if (NextJointReads({SdoSequence::Read(epos2::object::kStatusword)}, now))
       return Progress::kContinue;
@@ -650,8 +670,13 @@ JointRig::Progress JointRig::StepFaultCheck(Clock::time_point now) {
   }
   const Progress p = StepDrives(Epos2Operation::Kind::kFaultReset, now, true);
   if (p == Progress::kFailed) AddItem(phase, ItemOf(phase), false, drive_error_);
-  if (p == Progress::kDone)
-    AddItem(phase, ItemOf(phase), true, faults + "; reset as asked (--reset-fault)");
+  if (p == Progress::kDone) {
+    std::string was = faults;
+    for (std::size_t at = was.find(" is in fault"); at != std::string::npos;
+         at = was.find(" is in fault", at))
+      was.replace(at, 12, " was in fault");
+    AddItem(phase, ItemOf(phase), true, was + "; reset as asked (--reset-fault)");
+  }
   return p;
 }
 
@@ -712,6 +737,7 @@ JointRig::Progress JointRig::StepJointPosition(Clock::time_point now) {
     }
     const safety::SafetyLimits& l = mechanics_->joints()[read_joint_].limits;
     const double angle = j.drive->units().CountsToPosition(reads_->value(0));
+    angles_[read_joint_] = angle;
     const double start = j.start_rad;
     if (angle < l.angle_min_rad || angle > l.angle_max_rad) {
       AddItem(phase, inside, false,
@@ -750,6 +776,11 @@ JointRig::Progress JointRig::StepJointPosition(Clock::time_point now) {
     if (NextJointReads({SdoSequence::Read(epos2::object::kPositionActual, true)}, now))
       return Progress::kContinue;
   }
+  // The robot as a whole, at the angles read and at the start angles (the arm: its hand).
+  for (std::size_t k = 0; k < joints_.size(); ++k) setpoints_[k] = joints_[k].start_rad;
+  const RigMechanics::StartCheck check = mechanics_->CheckStart(angles_, setpoints_);
+  if (!check.name.empty() && !AddItem(phase, check.name, check.ok, check.detail))
+    return Progress::kFailed;
   preflight_passed_ = true;
   return Progress::kDone;
 }
@@ -859,13 +890,18 @@ JointRig::Progress JointRig::StepStop(Clock::time_point now) {
                 (s == epos2::Cia402State::kSwitchOnDisabled || s == epos2::Cia402State::kFault);
     }
     if (all_off || now - phase_start_ >= std::chrono::seconds(1)) {
-      for (const RigJoint& j : joints_)
+      for (RigJoint& j : joints_) {
         AddEvent(ControlTime(now),
                  (j.name.empty() ? std::string("the drive") : j.name) + " reached \"" +
                      std::string(Text(epos2::Cia402StateName(j.drive->state()))) + "\" " +
                      Format("%.0f ms after the quick stop",
                             std::chrono::duration<double, std::milli>(now - phase_start_).count()));
-      enabled_ = false;
+        // A drive that has not switched off within the second: its power stage off, at once.
+        if (Powered(j.drive->state())) j.drive->RequestDisableVoltage(now);
+      }
+      master_->Flush();
+      stop_incomplete_ = !all_off;
+      enabled_ = !all_off;
       return Progress::kDone;
     }
     if (now >= watch_next_sync_) {
@@ -875,14 +911,22 @@ JointRig::Progress JointRig::StepStop(Clock::time_point now) {
     wake_at_ = watch_next_sync_;
     return Progress::kContinue;
   }
-  const Progress p = StepDrives(Epos2Operation::Kind::kDisable, now);
+  // Every drive's disable runs to its own end, whatever another's does.
+  const Progress p = StepDrives(Epos2Operation::Kind::kDisable, now, false, true);
   if (p == Progress::kContinue) return p;
   AddEvent(ControlTime(now),
            p == Progress::kDone
                ? std::string(joints_.size() == 1 ? "drive disabled (switch on disabled)"
                                                  : "every drive disabled (switch on disabled)")
                : "disable failed: " + drive_error_);
-  enabled_ = false;
+  if (p == Progress::kFailed) {
+    // Whatever a failed disable left on: the power stage off by the shortest transition, and
+    // Close() keeps that drive's watch of our heartbeat.
+    for (RigJoint& j : joints_) j.drive->RequestDisableVoltage(now);
+    master_->Flush();
+    stop_incomplete_ = true;
+  }
+  enabled_ = p == Progress::kFailed;
   return Progress::kDone;  // a disable that failed is recorded, not a failure of the run
 }
 
@@ -996,7 +1040,7 @@ void JointRig::Sent(const CommandDecision& decision, std::span<const double> set
         mechanics_->Trip(safety::SafetyFaultCause::kRunError, tick_, tick_time_s_,
                          "the drive class or the bus refused the command (a value its object "
                          "cannot hold, or a full transmit queue)",
-                         -1, setpoints.empty() ? 0.0 : setpoints[0]);
+                         -1, std::numeric_limits<double>::quiet_NaN());
         QuickStop(tick_time_s_);
       }
       break;
@@ -1218,6 +1262,7 @@ void JointRig::BeginRun(realtime::StopRequest* stop, std::span<const double> sta
   ended_in_.clear();
   last_phase_ = RigPhase::kNone;
   preflight_passed_ = false;
+  stop_incomplete_ = false;
   record_.reset();
   control_start_ = Clock::time_point{};
   stop_ = stop;
@@ -1333,19 +1378,29 @@ void JointRig::Close() {
     client_->StopStreaming();
   } catch (const std::exception&) {
   }
+  // Whatever ended the run, no drive is left powered: one whose power stage may still be on (a
+  // stop that did not finish, a disable that failed) is disabled now (blocking; not the tick).
+  for (RigJoint& j : joints_) {
+    if (!Powered(j.drive->state())) continue;
+    try {
+      j.drive->Disable();
+    } catch (const std::exception&) {
+    }
+  }
   bool any_in_fault = false;
   for (const RigJoint& j : joints_) any_in_fault = any_in_fault || InFault(j.drive->state());
-  const bool clean = !any_in_fault && !mechanics_->tripped() && preflight_passed_;
+  const bool clean =
+      !any_in_fault && !mechanics_->tripped() && preflight_passed_ && !stop_incomplete_;
   const bool undo_configuration =
       !preflight_passed_ && configuration_begun_ && !mechanics_->tripped();
   for (RigJoint& j : joints_) {
     try {
-      if (clean) {
-        if (enabled_) j.drive->Disable();
+      if (clean && !Powered(j.drive->state())) {
         // A clean end: the drive stops watching our heartbeat (0x1016:01 = 0), or it faults with
         // 0x8130 as soon as this process exits and every next start would need --reset-fault —
         // which would make the reset a habit instead of an act. The next start writes it again.
-        // After a fault the watch stays: if this process dies, the drive stops by itself.
+        // After a fault, or with a drive not known to be off, the watch stays: if this process
+        // dies, the drive stops by itself.
         master_->WriteSdo(j.node_id, epos2::object::kConsumerHeartbeatTime, 0, 4);
         master_->SendNmt(canopen::NmtCommand::kEnterPreOperational, j.node_id);
       } else if (undo_configuration) {

@@ -77,8 +77,11 @@ class RigTickObserver {
 /// its PDO mapping written and read back, NMT start with the heartbeat consumed per node, a fault
 /// reset of the drives found in fault, enable, disable) is done inside its phase for every joint
 /// (StepDrives), a phase being done when every joint is; the pre-flight's reads (the last error
-/// before the reset, the device name, the 402 state, the position) go to each node in turn. One
-/// SYNC per tick serves all nodes; in sync pacing the tick waits for every node's answer. A
+/// before the reset, the device name, the 402 state, the position) go to each node in turn, and
+/// the robot's own start check follows (RigMechanics::CheckStart: the arm's hand inside its
+/// workspace). One SYNC per control tick serves all nodes (in the event-driven enable, disable
+/// and fault reset each drive's operation paces its own transitions with its own SYNCs); in sync
+/// pacing the tick waits for every node's answer. A
 /// breach of any joint's check, either node's EMCY, heartbeat loss or restart, or a stale sensor
 /// latches one fault and quick-stops every drive within the tick; the stop phase watches them all
 /// and the report names the node (fault_node_id).
@@ -154,9 +157,10 @@ class JointRig final : public world::CommandGate, public realtime::TickTask {
                observer, stop);
   }
 
-  /// Stops the sensor's stream and leaves each drive: after a clean end (the pre-flight passed,
-  /// no fault) disabled, its watch of our heartbeat off (0x1016:01 = 0, so that a clean exit
-  /// does not fault it) and NMT pre-operational; after a pre-flight that began the drive's
+  /// Stops the sensor's stream, disables any drive whose power stage may still be on (a stop that
+  /// did not finish), and leaves each drive: after a clean end (the pre-flight passed, no fault,
+  /// every drive seen off) disabled, its watch of our heartbeat off (0x1016:01 = 0, so that a clean
+  /// exit does not fault it) and NMT pre-operational; after a pre-flight that began the drive's
   /// configuration but did not pass, an NMT reset communication (the configuration written so
   /// far, the heartbeat watch included, back to the drive's own values, and nothing to wait
   /// for); after a fault, pre-operational with the watch kept (if this process dies, the drive
@@ -237,9 +241,10 @@ class JointRig final : public world::CommandGate, public realtime::TickTask {
   // ---- the phases' entries and work (event-driven: after every master poll)
   Progress Enter(RigPhase phase, Clock::time_point now);
   Progress Step(RigPhase phase, Clock::time_point now);
-  // `only_in_fault`: the joints the fault check found in fault.
+  // `only_in_fault`: the joints the fault check found in fault. `every_joint`: a failed joint's
+  // operation does not end the others' (the disable); the phase fails once all have ended.
   Progress StepDrives(epos2::Epos2Operation::Kind kind, Clock::time_point now,
-                      bool only_in_fault = false);
+                      bool only_in_fault = false, bool every_joint = false);
   Progress StepBootWait(Clock::time_point now);
   Progress StepSdoConfiguration(Clock::time_point now);
   Progress StepFaultCheck(Clock::time_point now);
@@ -290,6 +295,9 @@ class JointRig final : public world::CommandGate, public realtime::TickTask {
   bool preflight_passed_ = false;
   bool configuration_begun_ = false;  // the boot wait sent its NMT reset communication
   bool enabled_ = false;
+  // The stop did not see every drive switch off (a disable failed, the quick stop's watch ran
+  // out): Close() disables what is still powered and keeps every drive's watch of our heartbeat.
+  bool stop_incomplete_ = false;
 
   // The run in progress (Run, Preflight).
   RigRunReport report_;
@@ -329,6 +337,7 @@ class JointRig final : public world::CommandGate, public realtime::TickTask {
   // Per tick, fixed size from Open(): each joint's setpoint and sample (the tick allocates
   // nothing).
   std::vector<double> setpoints_;
+  std::vector<double> angles_;  // the pre-flight's reading of each joint [rad]
   std::vector<safety::SafetySample> samples_;
   PhaseEnd tick_end_ = PhaseEnd::kDone;
   world::WrenchTare tare_;

@@ -491,8 +491,9 @@ std::vector<std::string> JointRigConfig::Problems() const {
   move_if(joint, [](const std::string& p) { return p.rfind("epos2.master_heartbeat", 0) == 0; });
   if (!std::isnan(mapping.sign))
     for (const std::string& p : world::Problems(mapping, "sensor_to_joint.")) out.push_back(p);
+  // The limits' own sentences; the cross rule with the drive's quick stop follows the rest.
   move_if(joint, [](const std::string& p) {
-    return p.rfind("limits.", 0) == 0 && p.find("braking_deceleration =") == std::string::npos;
+    return p.rfind("limits.", 0) == 0 && p.find(" rad/s^2 is above ") == std::string::npos;
   });
   move_if(common, [](const std::string&) { return true; });
   move_if(joint, [](const std::string&) { return true; });

@@ -66,6 +66,19 @@ class RigMechanics {
 
   /// The "limits set" pre-flight item's sentence.
   virtual std::string DescribeLimits() const = 0;
+
+  /// A pre-flight check of the robot as a whole, after each joint's own.
+  struct StartCheck {
+    std::string name;  ///< the item's name; empty: the robot has no check of its own
+    bool ok = true;
+    std::string detail;
+  };
+  /// The check at the joints' measured `angles` and at the controller's `start` angles [rad], one
+  /// per joint. Default: none (one joint's limits are the joint's).
+  virtual StartCheck CheckStart(std::span<const double> /*angles*/,
+                                std::span<const double> /*start*/) const {
+    return {};
+  }
   /// The tare bias as the controller would see it at the joints' angles `q` [rad], a clause for
   /// the tare's item; `*at_controller` gets its value [N m or N].
   virtual std::string DescribeTareBias(const netft::NetFtWrench& bias, std::span<const double> q,

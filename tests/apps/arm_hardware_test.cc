@@ -340,7 +340,7 @@ TEST_F(ArmHardwareOnEmulator, TheDryRunChecksBothNodesAndPredictsTheMargin) {
        {"limits set", "drive found and configured", "drive operational", "drive not in fault",
         "sensor streaming", "joint 1 (node 1) inside its limits",
         "joint 2 (node 2) inside its limits", "joint 1 (node 1): start angle reachable",
-        "joint 2 (node 2): start angle reachable"})
+        "joint 2 (node 2): start angle reachable", "hand inside the workspace"})
     EXPECT_NE(items.find(item), std::string::npos) << item << " not in: " << items;
   EXPECT_TRUE(preflight["stability_margin"].value("stable", false))
       << preflight["stability_margin"].dump();

@@ -107,6 +107,27 @@ TEST(ArmMechanics, AHandOutsideTheWorkspaceTripsAtTheForwardKinematicsWithNoNode
   EXPECT_FALSE(arm.Check(At(kQ1, kQ2)));
 }
 
+// The pre-flight's start check: the hand at the angles read and at the start pose, by the forward
+// kinematics, inside the workspace; a start pose that would put it outside is named as such.
+TEST(ArmMechanics, TheStartCheckPutsTheHandNowAndAtTheStartPoseInsideTheWorkspace) {
+  const ArmMechanics arm = Arm();
+  const double here[2] = {kQ1, kQ2};
+  const RigMechanics::StartCheck ok = arm.CheckStart(here, here);
+  EXPECT_EQ(ok.name, "hand inside the workspace");
+  EXPECT_TRUE(ok.ok) << ok.detail;
+  EXPECT_NE(ok.detail.find("the hand at (0.2000, "), std::string::npos) << ok.detail;
+  // The start pose with joint 1 turned 0.8 rad: the hand at y ≈ 0.14 m, above y_max = 0.1 m.
+  const double away[2] = {kQ1 + 0.8, kQ2};
+  const RigMechanics::StartCheck start = arm.CheckStart(here, away);
+  EXPECT_FALSE(start.ok);
+  EXPECT_NE(start.detail.find("would start at"), std::string::npos) << start.detail;
+  EXPECT_NE(start.detail.find("arm.q1, arm.q2"), std::string::npos) << start.detail;
+  const RigMechanics::StartCheck now = arm.CheckStart(away, here);
+  EXPECT_FALSE(now.ok);
+  EXPECT_NE(now.detail.find("the hand is at"), std::string::npos) << now.detail;
+  EXPECT_THROW(arm.CheckStart(std::span<const double>(here, 1), here), std::invalid_argument);
+}
+
 TEST(ArmMechanics, TheHandsVelocityIsTheJacobiansOfTheJoints) {
   ArmMechanics arm = Arm();
   // At rest at (0.2, 0) m the hand is inside; turning joint 1 at 2.9 rad/s moves it along

@@ -347,7 +347,7 @@ TEST_F(ArmRigOnEmulators, ThePreflightReadsAndChecksEachNode) {
                 "limits set", "drive found and configured", "drive operational",
                 "drive not in fault", "sensor streaming", "joint 1 (node 1) inside its limits",
                 "joint 1 (node 1): start angle reachable", "joint 2 (node 2) inside its limits",
-                "joint 2 (node 2): start angle reachable"}));
+                "joint 2 (node 2): start angle reachable", "hand inside the workspace"}));
   // Both nodes found, identified and configured; each one's state read.
   EXPECT_NE(configured.find("node 1 \""), std::string::npos) << configured;
   EXPECT_NE(configured.find("node 2 \""), std::string::npos) << configured;
@@ -424,6 +424,53 @@ TEST_F(ArmRigOnEmulators, ABreachOfJoint1QuickStopsBothToo) {
   ExpectBothStoppedFor(r, 0, SafetyFaultCause::kJointLimit);
   EXPECT_GT(r.fault.tick, 100);
   EXPECT_LT(r.controller_time_s, 1.0);
+}
+
+// The robot's own start check: the hand, at the angles read, outside the workspace fails the
+// pre-flight (the first tick would trip), naming where the hand is; nothing is enabled.
+TEST_F(ArmRigOnEmulators, AHandOutsideTheWorkspaceFailsThePreflight) {
+  Set("workspace.x_max", "0.19");  // the start pose puts the hand at (0.2, 0) m
+  OpenRig();
+  const double start[2] = {kQ1, kQ2};
+  const PreflightReport p = rig_->Preflight(start, false);
+  ASSERT_FALSE(p.ok());
+  ASSERT_FALSE(p.items.empty());
+  const PreflightItem& last = p.items.back();
+  EXPECT_EQ(last.name, "hand inside the workspace");
+  EXPECT_FALSE(last.ok);
+  EXPECT_NE(last.detail.find("the hand is at (0.2000, "), std::string::npos) << last.detail;
+  EXPECT_NE(last.detail.find("outside the workspace [0.0000, 0.1900]"), std::string::npos)
+      << last.detail;
+  for (int j = 0; j < 2; ++j)
+    EXPECT_NE(Node(j).state, epos2::Cia402State::kOperationEnabled) << "node " << j + 1;
+}
+
+// A quick stop whose ramp outlasts the stop's watch (joint 2 at 0.3 rad/s braking at 0.1 rad/s²:
+// 3 s against the watch's 1 s): at the end of the watch the rig switches every drive still
+// braking off by itself (disable voltage) instead of leaving it powered, and says where each was.
+TEST_F(ArmRigOnEmulators, ADriveStillBrakingWhenTheStopsWatchEndsIsSwitchedOff) {
+  for (const char* J : {"joint1.", "joint2."}) {
+    Set(std::string(J) + "epos2.quick_stop_deceleration", "0.1");
+    Set(std::string(J) + "limits.braking_deceleration", "0.1");
+    Set(std::string(J) + "limits.angle_min", "-3.0");
+    Set(std::string(J) + "limits.angle_max", "3.1");
+  }
+  Set("joint2.limits.velocity", "0.3");
+  const RigRunReport r = RunFor(5.0);
+  ASSERT_EQ(r.outcome, RigRunOutcome::kFault) << r.message;
+  bool still_braking = false;
+  for (const RigEvent& e : r.events)
+    still_braking =
+        still_braking ||
+        e.what.find("joint 2 (node 2) reached \"quick stop active\"") != std::string::npos;
+  EXPECT_TRUE(still_braking) << "the watch did not outlast the ramp: the test proves nothing";
+  // Switched off at the watch's end, well before the 3 s ramp would have: neither node powered.
+  for (int j = 0; j < 2; ++j)
+    EXPECT_TRUE(Eventually([&] {
+      const epos2::Cia402State st = Node(j).state;
+      return st == epos2::Cia402State::kSwitchOnDisabled || st == epos2::Cia402State::kFault;
+    })) << "node "
+        << j + 1 << " still powered: " << epos2::Cia402StateName(Node(j).state);
 }
 
 class QuietArmRig : public ArmRigOnEmulators {

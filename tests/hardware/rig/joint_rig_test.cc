@@ -553,6 +553,16 @@ TEST_F(RigOnEmulators, ADriveInFaultIsResetOnlyWhenAsked) {
   p = rig_->Preflight(kStart, true);
   EXPECT_TRUE(p.ok()) << p.FirstFailure();
   EXPECT_TRUE(Logged("fault-reset"));
+  // The item says what was, and what was done (the last error is unknown now: the first
+  // pre-flight's NMT reset cleared the history, and 0x0000 is not reported as the drive's error).
+  bool said = false;
+  for (const PreflightItem& i : p.items)
+    said = said || (i.name == "drive not in fault" &&
+                    i.detail.find("the drive was in fault (last error unknown)") == 0 &&
+                    i.detail.find("reset as asked (--reset-fault)") != std::string::npos);
+  std::string items;
+  for (const PreflightItem& i : p.items) items += i.name + ": " + i.detail + "\n";
+  EXPECT_TRUE(said) << items;
 }
 
 TEST_F(RigOnEmulators, ATareWithALoadOnTheSensorStopsTheStart) {
