@@ -108,27 +108,11 @@ bool ArmSafetySupervisor::Check(const ArmSafetySample& s) {
   }
 
   // 3. The sensor at the hand.
-  switch (s.sensor_condition) {
-    case SensorCondition::kOk:
-      break;
-    case SensorCondition::kSaturated:
-      return Breach(s, SafetyFaultCause::kSensorSaturated, s.sensor_status, 0.0,
-                    "the force/torque sensor at the hand is saturated (status 0x%08X) at t = "
-                    "%.4f s",
-                    static_cast<unsigned>(s.sensor_status), s.time_s);
-    case SensorCondition::kMonitorCondition:
-    case SensorCondition::kError:
-      return Breach(
-          s, SafetyFaultCause::kSensorStatus, s.sensor_status, 0.0,
-          "the force/torque sensor at the hand reports %s (status 0x%08X) at t = %.4f s",
-          s.sensor_condition == SensorCondition::kError ? "an error" : "a monitor condition",
-          static_cast<unsigned>(s.sensor_status), s.time_s);
+  if (RecordSensorFault(&fault_, s.sensor_condition, s.sensor_status, s.sensor_age_s,
+                        w.sensor_age_s, s.tick, s.time_s, " at the hand")) {
+    fault_joint_ = -1;
+    return false;
   }
-  if (s.sensor_age_s > w.sensor_age_s)
-    return Breach(s, SafetyFaultCause::kSensorStale, s.sensor_age_s, w.sensor_age_s,
-                  "the newest force/torque sample at the hand is %.4f s old, limit %.4f s (t = "
-                  "%.4f s)",
-                  s.sensor_age_s, w.sensor_age_s, s.time_s);
 
   // 4. The workspace, now and a tick (plus the measurement's age) on.
   const double ahead = period_ + s.sensor_age_s;

@@ -1,6 +1,7 @@
 #include "hardware/safety/safety_fault.h"
 
 #include <cmath>
+#include <cstdarg>
 #include <cstdio>
 
 namespace forcesync::hardware::safety {
@@ -107,6 +108,47 @@ void RecordFault(SafetyFault* fault, SafetyFaultCause cause, long tick, double t
   fault->value = value;
   fault->limit = limit;
   std::vsnprintf(fault->message, sizeof fault->message, format, args);
+}
+
+namespace {
+bool Record(SafetyFault* fault, SafetyFaultCause cause, long tick, double time_s, double value,
+            double limit, const char* format, ...) __attribute__((format(printf, 7, 8)));
+bool Record(SafetyFault* fault, SafetyFaultCause cause, long tick, double time_s, double value,
+            double limit, const char* format, ...) {
+  va_list args;
+  va_start(args, format);
+  RecordFault(fault, cause, tick, time_s, value, limit, format, args);
+  va_end(args);
+  return true;
+}
+}  // namespace
+
+bool RecordSensorFault(SafetyFault* fault, SensorCondition condition, std::uint32_t status,
+                       double age_s, double age_limit_s, long tick, double time_s,
+                       const char* where) {
+  const auto code = static_cast<unsigned>(status);
+  switch (condition) {
+    case SensorCondition::kOk:
+      break;
+    case SensorCondition::kSaturated:
+      return Record(fault, SafetyFaultCause::kSensorSaturated, tick, time_s, status, 0.0,
+                    "the force/torque sensor%s is saturated (status 0x%08X) at t = %.4f s", where,
+                    code, time_s);
+    case SensorCondition::kMonitorCondition:
+      return Record(fault, SafetyFaultCause::kSensorStatus, tick, time_s, status, 0.0,
+                    "the force/torque sensor%s reports a monitor condition (status 0x%08X: a "
+                    "threshold set on the sensor tripped) at t = %.4f s",
+                    where, code, time_s);
+    case SensorCondition::kError:
+      return Record(fault, SafetyFaultCause::kSensorStatus, tick, time_s, status, 0.0,
+                    "the force/torque sensor%s reports an error (status 0x%08X) at t = %.4f s",
+                    where, code, time_s);
+  }
+  if (age_s > age_limit_s)
+    return Record(fault, SafetyFaultCause::kSensorStale, tick, time_s, age_s, age_limit_s,
+                  "the newest force/torque sample%s is %.4f s old, limit %.4f s (t = %.4f s)",
+                  where, age_s, age_limit_s, time_s);
+  return false;
 }
 
 const NamedValue* FirstNonFinite(std::span<const NamedValue> values) {

@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <span>
 
+#include "hardware/safety/safety_sample.h"
+
 namespace forcesync::hardware::safety {
 
 /// Why the safety supervisor stopped a run. Every cause has the same reaction: quick stop sent in
@@ -53,6 +55,14 @@ struct SafetyFault {
 /// records on a breach. Allocates nothing.
 void RecordFault(SafetyFault* fault, SafetyFaultCause cause, long tick, double time_s, double value,
                  double limit, const char* format, std::va_list args);
+
+/// The sensor's checks every supervisor runs (its status, then the age of its newest record
+/// against `age_limit_s`): on a breach fills `fault` (RecordFault) and returns true. `where`
+/// names the sensor's place in the sentence ("" for the joint's, " at the hand" for an arm's).
+/// Allocates nothing.
+bool RecordSensorFault(SafetyFault* fault, SensorCondition condition, std::uint32_t status,
+                       double age_s, double age_limit_s, long tick, double time_s,
+                       const char* where);
 
 /// A value a supervisor requires finite, with its name for the fault's sentence.
 struct NamedValue {

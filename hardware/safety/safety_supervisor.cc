@@ -94,27 +94,9 @@ bool SafetySupervisor::Check(const SafetySample& s) {
                   s.drive_feedback_age_s, l.drive_feedback_age_s, s.time_s);
 
   // 3. The sensor.
-  switch (s.sensor_condition) {
-    case SensorCondition::kOk:
-      break;
-    case SensorCondition::kSaturated:
-      return Breach(s, SafetyFaultCause::kSensorSaturated, s.sensor_status, 0.0,
-                    "the force/torque sensor is saturated (status 0x%08X) at t = %.4f s",
-                    static_cast<unsigned>(s.sensor_status), s.time_s);
-    case SensorCondition::kMonitorCondition:
-      return Breach(s, SafetyFaultCause::kSensorStatus, s.sensor_status, 0.0,
-                    "the force/torque sensor reports a monitor condition (status 0x%08X: a "
-                    "threshold set on the sensor tripped) at t = %.4f s",
-                    static_cast<unsigned>(s.sensor_status), s.time_s);
-    case SensorCondition::kError:
-      return Breach(s, SafetyFaultCause::kSensorStatus, s.sensor_status, 0.0,
-                    "the force/torque sensor reports an error (status 0x%08X) at t = %.4f s",
-                    static_cast<unsigned>(s.sensor_status), s.time_s);
-  }
-  if (s.sensor_age_s > l.sensor_age_s)
-    return Breach(s, SafetyFaultCause::kSensorStale, s.sensor_age_s, l.sensor_age_s,
-                  "the newest force/torque sample is %.4f s old, limit %.4f s (t = %.4f s)",
-                  s.sensor_age_s, l.sensor_age_s, s.time_s);
+  if (RecordSensorFault(&fault_, s.sensor_condition, s.sensor_status, s.sensor_age_s,
+                        l.sensor_age_s, s.tick, s.time_s, ""))
+    return false;
 
   // 4. The joint, with the braking distance in the direction of motion. The measured angle is
   // drive_feedback_age old: the joint has moved on by |v| · age since.
