@@ -365,7 +365,11 @@ void JointRig::NoteStop(RigPhase phase, Clock::time_point now) {
   } else if (phase == RigPhase::kStop) {
     action = "the stop's wait was cut short: the drive was left to switch off by itself";
   } else {
-    action = "controlled stop: the setpoint ramped to hold over stop.ramp, then the drive disabled";
+    action = joints_.size() == 1
+                 ? "controlled stop: the setpoint ramped to hold over stop.ramp, then the drive "
+                   "disabled"
+                 : "controlled stop: the setpoints ramped to hold over stop.ramp, then every "
+                   "drive disabled";
   }
   RigStopRecord& s = report_.stop;
   if (!s.requested) {

@@ -61,10 +61,14 @@ struct RigUnderTest {
   /// The rig file's controller keys that differ from the defaults, for `simulate` to run the
   /// same configuration ("--set", "key=value", …).
   std::vector<std::string> controller_sets = {};
+  /// The periodic case is long enough that a second run costs the suite more than it is worth
+  /// (the wrist's 75.6 s; the arm's is 20 s).
+  bool periodic_runs_once = false;
 };
 
 RigUnderTest Wrist() {
   RigUnderTest r{"wrist", "examples/rigs/emulated_wrist.yaml", {}, kWindow, 0.36 * 2.0};
+  r.periodic_runs_once = true;
   r.signals.position_resolution = kAngleCount;
   r.signals.force_resolution = kTorqueCount;
   return r;
@@ -239,7 +243,7 @@ class HardwareAgainstEmulate : public ::testing::Test {
       std::cout << "[ attempt  ] " << attempt << ": delta " << 1e3 * c.timing.Total() << " ms\n";
       if (!best || c.timing.Total() < best->comparison.timing.Total())
         best = Judged{c, hw, run, e.process->log_path()};
-      if (c.timing.Total() <= kTightDelta || (scenario == "periodic" && rig_.name == "wrist"))
+      if (c.timing.Total() <= kTightDelta || (scenario == "periodic" && rig_.periodic_runs_once))
         break;
     }
     if (!best) {
